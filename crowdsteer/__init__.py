@@ -1,0 +1,12 @@
+"""CrowdSteer: lidar + depth-camera fusion for robot navigation in crowds, built on Drake."""
+
+from pathlib import Path as _Path
+
+__version__ = "0.1.0"
+
+# Installed, systems/, sdf/ and models/ ship as crowdsteer.systems, .sdf and .models (see
+# pyproject.toml). Imported straight from a source checkout, find them beside this package.
+_checkout = _Path(__file__).resolve().parent.parent
+if (_checkout / "pyproject.toml").is_file() and (_checkout / "systems" / "__init__.py").is_file():
+    if not any((_Path(p) / "systems").is_dir() for p in __path__ if _Path(p) != _checkout):
+        __path__.append(str(_checkout))

@@ -1,0 +1,134 @@
+"""Running one episode of a built world and recording what happened."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from crowdsteer.events import Outcome, nearest_pedestrian_distance
+from crowdsteer.robots import RobotLimits
+from crowdsteer.scenario import Scenario
+from crowdsteer.systems.controllers import GoToGoal
+from crowdsteer.world import World, build_world
+
+CONTROLLERS = ("goal",)
+
+
+@dataclass
+class EpisodeResult:
+    """Trajectories and outcome of one episode (robot 0 is the reported robot)."""
+
+    scenario: str
+    seed: int
+    dt: float
+    outcomes: list[str]
+    outcome_times_s: list[float]
+    robot_states: np.ndarray  # (T+1, R, 5): x, y, yaw, v, w at every control step
+    agents: np.ndarray  # (T+1, N, 5): x, y, vx, vy, present
+    goals: np.ndarray  # (R, 2)
+    min_clearance_m: np.ndarray  # (R,)
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def steps(self) -> int:
+        return self.robot_states.shape[0] - 1
+
+    @property
+    def outcome(self) -> str:
+        return self.outcomes[0]
+
+    def path_length_m(self, robot: int = 0) -> float:
+        xy = self.robot_states[:, robot, :2]
+        return float(np.sum(np.linalg.norm(np.diff(xy, axis=0), axis=1)))
+
+    def time_s(self, robot: int = 0) -> float:
+        return float(self.outcome_times_s[robot])
+
+    def min_pedestrian_distance_m(self, robot: int = 0) -> float:
+        """Smallest centre-to-centre distance to a pedestrian over the episode (inf if none)."""
+        d = [nearest_pedestrian_distance(s[robot : robot + 1, :2], a)[0]
+             for s, a in zip(self.robot_states, self.agents, strict=True)]
+        return float(np.min(d)) if d else float("inf")
+
+    def summary(self) -> dict:
+        mpd = self.min_pedestrian_distance_m()
+        return {
+            "scenario": self.scenario,
+            "seed": self.seed,
+            "outcome": self.outcome,
+            "outcomes": self.outcomes,
+            "time_s": round(self.time_s(), 3),
+            "path_length_m": round(self.path_length_m(), 3),
+            "steps": self.steps,
+            "min_clearance_m": round(float(self.min_clearance_m[0]), 3),
+            "min_pedestrian_distance_m": None if not np.isfinite(mpd) else round(mpd, 3),
+        }
+
+
+def make_controllers(kind: str, scenario: Scenario) -> list:
+    """One controller system per robot of ``scenario``."""
+    limits = RobotLimits(scenario.limits.v_min, scenario.limits.v_max, scenario.limits.w_max)
+    if kind == "goal":
+        return [GoToGoal(limits) for _ in scenario.robots]
+    raise ValueError(f"unknown controller '{kind}'; available: {', '.join(CONTROLLERS)}")
+
+
+def run_episode(world: World, seed: int, record_meshcat: bool = False) -> EpisodeResult:
+    """Reset ``world`` to episode ``seed`` and simulate until every robot has an outcome."""
+    sim = world.make_simulator()
+    ctx = sim.get_mutable_context()
+    episode = world.sample(seed)
+    world.reset(ctx, episode)
+    d = world.diagram
+    dt = world.scenario.dt_s
+    n_agents = world.crowd.count if world.crowd is not None else 0
+    outcome_port = d.GetOutputPort("outcome")
+    states_port = d.GetOutputPort("robot_states")
+    clearance_port = d.GetOutputPort("clearance")
+    agents_port = d.GetOutputPort("agents") if n_agents else None
+    states, agents, min_clear = [], [], np.full(world.num_robots, np.inf)
+
+    def record() -> np.ndarray:
+        states.append(states_port.Eval(ctx).reshape(world.num_robots, 5).copy())
+        agents.append(agents_port.Eval(ctx).reshape(n_agents, 5).copy() if agents_port
+                      else np.zeros((0, 5)))
+        min_clear[:] = np.minimum(min_clear, clearance_port.Eval(ctx))
+        return outcome_port.Eval(ctx).astype(int)
+
+    if record_meshcat and world.visualizer is not None:
+        world.visualizer.StartRecording(False)
+    sim.Initialize()
+    outcome = record()
+    times = np.where(outcome != Outcome.RUNNING, 0.0, np.nan)
+    max_steps = int(np.ceil(world.scenario.time_limit_s / dt))
+    for _ in range(max_steps):
+        if np.all(outcome != Outcome.RUNNING):
+            break
+        sim.AdvanceTo(ctx.get_time() + dt)
+        outcome = record()
+        newly = (outcome != Outcome.RUNNING) & np.isnan(times)
+        times[newly] = ctx.get_time()
+    if record_meshcat and world.visualizer is not None:
+        world.visualizer.StopRecording()
+        world.visualizer.PublishRecording()
+    times = np.where(np.isnan(times), ctx.get_time(), times)
+    return EpisodeResult(
+        scenario=world.scenario.name,
+        seed=seed,
+        dt=dt,
+        outcomes=[Outcome(int(o)).label for o in outcome],
+        outcome_times_s=[float(t) for t in times],
+        robot_states=np.array(states),
+        agents=np.array(agents),
+        goals=episode.goals,
+        min_clearance_m=min_clear.copy(),
+    )
+
+
+def simulate(scenario: Scenario, seed: int, controller: str = "goal", meshcat=None,
+             lidar: bool | None = None, depth: bool | None = None) -> tuple[World, EpisodeResult]:
+    """Build ``scenario`` with ``controller`` in the loop and run episode ``seed``."""
+    world = build_world(scenario, controllers=make_controllers(controller, scenario),
+                        meshcat=meshcat, lidar=lidar, depth=depth)
+    return world, run_episode(world, seed, record_meshcat=meshcat is not None)

@@ -1,0 +1,146 @@
+"""Social-force pedestrian dynamics (Helbing & Molnar 1995; Helbing et al. 2000), vectorized.
+
+Accelerations are per unit mass (m/s^2). Pedestrians are discs of ``radius`` (m); walls are the
+static map's rectangles and circles (geometry.py conventions).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from crowdsteer.geometry import distance_to_circles, distance_to_rectangles, nearest_on_rectangles
+
+
+@dataclass(frozen=True)
+class SocialForceParams:
+    """Interaction constants; defaults follow Helbing et al. with Moussaid-style ranges."""
+
+    tau_s: float = 0.5  # relaxation time toward the desired velocity
+    radius_m: float = 0.25  # body radius
+    ped_strength: float = 2.1  # A, m/s^2
+    ped_range_m: float = 0.3  # B
+    anisotropy: float = 0.35  # lambda: weight of interactions from behind
+    wall_strength: float = 10.0
+    wall_range_m: float = 0.1
+    robot_strength: float = 3.0
+    robot_range_m: float = 0.4
+    robot_radius_m: float = 0.25
+    group_spacing_m: float = 0.7
+    group_strength: float = 2.0
+    max_speed_factor: float = 1.3  # speed cap as a multiple of the preferred speed
+
+
+def _exp_repulsion(overlap: np.ndarray, strength: float, rng: float) -> np.ndarray:
+    # Clip so that deep overlaps stay finite; the hard projection handles those.
+    return strength * np.exp(np.minimum(overlap / rng, 10.0))
+
+
+def _anisotropic_weight(vel: np.ndarray, n_from_other: np.ndarray, lam: float) -> np.ndarray:
+    """Weight lam + (1 - lam)(1 + cos phi)/2; phi between own heading and the other's direction."""
+    speed = np.linalg.norm(vel, axis=-1, keepdims=True)
+    e = np.divide(vel, speed, out=np.zeros_like(vel), where=speed > 1e-6)
+    cos_phi = -np.sum(e[:, None, :] * n_from_other, axis=-1)
+    return lam + (1.0 - lam) * (1.0 + cos_phi) / 2.0
+
+
+def social_acceleration(
+    pos: np.ndarray,
+    vel: np.ndarray,
+    desired_vel: np.ndarray,
+    active: np.ndarray,
+    group: np.ndarray,
+    wall_rects: np.ndarray,
+    wall_circles: np.ndarray,
+    robot_pos: np.ndarray,
+    robot_aware: np.ndarray,
+    p: SocialForceParams = SocialForceParams(),
+) -> np.ndarray:
+    """Acceleration (N, 2) of each pedestrian.
+
+    ``active`` (N,) bool: inactive pedestrians neither move nor push. ``group`` (N,) int, -1 for
+    none: members of a group are pulled back to ``group_spacing_m`` from each other.
+    ``robot_aware`` (N,) bool: only those pedestrians are repelled by the robots at ``robot_pos``
+    (M, 2); robot-blind pedestrians leave all avoidance to the robot.
+    """
+    n = pos.shape[0]
+    acc = (desired_vel - vel) / p.tau_s
+    if n == 0:
+        return acc
+    # Pedestrian-pedestrian repulsion.
+    diff = pos[:, None, :] - pos[None, :, :]
+    dist = np.linalg.norm(diff, axis=-1)
+    np.fill_diagonal(dist, np.inf)
+    pair = active[:, None] & active[None, :]
+    nvec = diff / np.maximum(dist, 1e-6)[..., None]
+    mag = _exp_repulsion(2 * p.radius_m - dist, p.ped_strength, p.ped_range_m)
+    mag *= _anisotropic_weight(vel, nvec, p.anisotropy)
+    mag = np.where(pair & np.isfinite(dist), mag, 0.0)
+    acc += np.sum(mag[..., None] * nvec, axis=1)
+    # Group cohesion: only pulls when partners drift apart.
+    same = (group[:, None] == group[None, :]) & (group[:, None] >= 0) & pair
+    stretch = np.where(same & np.isfinite(dist), np.maximum(dist - p.group_spacing_m, 0.0), 0.0)
+    acc -= p.group_strength * np.sum(stretch[..., None] * nvec, axis=1)
+    # Walls.
+    acc += _wall_acceleration(pos, wall_rects, wall_circles, p)
+    # Robots.
+    if robot_pos.shape[0]:
+        rd = pos[:, None, :] - robot_pos[None, :, :]
+        rdist = np.linalg.norm(rd, axis=-1)
+        rn = rd / np.maximum(rdist, 1e-6)[..., None]
+        rmag = _exp_repulsion(p.radius_m + p.robot_radius_m - rdist, p.robot_strength,
+                              p.robot_range_m)
+        rmag *= _anisotropic_weight(vel, rn, p.anisotropy)
+        acc += np.sum(np.where(robot_aware[:, None, None], rmag[..., None] * rn, 0.0), axis=1)
+    return np.where(active[:, None], acc, 0.0)
+
+
+def _wall_acceleration(
+    pos: np.ndarray, rects: np.ndarray, circles: np.ndarray, p: SocialForceParams
+) -> np.ndarray:
+    acc = np.zeros_like(pos)
+    if rects.shape[0]:
+        d = distance_to_rectangles(pos, rects)  # (N, R)
+        near = nearest_on_rectangles(pos, rects)
+        away = pos[:, None, :] - near
+        norm = np.linalg.norm(away, axis=-1, keepdims=True)
+        n = np.divide(away, norm, out=np.zeros_like(away), where=norm > 1e-9)
+        mag = _exp_repulsion(p.radius_m - d, p.wall_strength, p.wall_range_m)
+        acc += np.sum(mag[..., None] * n, axis=1)
+    if circles.shape[0]:
+        d = distance_to_circles(pos, circles)
+        away = pos[:, None, :] - circles[None, :, :2]
+        n = away / np.maximum(np.linalg.norm(away, axis=-1, keepdims=True), 1e-9)
+        mag = _exp_repulsion(p.radius_m - d, p.wall_strength, p.wall_range_m)
+        acc += np.sum(mag[..., None] * n, axis=1)
+    return acc
+
+
+def clamp_speed(vel: np.ndarray, max_speed: np.ndarray) -> np.ndarray:
+    """Scale each velocity (N, 2) down to at most ``max_speed`` (N,)."""
+    speed = np.linalg.norm(vel, axis=1)
+    scale = np.where(speed > max_speed, max_speed / np.maximum(speed, 1e-9), 1.0)
+    return vel * scale[:, None]
+
+
+def push_out_of_walls(
+    pos: np.ndarray, rects: np.ndarray, circles: np.ndarray, radius: float
+) -> np.ndarray:
+    """Move discs that penetrate a wall back to touching it (keeps bodies out of walls)."""
+    out = pos.copy()
+    if rects.shape[0]:
+        d = distance_to_rectangles(out, rects)
+        near = nearest_on_rectangles(out, rects)
+        for i, j in zip(*np.nonzero(d < radius), strict=True):
+            away = out[i] - near[i, j]
+            norm = np.linalg.norm(away)
+            if norm > 1e-9:  # centre outside the box: push along the normal
+                out[i] = near[i, j] + away / norm * radius
+    if circles.shape[0]:
+        d = distance_to_circles(out, circles)
+        for i, j in zip(*np.nonzero(d < radius), strict=True):
+            away = out[i] - circles[j, :2]
+            norm = max(np.linalg.norm(away), 1e-9)
+            out[i] = circles[j, :2] + away / norm * (circles[j, 2] + radius)
+    return out

@@ -1,0 +1,296 @@
+"""Builds the CrowdSteer world Diagram for a scenario and resets it per episode.
+
+Diagram (per robot i, names prefixed ``robot{i}_``)::
+
+    command(i) -> DiffDriveBase(i) -> positions -> Mux -> MatrixGain -> MultibodyPositionToGeometryPose
+                                                                   \\-> SceneGraph <- Pedestrians |
+                                                                                     RecordedCrowd
+    SceneGraph.query -> Lidar2D(i) -> ranges(i)
+    SceneGraph.query -> RgbdSensor(i) -> DepthPostprocess(i) -> depth(i)
+    robot states, agents -> EpisodeMonitor -> outcome, clearance, target
+
+The MultibodyPlant holds the SDF world and robots but is not stepped: the bases move the robots
+kinematically (see systems/diff_drive.py). Diagram inputs ``robot{i}_command`` are exported unless
+controller systems are given, in which case they close the loop inside the diagram.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.geometry import (
+    Meshcat,
+    MeshcatVisualizer,
+    MeshcatVisualizerParams,
+    Role,
+    SceneGraph,
+)
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.rendering import MultibodyPositionToGeometryPose
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import Demultiplexer, MatrixGain, Multiplexer
+
+from crowdsteer.robots import RobotLimits, get_profile
+from crowdsteer.sampling import EpisodeSpec, sample_episode
+from crowdsteer.scenario import Scenario, ScenarioError
+from crowdsteer.trajectories import RecordedCrowdData
+from crowdsteer.systems.controllers import CommandGate
+from crowdsteer.systems.depth_camera import DepthCameraConfig, DepthPostprocess, add_depth_camera
+from crowdsteer.systems.diff_drive import DiffDriveBase, add_robot_model
+from crowdsteer.systems.episode_monitor import EpisodeMonitor, MonitorConfig, MonitorTargets
+from crowdsteer.systems.lidar import Lidar2D, LidarConfig
+from crowdsteer.systems.pedestrians import Pedestrians, parked_plan
+from crowdsteer.systems.planar_scene import PlanarScene, build_planar_scene
+from crowdsteer.systems.recorded_crowd import RecordedCrowd
+
+STATIC_BAND_M = (0.02, 2.5)  # height band whose static shapes are the collision map
+
+
+@dataclass
+class World:
+    """A built diagram and handles to its systems."""
+
+    scenario: Scenario
+    diagram: Diagram
+    plant: MultibodyPlant
+    scene_graph: SceneGraph
+    bases: list[DiffDriveBase]
+    lidars: list[Lidar2D | None]
+    depths: list[DepthPostprocess | None]
+    crowd: Pedestrians | RecordedCrowd | None
+    monitor: EpisodeMonitor
+    planar: PlanarScene
+    static_map: tuple[np.ndarray, np.ndarray]  # (rects, circles) footprint of walls/obstacles
+    meshcat: Meshcat | None = None
+    visualizer: MeshcatVisualizer | None = None
+    controllers: list[LeafSystem] = field(default_factory=list)
+
+    @property
+    def num_robots(self) -> int:
+        return len(self.bases)
+
+    def sample(self, seed: int) -> EpisodeSpec:
+        return sample_episode(self.scenario, seed, self.static_map)
+
+    def reset(self, context: Context, episode: EpisodeSpec) -> None:
+        """Put an episode's initial conditions into ``context`` (time reset to 0)."""
+        context.SetTime(0.0)
+        for i, base in enumerate(self.bases):
+            x, y, yaw = episode.robot_poses[i]
+            base.set_state(base.GetMyMutableContextFromRoot(context), x, y, yaw)
+        for k, lidar in enumerate(self.lidars):
+            if lidar is not None:
+                lidar.set_noise_seed(lidar.GetMyMutableContextFromRoot(context), episode.seed * 31 + k)
+        for k, depth in enumerate(self.depths):
+            if depth is not None:
+                depth.set_noise_seed(depth.GetMyMutableContextFromRoot(context), episode.seed * 37 + k)
+        if isinstance(self.crowd, Pedestrians):
+            self.crowd.set_plan(self.crowd.GetMyMutableContextFromRoot(context), episode.pedestrians)
+        elif isinstance(self.crowd, RecordedCrowd):
+            rc = self.scenario.recorded_crowd
+            self.crowd.set_placement(self.crowd.GetMyMutableContextFromRoot(context),
+                                     episode.recorded_time_offset_s, rc.offset,
+                                     np.deg2rad(rc.yaw_deg))
+        self.monitor.set_targets(self.monitor.GetMyMutableContextFromRoot(context),
+                                 MonitorTargets([t.copy() for t in episode.targets]))
+        for c in self.controllers:
+            reset = getattr(c, "reset", None)
+            if reset is not None:
+                reset(c.GetMyMutableContextFromRoot(context), episode)
+
+    def make_simulator(self) -> Simulator:
+        return Simulator(self.diagram)
+
+
+def _static_frame_poses(plant: MultibodyPlant) -> dict:
+    ctx = plant.CreateDefaultContext()
+    out = {}
+    for body in plant.GetBodiesWeldedTo(plant.world_body()):
+        fid = plant.GetBodyFrameIdIfExists(body.index())
+        if fid is not None:
+            out[fid] = plant.EvalBodyPoseInWorld(ctx, body)
+    return out
+
+
+def build_world(
+    scenario: Scenario,
+    *,
+    lidar: bool | None = None,
+    depth: bool | None = None,
+    controllers: list[LeafSystem] | None = None,
+    meshcat: Meshcat | None = None,
+) -> World:
+    """Build the diagram of ``scenario``. ``lidar``/``depth`` override the scenario's sensors.
+
+    ``controllers``: one system per robot with inputs ``state`` (5), ``ranges`` (if lidar),
+    ``target`` (2) and output ``command`` (2); when omitted, ``robot{i}_command`` is exported.
+    """
+    use_lidar = scenario.sensors.lidar.enabled if lidar is None else lidar
+    use_depth = scenario.sensors.depth.enabled if depth is None else depth
+    dt = scenario.dt_s
+    builder = DiagramBuilder()
+    scene_graph = builder.AddSystem(SceneGraph())
+    scene_graph.set_name("scene_graph")
+    plant = MultibodyPlant(0.0)
+    plant.RegisterAsSourceForSceneGraph(scene_graph)
+    Parser(plant, "world").AddModels(file_name=str(scenario.world))
+    robot_bodies = []
+    for i, rs in enumerate(scenario.robots):
+        _, body, _ = add_robot_model(plant, get_profile(rs.profile), f"robot{i}")
+        robot_bodies.append(body)
+    plant.Finalize()
+
+    static_poses = _static_frame_poses(plant)
+    inspector = scene_graph.model_inspector()
+    robot_frames = [plant.GetBodyFrameIdOrThrow(b.index()) for b in robot_bodies]
+    static_scene = build_planar_scene(inspector, robot_frames, static_poses, Role.kProximity)
+    fp = static_scene.footprint(*STATIC_BAND_M)
+    static_map = (fp.static_rects, fp.static_circles)
+    check_positions_free(scenario, static_map)
+
+    crowd: Pedestrians | RecordedCrowd | None = None
+    num_r = len(scenario.robots)
+    if scenario.recorded_crowd is not None:
+        data = RecordedCrowdData.load(scenario.recorded_crowd.file,
+                                      scenario.recorded_crowd.frame_period_s)
+        crowd = builder.AddSystem(RecordedCrowd(scene_graph, data))
+    elif scenario.num_pedestrians > 0:
+        crowd = builder.AddSystem(Pedestrians(scene_graph, scenario.num_pedestrians, num_r,
+                                              static_map, dt=dt))
+    if crowd is not None:
+        crowd.set_name("crowd")
+        builder.Connect(crowd.GetOutputPort("geometry_pose"),
+                        scene_graph.get_source_pose_port(crowd.source_id))
+    crowd_frames = crowd.frames if crowd is not None else []
+    planar = build_planar_scene(scene_graph.model_inspector(), robot_frames + crowd_frames,
+                                static_poses, Role.kProximity)
+
+    # Robot bases drive the plant's generalized positions.
+    limits = RobotLimits(scenario.limits.v_min, scenario.limits.v_max, scenario.limits.w_max)
+    bases = []
+    for i, rs in enumerate(scenario.robots):
+        base = builder.AddSystem(DiffDriveBase(get_profile(rs.profile), limits, dt))
+        base.set_name(f"robot{i}_base")
+        bases.append(base)
+    mux = builder.AddSystem(Multiplexer([3] * num_r))
+    gather = np.zeros((plant.num_positions(), 3 * num_r))
+    for i in range(num_r):
+        joint = plant.GetJointByName(f"robot{i}_planar")
+        for k in range(3):
+            gather[joint.position_start() + k, 3 * i + k] = 1.0
+        builder.Connect(bases[i].GetOutputPort("positions"), mux.get_input_port(i))
+    gain = builder.AddSystem(MatrixGain(gather))
+    to_pose = builder.AddSystem(MultibodyPositionToGeometryPose(plant))
+    builder.Connect(mux.get_output_port(), gain.get_input_port())
+    builder.Connect(gain.get_output_port(), to_pose.get_input_port())
+    builder.Connect(to_pose.get_output_port(), scene_graph.get_source_pose_port(plant.get_source_id()))
+
+    states = builder.AddSystem(Multiplexer([5] * num_r))
+    states.set_name("robot_states")
+    for i, base in enumerate(bases):
+        builder.Connect(base.GetOutputPort("state"), states.get_input_port(i))
+    if isinstance(crowd, Pedestrians):
+        builder.Connect(states.get_output_port(), crowd.GetInputPort("robot_states"))
+
+    radii = np.array([get_profile(r.profile).footprint_radius_m for r in scenario.robots])
+    ev = scenario.events
+    monitor = builder.AddSystem(EpisodeMonitor(
+        num_r, crowd.count if crowd is not None else 0, radii, static_map,
+        MonitorConfig(scenario.time_limit_s, ev.goal_tolerance_m, ev.waypoint_tolerance_m,
+                      ev.collision_clearance_m), dt))
+    monitor.set_name("monitor")
+    builder.Connect(states.get_output_port(), monitor.GetInputPort("robot_states"))
+    if crowd is not None:
+        builder.Connect(crowd.GetOutputPort("agents"), monitor.GetInputPort("agents"))
+    builder.ExportOutput(monitor.GetOutputPort("outcome"), "outcome")
+    builder.ExportOutput(monitor.GetOutputPort("clearance"), "clearance")
+    builder.ExportOutput(monitor.GetOutputPort("target"), "target")
+    builder.ExportOutput(states.get_output_port(), "robot_states")
+    if crowd is not None:
+        builder.ExportOutput(crowd.GetOutputPort("agents"), "agents")
+
+    ls, ds = scenario.sensors.lidar, scenario.sensors.depth
+    lidars: list[Lidar2D | None] = []
+    depths: list[DepthPostprocess | None] = []
+    for i, rs in enumerate(scenario.robots):
+        prof = get_profile(rs.profile)
+        lid = None
+        if use_lidar:
+            lid = builder.AddSystem(Lidar2D(
+                planar, i, prof.lidar_xyz_m,
+                LidarConfig(ls.num_beams, ls.fov_deg, ls.max_range_m, ls.noise_std_m), dt))
+            lid.set_name(f"robot{i}_lidar")
+            builder.Connect(scene_graph.get_query_output_port(), lid.GetInputPort("geometry_query"))
+            builder.ExportOutput(lid.GetOutputPort("ranges"), f"robot{i}_ranges")
+        lidars.append(lid)
+        dep = None
+        if use_depth:
+            cfg = DepthCameraConfig(ds.width, ds.height, ds.fov_y_deg, ds.min_range_m,
+                                    ds.max_range_m, ds.noise_std_m)
+            _, dep = add_depth_camera(builder, scene_graph, robot_frames[i], prof.camera_xyz_m,
+                                      cfg, f"robot{i}", dt)
+            builder.ExportOutput(dep.GetOutputPort("depth"), f"robot{i}_depth")
+        depths.append(dep)
+        builder.ExportOutput(bases[i].GetOutputPort("state"), f"robot{i}_state")
+
+    if controllers is not None:
+        if len(controllers) != num_r:
+            raise ValueError(f"{len(controllers)} controllers for {num_r} robots")
+        targets = builder.AddSystem(Demultiplexer([2] * num_r))
+        builder.Connect(monitor.GetOutputPort("target"), targets.get_input_port())
+        for i, ctrl in enumerate(controllers):
+            builder.AddSystem(ctrl)
+            ctrl.set_name(f"robot{i}_controller")
+            builder.Connect(bases[i].GetOutputPort("state"), ctrl.GetInputPort("state"))
+            builder.Connect(targets.get_output_port(i), ctrl.GetInputPort("target"))
+            if ctrl.HasInputPort("ranges"):
+                if lidars[i] is None:
+                    raise ValueError("the controller needs the lidar, which is disabled")
+                builder.Connect(lidars[i].GetOutputPort("ranges"), ctrl.GetInputPort("ranges"))
+            if ctrl.HasInputPort("depth"):
+                if depths[i] is None:
+                    raise ValueError("the controller needs the depth camera, which is disabled")
+                builder.Connect(depths[i].GetOutputPort("depth"), ctrl.GetInputPort("depth"))
+            # Robots that reached an outcome stop (and stay as obstacles for the others).
+            gate = builder.AddSystem(CommandGate(num_r, i))
+            builder.Connect(ctrl.GetOutputPort("command"), gate.GetInputPort("command"))
+            builder.Connect(monitor.GetOutputPort("outcome"), gate.GetInputPort("outcome"))
+            builder.Connect(gate.GetOutputPort("command"), bases[i].GetInputPort("command"))
+    else:
+        for i, base in enumerate(bases):
+            builder.ExportInput(base.GetInputPort("command"), f"robot{i}_command")
+
+    visualizer = None
+    if meshcat is not None:
+        params = MeshcatVisualizerParams()
+        params.publish_period = dt
+        params.role = Role.kIllustration
+        visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, params)
+
+    diagram = builder.Build()
+    diagram.set_name(f"crowdsteer_{scenario.name}")
+    return World(scenario, diagram, plant, scene_graph, bases, lidars, depths, crowd, monitor,
+                 planar, static_map, meshcat, visualizer, list(controllers or []))
+
+
+def check_positions_free(scenario: Scenario, static_map) -> None:
+    """Load-time check: robot start and goal regions must not lie inside walls."""
+    from crowdsteer.geometry import min_distance
+
+    for i, rs in enumerate(scenario.robots):
+        radius = get_profile(rs.profile).footprint_radius_m
+        for what, pose in (("start", rs.start), ("goal", rs.goal)):
+            corners = np.array([[x, y] for x in (pose.x.lo, pose.x.mid, pose.x.hi)
+                                for y in (pose.y.lo, pose.y.mid, pose.y.hi)])
+            d = min_distance(corners, *static_map)
+            if np.all(d <= radius):
+                raise ScenarioError(scenario.source, f"robots[{i}].{what}",
+                                    f"position ({pose.x.mid:g}, {pose.y.mid:g}) is inside a wall "
+                                    f"or closer than the robot radius {radius:g} m to one")
+        for k, wp in enumerate(rs.waypoints):
+            if min_distance(np.array([wp]), *static_map)[0] <= 0.0:
+                raise ScenarioError(scenario.source, f"robots[{i}].waypoints[{k}]",
+                                    f"waypoint {wp} is inside a wall")

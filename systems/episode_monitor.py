@@ -1,0 +1,107 @@
+"""Episode monitor: collisions, waypoints, goal and timeout of every robot, as a LeafSystem."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
+
+from crowdsteer.events import Outcome, advance_waypoints, classify, clearances
+
+MONITOR_STATE = 3  # per robot: outcome, waypoint index, outcome time
+
+
+@dataclass
+class MonitorTargets:
+    """Per robot: intermediate waypoints then the goal, (K_i, 2) in W."""
+
+    targets: list[np.ndarray]
+
+    @property
+    def goals(self) -> np.ndarray:
+        return np.array([t[-1] for t in self.targets]).reshape(-1, 2)
+
+
+@dataclass(frozen=True)
+class MonitorConfig:
+    time_limit_s: float = 60.0
+    goal_tolerance_m: float = 0.3
+    waypoint_tolerance_m: float = 0.5
+    collision_clearance_m: float = 0.0
+    pedestrian_radius_m: float = 0.25
+
+
+class EpisodeMonitor(LeafSystem):
+    """Inputs ``robot_states`` (R x 5) and ``agents`` (N x 5). Outputs per robot:
+    ``outcome`` (Outcome codes), ``clearance`` (m), ``target`` (current waypoint or goal, x y).
+
+    The outputs combine the latched discrete state with the current configuration, so an event is
+    visible in the same step it happens; the latch keeps it (and the waypoint progress) afterwards.
+    """
+
+    def __init__(
+        self,
+        num_robots: int,
+        num_agents: int,
+        robot_radius: np.ndarray,
+        static_footprint: tuple[np.ndarray, np.ndarray],
+        cfg: MonitorConfig,
+        dt: float = 0.1,
+    ):
+        super().__init__()
+        self._r = num_robots
+        self._radius = np.asarray(robot_radius, float)
+        self._static = static_footprint
+        self._cfg = cfg
+        self._robot_port = self.DeclareVectorInputPort("robot_states", 5 * num_robots)
+        self._agent_port = self.DeclareVectorInputPort("agents", 5 * num_agents)
+        default = MonitorTargets([np.zeros((1, 2)) for _ in range(num_robots)])
+        self._targets_index = self.DeclareAbstractParameter(AbstractValue.Make(default))
+        self._state_index = self.DeclareDiscreteState(num_robots * MONITOR_STATE)
+        self.DeclarePeriodicDiscreteUpdateEvent(dt, 0.0, self.Update)
+        self.DeclareVectorOutputPort("outcome", num_robots, self.CalcOutcome)
+        self.DeclareVectorOutputPort("clearance", num_robots, self.CalcClearance)
+        self.DeclareVectorOutputPort("target", 2 * num_robots, self.CalcTarget)
+
+    @property
+    def config(self) -> MonitorConfig:
+        return self._cfg
+
+    def set_targets(self, context: Context, targets: MonitorTargets) -> None:
+        context.get_mutable_abstract_parameter(self._targets_index).set_value(targets)
+        context.SetDiscreteState(self._state_index, np.zeros(self._r * MONITOR_STATE))
+
+    def _evaluate(self, context: Context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        latched = context.get_discrete_state(self._state_index).value().reshape(self._r, -1)
+        robots = self._robot_port.Eval(context).reshape(self._r, 5)
+        agents = (self._agent_port.Eval(context).reshape(-1, 5)
+                  if self._agent_port.HasValue(context) else np.zeros((0, 5)))
+        targets = context.get_abstract_parameter(self._targets_index).get_value()
+        xy = robots[:, :2]
+        clear = clearances(xy, self._radius, *self._static, agents, self._cfg.pedestrian_radius_m)
+        wp = advance_waypoints(xy, targets.targets, latched[:, 1].astype(int),
+                               self._cfg.waypoint_tolerance_m)
+        c = self._cfg
+        outcome = classify(latched[:, 0].astype(int), xy, targets.goals, clear, context.get_time(),
+                           c.time_limit_s, c.goal_tolerance_m, c.collision_clearance_m)
+        return outcome, clear, wp
+
+    def Update(self, context: Context, discrete_state: DiscreteValues) -> None:
+        latched = context.get_discrete_state(self._state_index).value().reshape(self._r, -1)
+        outcome, _, wp = self._evaluate(context)
+        t = np.where((latched[:, 0] == Outcome.RUNNING) & (outcome != Outcome.RUNNING),
+                     context.get_time(), latched[:, 2])
+        discrete_state.set_value(self._state_index, np.column_stack([outcome, wp, t]).ravel())
+
+    def CalcOutcome(self, context: Context, output: BasicVector) -> None:
+        output.SetFromVector(self._evaluate(context)[0].astype(float))
+
+    def CalcClearance(self, context: Context, output: BasicVector) -> None:
+        output.SetFromVector(self._evaluate(context)[1])
+
+    def CalcTarget(self, context: Context, output: BasicVector) -> None:
+        wp = self._evaluate(context)[2]
+        targets = context.get_abstract_parameter(self._targets_index).get_value().targets
+        output.SetFromVector(np.concatenate([targets[i][wp[i]] for i in range(self._r)]))
