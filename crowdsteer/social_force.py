@@ -19,14 +19,15 @@ class SocialForceParams:
 
     tau_s: float = 0.5  # relaxation time toward the desired velocity
     radius_m: float = 0.25  # body radius
-    ped_strength: float = 2.1  # A, m/s^2
-    ped_range_m: float = 0.3  # B
+    ped_strength: float = 4.5  # A, m/s^2 (Moussaid et al. 2009 fit)
+    ped_range_m: float = 0.35  # B
     anisotropy: float = 0.35  # lambda: weight of interactions from behind
     wall_strength: float = 10.0
     wall_range_m: float = 0.1
     robot_strength: float = 3.0
     robot_range_m: float = 0.4
     robot_radius_m: float = 0.25
+    evasion_gain: float = 1.5  # sidestep strength for people ahead (keeps right when head-on)
     group_spacing_m: float = 0.7
     group_strength: float = 2.0
     max_speed_factor: float = 1.3  # speed cap as a multiple of the preferred speed
@@ -78,6 +79,7 @@ def social_acceleration(
     mag *= _anisotropic_weight(vel, nvec, p.anisotropy)
     mag = np.where(pair & np.isfinite(dist), mag, 0.0)
     acc += np.sum(mag[..., None] * nvec, axis=1)
+    acc += _evasion(vel, nvec, mag, p.evasion_gain)
     # Group cohesion: only pulls when partners drift apart.
     same = (group[:, None] == group[None, :]) & (group[:, None] >= 0) & pair
     stretch = np.where(same & np.isfinite(dist), np.maximum(dist - p.group_spacing_m, 0.0), 0.0)
@@ -94,6 +96,23 @@ def social_acceleration(
         rmag *= _anisotropic_weight(vel, rn, p.anisotropy)
         acc += np.sum(np.where(robot_aware[:, None, None], rmag[..., None] * rn, 0.0), axis=1)
     return np.where(active[:, None], acc, 0.0)
+
+
+def _evasion(vel: np.ndarray, nvec: np.ndarray, mag: np.ndarray, gain: float) -> np.ndarray:
+    """Sidestep away from people ahead: plain repulsion only brakes in head-on encounters.
+
+    The push is perpendicular to the walking direction, away from the other person, and to the
+    right when they are dead ahead (people keep right).
+    """
+    speed = np.linalg.norm(vel, axis=-1, keepdims=True)
+    e = np.divide(vel, speed, out=np.zeros_like(vel), where=speed > 1e-6)  # (N, 2)
+    along = np.sum(nvec * e[:, None, :], axis=-1)  # n points from j to i
+    front = np.maximum(-along, 0.0)  # > 0 when j is ahead of i
+    lateral = nvec - along[..., None] * e[:, None, :]
+    norm = np.linalg.norm(lateral, axis=-1, keepdims=True)
+    right = np.stack([e[:, 1], -e[:, 0]], axis=-1)[:, None, :]
+    side = np.where(norm > 1e-3, lateral / np.maximum(norm, 1e-9), right)
+    return gain * np.sum((mag * front)[..., None] * side, axis=1)
 
 
 def _wall_acceleration(

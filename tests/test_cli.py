@@ -1,0 +1,58 @@
+"""The crowdsteer command as a user runs it."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from crowdsteer.cli import main
+
+
+def test_scenarios_lists_names_and_descriptions(capsys):
+    assert main(["scenarios"]) == 0
+    out = capsys.readouterr().out
+    assert "dense-ped" in out and "replay" in out and "LPS" in out
+
+
+def test_simulate_json_plot_and_html(tmp_path, capsys):
+    png, html = tmp_path / "t.png", tmp_path / "t.html"
+    code = main(["simulate", "empty", "--seed", "1", "--json", "--plot", str(png),
+                 "--html", str(html)])
+    assert code == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["outcome"] in ("goal", "collision", "timeout")
+    assert result["steps"] > 0 and result["time_s"] > 0 and result["path_length_m"] > 0
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    assert "<html" in html.read_text()[:2000].lower()
+
+
+def test_simulate_replay_with_any_trajectory_file(tmp_path, capsys):
+    f = tmp_path / "mine.txt"
+    f.write_text("".join(f"{10 * k} 1 {11.0 - 0.4 * k} 5.0\n" for k in range(60)))
+    assert main(["simulate", "replay", "--json", "--trajectories", str(f)]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["min_pedestrian_distance_m"] is not None
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["simulate", "no-such-scene"], "unknown scenario"),
+        (["simulate", "replay", "--trajectories", "/nonexistent.txt"], "not found"),
+        (["simulate", "empty", "--controller", "teleport"], "unknown controller"),
+    ],
+)
+def test_bad_input_exits_2_with_one_message(args, needle):
+    proc = subprocess.run([sys.executable, "-m", "crowdsteer.cli", *args], capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 2
+    assert needle in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_bad_trajectory_file_exits_2(tmp_path):
+    f = tmp_path / "broken.txt"
+    f.write_text("0 1 2\n")
+    proc = subprocess.run([sys.executable, "-m", "crowdsteer.cli", "simulate", "replay",
+                           "--trajectories", str(f)], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and "broken.txt:1" in proc.stderr

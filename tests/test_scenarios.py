@@ -1,0 +1,107 @@
+"""Shipped scenarios load, validate bad input clearly, hold their LPS, and are reproducible."""
+
+import numpy as np
+import pytest
+
+from crowdsteer.lps import least_passage_space
+from crowdsteer.scenario import ScenarioError, list_scenarios, load_scenario
+from crowdsteer.world import build_world
+
+SHIPPED = ["empty", "static-obstacle", "narrow-static", "narrow-ped", "occluded-ped", "dense-ped",
+           "circle", "replay", "train-static", "train-static-random", "train-obstacles",
+           "train-corridor"]
+
+
+def test_all_shipped_scenarios_are_listed_and_load():
+    listed = list_scenarios()
+    assert set(SHIPPED) <= set(listed)
+    assert all(listed[n] for n in SHIPPED)
+    assert len(load_scenario("circle").robots) == 4
+    assert load_scenario("dense-ped").num_pedestrians == 18
+    assert load_scenario("narrow-ped").num_pedestrians == 8
+    assert len(load_scenario("train-static").robots) == 2
+
+
+def _bounds(rects):
+    lo = (rects[:, :2] - np.abs(rects[:, 3:5]).max(axis=1, keepdims=True)).min(axis=0)
+    hi = (rects[:, :2] + np.abs(rects[:, 3:5]).max(axis=1, keepdims=True)).max(axis=0)
+    return (lo[0], hi[0], lo[1], hi[1])
+
+
+@pytest.mark.parametrize("name", ["narrow-static", "narrow-ped", "occluded-ped", "dense-ped"])
+def test_least_passage_space_holds(name):
+    scenario = load_scenario(name)
+    world = build_world(scenario, lidar=False, depth=False)
+    rects, circles = world.static_map
+    for seed in range(3):
+        ep = world.sample(seed)
+        start, goal = ep.robot_poses[0, :2], ep.goals[0]
+        static_lps = least_passage_space(rects, circles, start, goal, _bounds(rects), 0.05)
+        assert static_lps > 0.36, (name, seed, static_lps)  # the walls always let a robot pass
+        if scenario.lps_source == "crowd":
+            # The crowd as it stands at the start of the episode (bodies of radius 0.25 m): it
+            # moves, so the passage may even be shut at t = 0; the bound is what is checked.
+            peds = np.column_stack([ep.pedestrians.start, np.full(len(ep.pedestrians.start), 0.25)])
+            lps = least_passage_space(rects, np.vstack([circles, peds]), start, goal,
+                                      _bounds(rects), 0.05)
+        else:
+            lps = static_lps
+        assert lps < scenario.lps_m, (name, seed, lps)
+
+
+def _write(tmp_path, text, name="s.yaml"):
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+GOOD = """
+name: t
+description: test
+world: worlds/open.sdf
+robots:
+  - {profile: turtlebot2, start: {x: 0, y: 0}, goal: {x: 3, y: 0}}
+"""
+
+
+@pytest.mark.parametrize(
+    "edit, field, reason",
+    [
+        ("name: t\n  bad: [", "<top>", "not valid YAML"),
+        (GOOD + "colour: red\n", "colour", "unknown field"),
+        (GOOD.replace("worlds/open.sdf", "worlds/nope.sdf"), "world", "file not found"),
+        (GOOD.replace("worlds/open.sdf", "../../../etc/passwd"), "world", "escapes"),
+        (GOOD.replace("worlds/open.sdf", "/etc/passwd"), "world", "absolute paths"),
+        (GOOD + "pedestrians:\n  - {count: -3, spawn: {x: 1, y: 1}, route: [[0, 0]]}\n",
+         "pedestrians[0].count", "between"),
+        (GOOD.replace("goal: {x: 3, y: 0}", "goal: {x: [5, 3], y: 0}"), "robots[0].goal.x",
+         "out of order"),
+        (GOOD + "sensors: {depth: {min_range_m: 6}}\n", "sensors.depth", "out of order"),
+        (GOOD.replace("profile: turtlebot2", "profile: roomba"), "robots[0].profile", "one of"),
+        (GOOD + "time_limit_s: abc\n", "time_limit_s", "expected a number"),
+        (GOOD.replace("robots:\n  - {profile: turtlebot2, start: {x: 0, y: 0}, goal: {x: 3, y: 0}}",
+                      "robots: []"), "robots", "non-empty"),
+    ],
+)
+def test_validation_errors_name_file_field_reason(tmp_path, edit, field, reason):
+    p = _write(tmp_path, edit)
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(p)
+    msg = str(err.value)
+    assert str(p) in msg and field in msg and reason in msg, msg
+
+
+def test_robot_or_goal_inside_wall_is_rejected(tmp_path):
+    text = GOOD.replace("worlds/open.sdf", "worlds/open_obstacle.sdf").replace(
+        "goal: {x: 3, y: 0}", "goal: {x: 3.0, y: 0.1}")
+    with pytest.raises(ScenarioError, match=r"robots\[0\]\.goal.*inside a wall"):
+        build_world(load_scenario(_write(tmp_path, text)), lidar=False, depth=False)
+
+
+def test_same_seed_same_episode():
+    world = build_world(load_scenario("dense-ped"), lidar=False, depth=False)
+    a, b, c = world.sample(7), world.sample(7), world.sample(8)
+    np.testing.assert_array_equal(a.robot_poses, b.robot_poses)
+    np.testing.assert_array_equal(a.pedestrians.start, b.pedestrians.start)
+    np.testing.assert_array_equal(a.pedestrians.routes, b.pedestrians.routes)
+    assert not np.array_equal(a.pedestrians.start, c.pedestrians.start)

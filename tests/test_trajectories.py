@@ -1,0 +1,98 @@
+"""Recorded crowds: parsing, repairs, errors, and replayed positions that match the file."""
+
+import numpy as np
+import pytest
+from pydrake.geometry import SceneGraph
+from pydrake.systems.framework import DiagramBuilder
+
+from crowdsteer.paths import data_dir
+from crowdsteer.systems.recorded_crowd import RecordedCrowd
+from crowdsteer.trajectories import RecordedCrowdData, TrajectoryError, parse_eth_ucy
+
+ROWS = """\
+# frame ped x y
+0 1 0.0 0.0
+10 1 1.0 0.0
+20 1 2.0 0.5
+30 1 3.0 1.0
+10 2 5.0 5.0
+20 2 5.0 4.0
+20 2 5.0 4.0
+60 2 5.0 1.0
+70 2 5.0 0.0
+"""
+
+
+@pytest.fixture
+def small_file(tmp_path):
+    p = tmp_path / "crowd.txt"
+    p.write_text(ROWS)
+    return p
+
+
+def test_parse_repairs_duplicates_and_splits_appearances(small_file):
+    data = RecordedCrowdData.load(small_file, 0.4)
+    assert len(parse_eth_ucy(small_file)) == 8  # identical duplicate row dropped
+    # Pedestrian 2 skips frames 30-50: two appearances; ped 1 one.
+    assert len(data.appearances) == 3
+    assert data.num_slots == 2  # never more than two people at once
+
+
+def test_positions_match_file_at_timestamps(small_file):
+    data = RecordedCrowdData.load(small_file, 0.4)
+    builder = DiagramBuilder()
+    sg = builder.AddSystem(SceneGraph())
+    dut = builder.AddSystem(RecordedCrowd(sg, data))
+    builder.Connect(dut.GetOutputPort("geometry_pose"), sg.get_source_pose_port(dut.source_id))
+    diagram = builder.Build()
+    ctx = diagram.CreateDefaultContext()
+    sub = dut.GetMyMutableContextFromRoot(ctx)
+    dut.set_placement(sub, 0.0, (0.0, 0.0), 0.0)
+    for frame, ped, x, y in np.loadtxt(small_file, comments="#"):
+        ctx.SetTime(frame / 10 * 0.4)
+        agents = dut.GetOutputPort("agents").Eval(sub).reshape(-1, 5)
+        present = agents[agents[:, 4] > 0.5]
+        d = np.linalg.norm(present[:, :2] - [x, y], axis=1)
+        assert d.min() < 1e-9, (frame, ped)
+    # Between frames 30 and 60 pedestrian 2 is gone, ped 1 left after frame 30.
+    ctx.SetTime(1.8)
+    agents = dut.GetOutputPort("agents").Eval(sub).reshape(-1, 5)
+    assert agents[:, 4].sum() == 0
+    assert np.all(np.abs(agents[:, :2]) > 1e3)  # parked out of sensor range
+    # Placement: rotate 90 degrees and shift; the first point (0, 0) goes to the offset.
+    dut.set_placement(sub, 0.0, (10.0, -2.0), np.pi / 2)
+    ctx.SetTime(0.4)
+    agents = dut.GetOutputPort("agents").Eval(sub).reshape(-1, 5)
+    assert np.min(np.linalg.norm(agents[:, :2] - [10.0, -1.0], axis=1)) < 1e-9
+
+
+def test_interpolation_is_smooth(small_file):
+    data = RecordedCrowdData.load(small_file, 0.4)
+    ts = np.linspace(0.0, 1.2, 121)
+    xs = np.array([data.sample(t)[0][0] for t in ts])
+    v = np.diff(xs, axis=0) / np.diff(ts)[:, None]
+    assert np.max(np.abs(np.diff(v, axis=0))) < 0.2  # C1: no velocity jumps at the knots
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("", "no trajectory rows"),
+        ("0 1 0.0\n", "expected 4 fields"),
+        ("0 1 a b\n", "non-numeric"),
+        ("0 1 0 0\n0 1 1 1\n", "two different positions"),
+        ("0 1 1e9 0\n", "coordinate beyond"),
+        ("0 1 nan 0\n", "non-finite"),
+    ],
+)
+def test_bad_files_fail_clearly(tmp_path, text, message):
+    p = tmp_path / "bad.txt"
+    p.write_text(text)
+    with pytest.raises(TrajectoryError, match=message) as err:
+        RecordedCrowdData.load(p)
+    assert str(p) in str(err.value)
+
+
+def test_shipped_eth_file_loads():
+    data = RecordedCrowdData.load(data_dir() / "eth_ucy" / "biwi_eth.txt")
+    assert data.num_slots >= 5 and data.duration_s > 300
