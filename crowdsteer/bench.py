@@ -75,8 +75,9 @@ def _run(scenario_name: str, steps: int, lidar: bool, depth: bool, seed: int) ->
     }
 
 
-def bench_sim(scenario: str = "dense-ped", steps: int = 300, repeats: int = 3,
-              seed: int = 0) -> dict:
+def bench_sim(
+    scenario: str = "dense-ped", steps: int = 300, repeats: int = 3, seed: int = 0
+) -> dict:
     """Median figures over ``repeats`` runs, for both sensors and for the lidar alone."""
     both = [_run(scenario, steps, True, True, seed) for _ in range(repeats)]
     lidar = [_run(scenario, steps, True, False, seed) for _ in range(repeats)]
@@ -87,11 +88,13 @@ def bench_sim(scenario: str = "dense-ped", steps: int = 300, repeats: int = 3,
     out = {k: med(both, k) for k in both[0]}
     out["lidar_only_steps_per_s"] = med(lidar, "steps_per_s")
     out["lidar_only_lidar_ms"] = med(lidar, "lidar_ms")
-    out.update({
-        "scenario": scenario,
-        "steps": steps,
-        "repeats": repeats,
-        "targets": {"steps_per_s": 250, "lidar_only_steps_per_s": 1000, "renders_per_step": 1},
-        "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
-    })
+    out.update(
+        {
+            "scenario": scenario,
+            "steps": steps,
+            "repeats": repeats,
+            "targets": {"steps_per_s": 250, "lidar_only_steps_per_s": 1000, "renders_per_step": 1},
+            "machine": f"{platform.machine()} {platform.processor() or ''}".strip(),
+        }
+    )
     return out

@@ -45,17 +45,22 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     summary["controller"] = args.controller
     summary["wall_s"] = round(wall, 3)
     if args.plot:
-        summary["plot"] = str(plot_trajectories(world.static_map, [result], args.plot,
-                                                f"{scenario.name} seed {args.seed}"))
+        summary["plot"] = str(
+            plot_trajectories(
+                world.static_map, [result], args.plot, f"{scenario.name} seed {args.seed}"
+            )
+        )
     if args.html:
         summary["html"] = str(write_meshcat_html(meshcat, args.html))
     if args.json:
         print(json.dumps(summary))
     else:
-        print(f"{scenario.name} seed {args.seed} controller {args.controller}: "
-              f"{summary['outcome']} after {summary['time_s']:.1f} s, "
-              f"path {summary['path_length_m']:.2f} m, {summary['steps']} steps "
-              f"({wall:.1f} s wall)")
+        print(
+            f"{scenario.name} seed {args.seed} controller {args.controller}: "
+            f"{summary['outcome']} after {summary['time_s']:.1f} s, "
+            f"path {summary['path_length_m']:.2f} m, {summary['steps']} steps "
+            f"({wall:.1f} s wall)"
+        )
         for key in ("plot", "html"):
             if key in summary:
                 print(f"  wrote {summary[key]}")
@@ -95,8 +100,11 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--html", type=Path, help="write a self-contained Meshcat HTML replay")
     s.add_argument("--plot", type=Path, help="write a top-down trajectory PNG")
     s.add_argument("--json", action="store_true", help="print one JSON object")
-    s.add_argument("--trajectories", type=Path,
-                   help="ETH/UCY-format file for the recorded-crowd scene (replay)")
+    s.add_argument(
+        "--trajectories",
+        type=Path,
+        help="ETH/UCY-format file for the recorded-crowd scene (replay)",
+    )
     s.add_argument("--meshcat", action="store_true", help="serve a live view on localhost")
     s.set_defaults(func=_cmd_simulate)
 

@@ -47,8 +47,10 @@ class EpisodeResult:
 
     def min_pedestrian_distance_m(self, robot: int = 0) -> float:
         """Smallest centre-to-centre distance to a pedestrian over the episode (inf if none)."""
-        d = [nearest_pedestrian_distance(s[robot : robot + 1, :2], a)[0]
-             for s, a in zip(self.robot_states, self.agents, strict=True)]
+        d = [
+            nearest_pedestrian_distance(s[robot : robot + 1, :2], a)[0]
+            for s, a in zip(self.robot_states, self.agents, strict=True)
+        ]
         return float(np.min(d)) if d else float("inf")
 
     def summary(self) -> dict:
@@ -91,8 +93,9 @@ def run_episode(world: World, seed: int, record_meshcat: bool = False) -> Episod
 
     def record() -> np.ndarray:
         states.append(states_port.Eval(ctx).reshape(world.num_robots, 5).copy())
-        agents.append(agents_port.Eval(ctx).reshape(n_agents, 5).copy() if agents_port
-                      else np.zeros((0, 5)))
+        agents.append(
+            agents_port.Eval(ctx).reshape(n_agents, 5).copy() if agents_port else np.zeros((0, 5))
+        )
         min_clear[:] = np.minimum(min_clear, clearance_port.Eval(ctx))
         return outcome_port.Eval(ctx).astype(int)
 
@@ -126,9 +129,20 @@ def run_episode(world: World, seed: int, record_meshcat: bool = False) -> Episod
     )
 
 
-def simulate(scenario: Scenario, seed: int, controller: str = "goal", meshcat=None,
-             lidar: bool | None = None, depth: bool | None = None) -> tuple[World, EpisodeResult]:
+def simulate(
+    scenario: Scenario,
+    seed: int,
+    controller: str = "goal",
+    meshcat=None,
+    lidar: bool | None = None,
+    depth: bool | None = None,
+) -> tuple[World, EpisodeResult]:
     """Build ``scenario`` with ``controller`` in the loop and run episode ``seed``."""
-    world = build_world(scenario, controllers=make_controllers(controller, scenario),
-                        meshcat=meshcat, lidar=lidar, depth=depth)
+    world = build_world(
+        scenario,
+        controllers=make_controllers(controller, scenario),
+        meshcat=meshcat,
+        lidar=lidar,
+        depth=depth,
+    )
     return world, run_episode(world, seed, record_meshcat=meshcat is not None)

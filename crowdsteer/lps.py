@@ -14,7 +14,9 @@ from crowdsteer.geometry import min_distance
 
 
 def clearance_grid(
-    rects: np.ndarray, circles: np.ndarray, bounds: tuple[float, float, float, float],
+    rects: np.ndarray,
+    circles: np.ndarray,
+    bounds: tuple[float, float, float, float],
     resolution: float = 0.05,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Distance to the nearest obstacle (m) at cell centres; returns (grid, xs, ys)."""
@@ -25,13 +27,17 @@ def clearance_grid(
     pts = np.column_stack([gx.ravel(), gy.ravel()])
     out = np.empty(pts.shape[0])
     for k in range(0, pts.shape[0], 20000):
-        out[k:k + 20000] = min_distance(pts[k:k + 20000], rects, circles)
+        out[k : k + 20000] = min_distance(pts[k : k + 20000], rects, circles)
     return out.reshape(gx.shape), xs, ys
 
 
 def least_passage_space(
-    rects: np.ndarray, circles: np.ndarray, start: np.ndarray, goal: np.ndarray,
-    bounds: tuple[float, float, float, float], resolution: float = 0.05,
+    rects: np.ndarray,
+    circles: np.ndarray,
+    start: np.ndarray,
+    goal: np.ndarray,
+    bounds: tuple[float, float, float, float],
+    resolution: float = 0.05,
 ) -> float:
     """LPS (m) between ``start`` and ``goal``; inf if they are connected with unbounded room."""
     grid, xs, ys = clearance_grid(rects, circles, bounds, resolution)

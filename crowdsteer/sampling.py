@@ -39,15 +39,24 @@ def _free(xy: np.ndarray, walls: tuple[np.ndarray, np.ndarray], radius: float) -
 
 
 def _draw_free_point(
-    rng: np.random.Generator, pose: Pose2, walls, radius: float, others: list[np.ndarray],
-    spacing: float, what: str, scenario: Scenario,
+    rng: np.random.Generator,
+    pose: Pose2,
+    walls,
+    radius: float,
+    others: list[np.ndarray],
+    spacing: float,
+    what: str,
+    scenario: Scenario,
 ) -> np.ndarray:
     for _ in range(_MAX_TRIES):
         p = np.array([_draw(rng, pose.x), _draw(rng, pose.y)])
         if _free(p, walls, radius) and all(np.linalg.norm(p - o) >= spacing for o in others):
             return p
-    raise ScenarioError(scenario.source, what,
-                        f"no free position found in {_MAX_TRIES} draws (region inside walls?)")
+    raise ScenarioError(
+        scenario.source,
+        what,
+        f"no free position found in {_MAX_TRIES} draws (region inside walls?)",
+    )
 
 
 def sample_episode(
@@ -59,11 +68,11 @@ def sample_episode(
     for i, rs in enumerate(scenario.robots):
         radius = get_profile(rs.profile).footprint_radius_m
         spacing = 2.5 * radius
-        start = _draw_free_point(rng, rs.start, walls, radius, placed, spacing,
-                                 f"robots[{i}].start", scenario)
+        start = _draw_free_point(
+            rng, rs.start, walls, radius, placed, spacing, f"robots[{i}].start", scenario
+        )
         placed.append(start)
-        goal = _draw_free_point(rng, rs.goal, walls, radius, [], 0.0, f"robots[{i}].goal",
-                                scenario)
+        goal = _draw_free_point(rng, rs.goal, walls, radius, [], 0.0, f"robots[{i}].goal", scenario)
         yaw = _draw(rng, rs.start.yaw)
         if rs.face_goal:
             d = (np.array(rs.waypoints[0]) if rs.waypoints else goal) - start
@@ -102,8 +111,16 @@ def _sample_crowd(
                 speed = speeds[-1]
             else:
                 others = starts + list(robot_xy)
-                start = _draw_free_point(rng, Pose2(g.spawn_x, g.spawn_y), walls, 0.3, others,
-                                         PED_SPACING_M, f"pedestrians[{gi}].spawn", scenario)
+                start = _draw_free_point(
+                    rng,
+                    Pose2(g.spawn_x, g.spawn_y),
+                    walls,
+                    0.3,
+                    others,
+                    PED_SPACING_M,
+                    f"pedestrians[{gi}].spawn",
+                    scenario,
+                )
                 route = _route(g, rng, start)
                 speed = max(0.0, rng.normal(g.speed_mean, g.speed_std))
             starts.append(start)
@@ -120,8 +137,16 @@ def _sample_crowd(
     k_max = max(len(r) for r in routes)
     padded = np.array([np.vstack([r, np.repeat(r[-1:], k_max - len(r), 0)]) for r in routes])
     lens = np.array([len(r) if s > 0 else 0 for r, s in zip(routes, speeds, strict=True)])
-    return PedestrianPlan(np.array(starts), padded, lens, np.array(speeds), np.array(aware),
-                          np.array(groups), np.array(ends), np.array(t0))
+    return PedestrianPlan(
+        np.array(starts),
+        padded,
+        lens,
+        np.array(speeds),
+        np.array(aware),
+        np.array(groups),
+        np.array(ends),
+        np.array(t0),
+    )
 
 
 def _route(g: PedestrianGroupSpec, rng: np.random.Generator, start: np.ndarray) -> np.ndarray:

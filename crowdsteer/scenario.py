@@ -205,15 +205,23 @@ class _Loader:
             raise self.err(f, f"expected a mapping, got {type(v).__name__}")
         for k in v:
             if not isinstance(k, str) or k not in allowed:
-                raise self.err(f"{f}.{k}" if f else str(k),
-                               f"unknown field (allowed: {', '.join(sorted(allowed))})")
+                raise self.err(
+                    f"{f}.{k}" if f else str(k),
+                    f"unknown field (allowed: {', '.join(sorted(allowed))})",
+                )
         for k in required:
             if k not in v:
                 raise self.err(f"{f}.{k}" if f else k, "missing required field")
         return v
 
-    def number(self, v: Any, f: str, lo: float | None = None, hi: float | None = None,
-               strict_lo: bool = False) -> float:
+    def number(
+        self,
+        v: Any,
+        f: str,
+        lo: float | None = None,
+        hi: float | None = None,
+        strict_lo: bool = False,
+    ) -> float:
         if isinstance(v, bool) or not isinstance(v, int | float):
             raise self.err(f, f"expected a number, got {v!r}")
         x = float(v)
@@ -301,21 +309,40 @@ class _Loader:
     # -- sections ---------------------------------------------------------------------------
     def pose(self, v: Any, f: str) -> Pose2:
         v = self.mapping(v, f, {"x", "y", "yaw"}, {"x", "y"})
-        return Pose2(self.range(v["x"], f"{f}.x"), self.range(v["y"], f"{f}.y"),
-                     self.range(v.get("yaw", 0.0), f"{f}.yaw", -10.0, 10.0))
+        return Pose2(
+            self.range(v["x"], f"{f}.x"),
+            self.range(v["y"], f"{f}.y"),
+            self.range(v.get("yaw", 0.0), f"{f}.yaw", -10.0, 10.0),
+        )
 
     def robot(self, v: Any, f: str) -> RobotSpec:
-        v = self.mapping(v, f, {"profile", "start", "goal", "waypoints", "face_goal"},
-                         {"start", "goal"})
+        v = self.mapping(
+            v, f, {"profile", "start", "goal", "waypoints", "face_goal"}, {"start", "goal"}
+        )
         profile = self.string(v.get("profile", "turtlebot2"), f"{f}.profile", tuple(PROFILES))
-        return RobotSpec(profile, self.pose(v["start"], f"{f}.start"),
-                         self.pose(v["goal"], f"{f}.goal"),
-                         self.points(v.get("waypoints", []), f"{f}.waypoints"),
-                         self.boolean(v.get("face_goal", False), f"{f}.face_goal"))
+        return RobotSpec(
+            profile,
+            self.pose(v["start"], f"{f}.start"),
+            self.pose(v["goal"], f"{f}.goal"),
+            self.points(v.get("waypoints", []), f"{f}.waypoints"),
+            self.boolean(v.get("face_goal", False), f"{f}.face_goal"),
+        )
 
     def ped_group(self, v: Any, f: str) -> PedestrianGroupSpec:
-        allowed = {"count", "spawn", "behaviour", "route", "route_jitter_m", "speed_mean",
-                   "speed_std", "robot_aware", "pairs", "end", "start_time_s", "layout"}
+        allowed = {
+            "count",
+            "spawn",
+            "behaviour",
+            "route",
+            "route_jitter_m",
+            "speed_mean",
+            "speed_std",
+            "robot_aware",
+            "pairs",
+            "end",
+            "start_time_s",
+            "layout",
+        }
         v = self.mapping(v, f, allowed, {"count", "spawn"})
         spawn = self.mapping(v["spawn"], f"{f}.spawn", {"x", "y"}, {"x", "y"})
         count = self.integer(v["count"], f"{f}.count", 0, 500)
@@ -343,20 +370,35 @@ class _Loader:
         )
 
     def recorded(self, v: Any, f: str) -> RecordedCrowdSpec:
-        v = self.mapping(v, f, {"file", "frame_period_s", "offset", "yaw_deg", "time_offset_s"},
-                         {"file"})
+        v = self.mapping(
+            v, f, {"file", "frame_period_s", "offset", "yaw_deg", "time_offset_s"}, {"file"}
+        )
         return RecordedCrowdSpec(
             file=self.path(v["file"], f"{f}.file", "data"),
-            frame_period_s=self.number(v.get("frame_period_s", 0.4), f"{f}.frame_period_s", 0.0,
-                                       10.0, strict_lo=True),
+            frame_period_s=self.number(
+                v.get("frame_period_s", 0.4), f"{f}.frame_period_s", 0.0, 10.0, strict_lo=True
+            ),
             offset=self.point(v.get("offset", [0.0, 0.0]), f"{f}.offset"),
             yaw_deg=self.number(v.get("yaw_deg", 0.0), f"{f}.yaw_deg", -360.0, 360.0),
             time_offset_s=self.range(v.get("time_offset_s", 0.0), f"{f}.time_offset_s", 0.0, 1e5),
         )
 
     def scenario(self, raw: dict) -> Scenario:
-        allowed = {"name", "description", "world", "robots", "time_limit_s", "dt_s", "lps_m",
-                   "lps_source", "limits", "sensors", "events", "pedestrians", "recorded_crowd"}
+        allowed = {
+            "name",
+            "description",
+            "world",
+            "robots",
+            "time_limit_s",
+            "dt_s",
+            "lps_m",
+            "lps_source",
+            "limits",
+            "sensors",
+            "events",
+            "pedestrians",
+            "recorded_crowd",
+        }
         self.mapping(raw, "", allowed, {"name", "description", "world", "robots"})
         robots = raw["robots"]
         if not isinstance(robots, list) or not robots:
@@ -366,8 +408,10 @@ class _Loader:
         sensors = self.mapping(raw.get("sensors", {}), "sensors", {"lidar", "depth"})
         limits = self.simple(LimitsSpec, raw.get("limits", {}), "limits")
         if limits.v_min > limits.v_max:
-            raise self.err("limits", f"range limits out of order: v_min {limits.v_min:g} > "
-                           f"v_max {limits.v_max:g}")
+            raise self.err(
+                "limits",
+                f"range limits out of order: v_min {limits.v_min:g} > v_max {limits.v_max:g}",
+            )
         lidar = self.simple(LidarSpec, sensors.get("lidar", {}), "sensors.lidar")
         depth = self.simple(DepthSpec, sensors.get("depth", {}), "sensors.depth")
         if depth.min_range_m >= depth.max_range_m:
@@ -384,13 +428,18 @@ class _Loader:
             world=self.path(raw["world"], "world", "sdf"),
             robots=tuple(self.robot(r, f"robots[{i}]") for i, r in enumerate(robots)),
             source=self.src,
-            time_limit_s=self.number(raw.get("time_limit_s", 60.0), "time_limit_s", 0.0, 3600.0,
-                                     strict_lo=True),
+            time_limit_s=self.number(
+                raw.get("time_limit_s", 60.0), "time_limit_s", 0.0, 3600.0, strict_lo=True
+            ),
             dt_s=self.number(raw.get("dt_s", 0.1), "dt_s", 0.0, 1.0, strict_lo=True),
-            lps_m=(None if raw.get("lps_m") is None
-                   else self.number(raw["lps_m"], "lps_m", 0.0, 100.0, strict_lo=True)),
-            lps_source=self.string(raw.get("lps_source", "static"), "lps_source",
-                                   ("static", "crowd")),
+            lps_m=(
+                None
+                if raw.get("lps_m") is None
+                else self.number(raw["lps_m"], "lps_m", 0.0, 100.0, strict_lo=True)
+            ),
+            lps_source=self.string(
+                raw.get("lps_source", "static"), "lps_source", ("static", "crowd")
+            ),
             limits=limits,
             sensors=SensorsSpec(lidar, depth),
             events=self.simple(EventsSpec, raw.get("events", {}), "events"),
@@ -417,8 +466,11 @@ def replace_recorded_file(scenario: Scenario, file: str | Path) -> Scenario:
     from dataclasses import replace
 
     if scenario.recorded_crowd is None:
-        raise ScenarioError(scenario.source, "recorded_crowd",
-                            "--trajectories needs a scenario with a recorded crowd (e.g. replay)")
+        raise ScenarioError(
+            scenario.source,
+            "recorded_crowd",
+            "--trajectories needs a scenario with a recorded crowd (e.g. replay)",
+        )
     p = Path(file)
     if not p.is_file():
         raise ScenarioError(str(p), "recorded_crowd.file", "trajectory file not found")
@@ -426,6 +478,14 @@ def replace_recorded_file(scenario: Scenario, file: str | Path) -> Scenario:
 
 
 __all__ = [
-    "Scenario", "ScenarioError", "Range", "Pose2", "RobotSpec", "PedestrianGroupSpec",
-    "RecordedCrowdSpec", "load_scenario", "list_scenarios", "resolve_scenario",
+    "Scenario",
+    "ScenarioError",
+    "Range",
+    "Pose2",
+    "RobotSpec",
+    "PedestrianGroupSpec",
+    "RecordedCrowdSpec",
+    "load_scenario",
+    "list_scenarios",
+    "resolve_scenario",
 ]

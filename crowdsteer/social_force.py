@@ -91,8 +91,9 @@ def social_acceleration(
         rd = pos[:, None, :] - robot_pos[None, :, :]
         rdist = np.linalg.norm(rd, axis=-1)
         rn = rd / np.maximum(rdist, 1e-6)[..., None]
-        rmag = _exp_repulsion(p.radius_m + p.robot_radius_m - rdist, p.robot_strength,
-                              p.robot_range_m)
+        rmag = _exp_repulsion(
+            p.radius_m + p.robot_radius_m - rdist, p.robot_strength, p.robot_range_m
+        )
         rmag *= _anisotropic_weight(vel, rn, p.anisotropy)
         acc += np.sum(np.where(robot_aware[:, None, None], rmag[..., None] * rn, 0.0), axis=1)
     return np.where(active[:, None], acc, 0.0)

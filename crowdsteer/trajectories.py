@@ -172,8 +172,9 @@ class RecordedCrowdData:
         if frame_period_s <= 0:
             raise TrajectoryError(f"{path}: frame_period_s must be > 0")
         apps = split_appearances(parse_eth_ucy(path), frame_period_s, str(path))
-        return RecordedCrowdData(str(path), frame_period_s, apps, assign_slots(apps,
-                                                                               frame_period_s))
+        return RecordedCrowdData(
+            str(path), frame_period_s, apps, assign_slots(apps, frame_period_s)
+        )
 
     @property
     def duration_s(self) -> float:

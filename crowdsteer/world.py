@@ -28,23 +28,23 @@ from pydrake.geometry import (
 )
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import Demultiplexer, MatrixGain, Multiplexer
+from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 
 from crowdsteer.robots import RobotLimits, get_profile
 from crowdsteer.sampling import EpisodeSpec, sample_episode
 from crowdsteer.scenario import Scenario, ScenarioError
-from crowdsteer.trajectories import RecordedCrowdData
 from crowdsteer.systems.controllers import CommandGate
 from crowdsteer.systems.depth_camera import DepthCameraConfig, DepthPostprocess, add_depth_camera
 from crowdsteer.systems.diff_drive import DiffDriveBase, add_robot_model
 from crowdsteer.systems.episode_monitor import EpisodeMonitor, MonitorConfig, MonitorTargets
 from crowdsteer.systems.lidar import Lidar2D, LidarConfig
-from crowdsteer.systems.pedestrians import Pedestrians, parked_plan
+from crowdsteer.systems.pedestrians import Pedestrians
 from crowdsteer.systems.planar_scene import PlanarScene, build_planar_scene
 from crowdsteer.systems.recorded_crowd import RecordedCrowd
+from crowdsteer.trajectories import RecordedCrowdData
 
 STATIC_BAND_M = (0.02, 2.5)  # height band whose static shapes are the collision map
 
@@ -83,19 +83,30 @@ class World:
             base.set_state(base.GetMyMutableContextFromRoot(context), x, y, yaw)
         for k, lidar in enumerate(self.lidars):
             if lidar is not None:
-                lidar.set_noise_seed(lidar.GetMyMutableContextFromRoot(context), episode.seed * 31 + k)
+                lidar.set_noise_seed(
+                    lidar.GetMyMutableContextFromRoot(context), episode.seed * 31 + k
+                )
         for k, depth in enumerate(self.depths):
             if depth is not None:
-                depth.set_noise_seed(depth.GetMyMutableContextFromRoot(context), episode.seed * 37 + k)
+                depth.set_noise_seed(
+                    depth.GetMyMutableContextFromRoot(context), episode.seed * 37 + k
+                )
         if isinstance(self.crowd, Pedestrians):
-            self.crowd.set_plan(self.crowd.GetMyMutableContextFromRoot(context), episode.pedestrians)
+            self.crowd.set_plan(
+                self.crowd.GetMyMutableContextFromRoot(context), episode.pedestrians
+            )
         elif isinstance(self.crowd, RecordedCrowd):
             rc = self.scenario.recorded_crowd
-            self.crowd.set_placement(self.crowd.GetMyMutableContextFromRoot(context),
-                                     episode.recorded_time_offset_s, rc.offset,
-                                     np.deg2rad(rc.yaw_deg))
-        self.monitor.set_targets(self.monitor.GetMyMutableContextFromRoot(context),
-                                 MonitorTargets([t.copy() for t in episode.targets]))
+            self.crowd.set_placement(
+                self.crowd.GetMyMutableContextFromRoot(context),
+                episode.recorded_time_offset_s,
+                rc.offset,
+                np.deg2rad(rc.yaw_deg),
+            )
+        self.monitor.set_targets(
+            self.monitor.GetMyMutableContextFromRoot(context),
+            MonitorTargets([t.copy() for t in episode.targets]),
+        )
         for c in self.controllers:
             reset = getattr(c, "reset", None)
             if reset is not None:
@@ -154,19 +165,23 @@ def build_world(
     crowd: Pedestrians | RecordedCrowd | None = None
     num_r = len(scenario.robots)
     if scenario.recorded_crowd is not None:
-        data = RecordedCrowdData.load(scenario.recorded_crowd.file,
-                                      scenario.recorded_crowd.frame_period_s)
+        data = RecordedCrowdData.load(
+            scenario.recorded_crowd.file, scenario.recorded_crowd.frame_period_s
+        )
         crowd = builder.AddSystem(RecordedCrowd(scene_graph, data))
     elif scenario.num_pedestrians > 0:
-        crowd = builder.AddSystem(Pedestrians(scene_graph, scenario.num_pedestrians, num_r,
-                                              static_map, dt=dt))
+        crowd = builder.AddSystem(
+            Pedestrians(scene_graph, scenario.num_pedestrians, num_r, static_map, dt=dt)
+        )
     if crowd is not None:
         crowd.set_name("crowd")
-        builder.Connect(crowd.GetOutputPort("geometry_pose"),
-                        scene_graph.get_source_pose_port(crowd.source_id))
+        builder.Connect(
+            crowd.GetOutputPort("geometry_pose"), scene_graph.get_source_pose_port(crowd.source_id)
+        )
     crowd_frames = crowd.frames if crowd is not None else []
-    planar = build_planar_scene(scene_graph.model_inspector(), robot_frames + crowd_frames,
-                                static_poses, Role.kProximity)
+    planar = build_planar_scene(
+        scene_graph.model_inspector(), robot_frames + crowd_frames, static_poses, Role.kProximity
+    )
 
     # Robot bases drive the plant's generalized positions.
     limits = RobotLimits(scenario.limits.v_min, scenario.limits.v_max, scenario.limits.w_max)
@@ -186,7 +201,9 @@ def build_world(
     to_pose = builder.AddSystem(MultibodyPositionToGeometryPose(plant))
     builder.Connect(mux.get_output_port(), gain.get_input_port())
     builder.Connect(gain.get_output_port(), to_pose.get_input_port())
-    builder.Connect(to_pose.get_output_port(), scene_graph.get_source_pose_port(plant.get_source_id()))
+    builder.Connect(
+        to_pose.get_output_port(), scene_graph.get_source_pose_port(plant.get_source_id())
+    )
 
     states = builder.AddSystem(Multiplexer([5] * num_r))
     states.set_name("robot_states")
@@ -197,10 +214,21 @@ def build_world(
 
     radii = np.array([get_profile(r.profile).footprint_radius_m for r in scenario.robots])
     ev = scenario.events
-    monitor = builder.AddSystem(EpisodeMonitor(
-        num_r, crowd.count if crowd is not None else 0, radii, static_map,
-        MonitorConfig(scenario.time_limit_s, ev.goal_tolerance_m, ev.waypoint_tolerance_m,
-                      ev.collision_clearance_m), dt))
+    monitor = builder.AddSystem(
+        EpisodeMonitor(
+            num_r,
+            crowd.count if crowd is not None else 0,
+            radii,
+            static_map,
+            MonitorConfig(
+                scenario.time_limit_s,
+                ev.goal_tolerance_m,
+                ev.waypoint_tolerance_m,
+                ev.collision_clearance_m,
+            ),
+            dt,
+        )
+    )
     monitor.set_name("monitor")
     builder.Connect(states.get_output_port(), monitor.GetInputPort("robot_states"))
     if crowd is not None:
@@ -219,19 +247,27 @@ def build_world(
         prof = get_profile(rs.profile)
         lid = None
         if use_lidar:
-            lid = builder.AddSystem(Lidar2D(
-                planar, i, prof.lidar_xyz_m,
-                LidarConfig(ls.num_beams, ls.fov_deg, ls.max_range_m, ls.noise_std_m), dt))
+            lid = builder.AddSystem(
+                Lidar2D(
+                    planar,
+                    i,
+                    prof.lidar_xyz_m,
+                    LidarConfig(ls.num_beams, ls.fov_deg, ls.max_range_m, ls.noise_std_m),
+                    dt,
+                )
+            )
             lid.set_name(f"robot{i}_lidar")
             builder.Connect(scene_graph.get_query_output_port(), lid.GetInputPort("geometry_query"))
             builder.ExportOutput(lid.GetOutputPort("ranges"), f"robot{i}_ranges")
         lidars.append(lid)
         dep = None
         if use_depth:
-            cfg = DepthCameraConfig(ds.width, ds.height, ds.fov_y_deg, ds.min_range_m,
-                                    ds.max_range_m, ds.noise_std_m)
-            _, dep = add_depth_camera(builder, scene_graph, robot_frames[i], prof.camera_xyz_m,
-                                      cfg, f"robot{i}", dt)
+            cfg = DepthCameraConfig(
+                ds.width, ds.height, ds.fov_y_deg, ds.min_range_m, ds.max_range_m, ds.noise_std_m
+            )
+            _, dep = add_depth_camera(
+                builder, scene_graph, robot_frames[i], prof.camera_xyz_m, cfg, f"robot{i}", dt
+            )
             builder.ExportOutput(dep.GetOutputPort("depth"), f"robot{i}_depth")
         depths.append(dep)
         builder.ExportOutput(bases[i].GetOutputPort("state"), f"robot{i}_state")
@@ -272,8 +308,22 @@ def build_world(
 
     diagram = builder.Build()
     diagram.set_name(f"crowdsteer_{scenario.name}")
-    return World(scenario, diagram, plant, scene_graph, bases, lidars, depths, crowd, monitor,
-                 planar, static_map, meshcat, visualizer, list(controllers or []))
+    return World(
+        scenario,
+        diagram,
+        plant,
+        scene_graph,
+        bases,
+        lidars,
+        depths,
+        crowd,
+        monitor,
+        planar,
+        static_map,
+        meshcat,
+        visualizer,
+        list(controllers or []),
+    )
 
 
 def check_positions_free(scenario: Scenario, static_map) -> None:
@@ -283,14 +333,25 @@ def check_positions_free(scenario: Scenario, static_map) -> None:
     for i, rs in enumerate(scenario.robots):
         radius = get_profile(rs.profile).footprint_radius_m
         for what, pose in (("start", rs.start), ("goal", rs.goal)):
-            corners = np.array([[x, y] for x in (pose.x.lo, pose.x.mid, pose.x.hi)
-                                for y in (pose.y.lo, pose.y.mid, pose.y.hi)])
+            corners = np.array(
+                [
+                    [x, y]
+                    for x in (pose.x.lo, pose.x.mid, pose.x.hi)
+                    for y in (pose.y.lo, pose.y.mid, pose.y.hi)
+                ]
+            )
             d = min_distance(corners, *static_map)
             if np.all(d <= radius):
-                raise ScenarioError(scenario.source, f"robots[{i}].{what}",
-                                    f"position ({pose.x.mid:g}, {pose.y.mid:g}) is inside a wall "
-                                    f"or closer than the robot radius {radius:g} m to one")
+                raise ScenarioError(
+                    scenario.source,
+                    f"robots[{i}].{what}",
+                    f"position ({pose.x.mid:g}, {pose.y.mid:g}) is inside a wall "
+                    f"or closer than the robot radius {radius:g} m to one",
+                )
         for k, wp in enumerate(rs.waypoints):
             if min_distance(np.array([wp]), *static_map)[0] <= 0.0:
-                raise ScenarioError(scenario.source, f"robots[{i}].waypoints[{k}]",
-                                    f"waypoint {wp} is inside a wall")
+                raise ScenarioError(
+                    scenario.source,
+                    f"robots[{i}].waypoints[{k}]",
+                    f"waypoint {wp} is inside a wall",
+                )

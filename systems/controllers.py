@@ -11,7 +11,10 @@ from crowdsteer.robots import RobotLimits
 
 
 def go_to_goal(
-    state: np.ndarray, target: np.ndarray, limits: RobotLimits, k_heading: float = 1.5,
+    state: np.ndarray,
+    target: np.ndarray,
+    limits: RobotLimits,
+    k_heading: float = 1.5,
     slow_radius_m: float = 1.0,
 ) -> np.ndarray:
     """(v, w) that turns toward ``target`` and drives at it, slowing inside ``slow_radius_m``.
@@ -37,8 +40,9 @@ class GoToGoal(LeafSystem):
         self.DeclareVectorOutputPort("command", 2, self.CalcCommand)
 
     def CalcCommand(self, context: Context, output: BasicVector) -> None:
-        output.SetFromVector(go_to_goal(self._state.Eval(context), self._target.Eval(context),
-                                        self._limits))
+        output.SetFromVector(
+            go_to_goal(self._state.Eval(context), self._target.Eval(context), self._limits)
+        )
 
 
 class CommandGate(LeafSystem):

@@ -65,8 +65,9 @@ def ensure_renderer(scene_graph: SceneGraph) -> str:
 
 def make_depth_camera(cfg: DepthCameraConfig) -> DepthRenderCamera:
     intrinsics = CameraInfo(cfg.width, cfg.height, np.deg2rad(cfg.fov_y_deg))
-    core = RenderCameraCore(RENDERER_NAME, intrinsics, ClippingRange(0.05, cfg.max_range_m + 5.0),
-                            RigidTransform())
+    core = RenderCameraCore(
+        RENDERER_NAME, intrinsics, ClippingRange(0.05, cfg.max_range_m + 5.0), RigidTransform()
+    )
     return DepthRenderCamera(core, DepthRange(cfg.min_range_m, cfg.max_range_m))
 
 
@@ -92,8 +93,9 @@ class DepthPostprocess(LeafSystem):
         )
         self._seed_index = self.DeclareNumericParameter(BasicVector([0.0]))
         blank = np.full((cfg.height, cfg.width), cfg.max_range_m, np.float32)
-        self.DeclareAbstractOutputPort("depth", lambda: AbstractValue.Make(blank.copy()),
-                                       self.CalcDepth)
+        self.DeclareAbstractOutputPort(
+            "depth", lambda: AbstractValue.Make(blank.copy()), self.CalcDepth
+        )
 
     @property
     def config(self) -> DepthCameraConfig:

@@ -78,8 +78,9 @@ class DiffDriveBase(LeafSystem):
         self.DeclareVectorOutputPort("pose", 3, self.CalcPose, prerequisites_of_calc=deps)
         self.DeclareVectorOutputPort("velocity", 2, self.CalcVelocity, prerequisites_of_calc=deps)
         self.DeclareVectorOutputPort("positions", 3, self.CalcPose, prerequisites_of_calc=deps)
-        self.DeclareVectorOutputPort("state", STATE_SIZE, self.CalcState,
-                                     prerequisites_of_calc=deps)
+        self.DeclareVectorOutputPort(
+            "state", STATE_SIZE, self.CalcState, prerequisites_of_calc=deps
+        )
 
     @property
     def profile(self) -> RobotProfile:

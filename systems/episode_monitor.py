@@ -76,23 +76,38 @@ class EpisodeMonitor(LeafSystem):
     def _evaluate(self, context: Context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         latched = context.get_discrete_state(self._state_index).value().reshape(self._r, -1)
         robots = self._robot_port.Eval(context).reshape(self._r, 5)
-        agents = (self._agent_port.Eval(context).reshape(-1, 5)
-                  if self._agent_port.HasValue(context) else np.zeros((0, 5)))
+        agents = (
+            self._agent_port.Eval(context).reshape(-1, 5)
+            if self._agent_port.HasValue(context)
+            else np.zeros((0, 5))
+        )
         targets = context.get_abstract_parameter(self._targets_index).get_value()
         xy = robots[:, :2]
         clear = clearances(xy, self._radius, *self._static, agents, self._cfg.pedestrian_radius_m)
-        wp = advance_waypoints(xy, targets.targets, latched[:, 1].astype(int),
-                               self._cfg.waypoint_tolerance_m)
+        wp = advance_waypoints(
+            xy, targets.targets, latched[:, 1].astype(int), self._cfg.waypoint_tolerance_m
+        )
         c = self._cfg
-        outcome = classify(latched[:, 0].astype(int), xy, targets.goals, clear, context.get_time(),
-                           c.time_limit_s, c.goal_tolerance_m, c.collision_clearance_m)
+        outcome = classify(
+            latched[:, 0].astype(int),
+            xy,
+            targets.goals,
+            clear,
+            context.get_time(),
+            c.time_limit_s,
+            c.goal_tolerance_m,
+            c.collision_clearance_m,
+        )
         return outcome, clear, wp
 
     def Update(self, context: Context, discrete_state: DiscreteValues) -> None:
         latched = context.get_discrete_state(self._state_index).value().reshape(self._r, -1)
         outcome, _, wp = self._evaluate(context)
-        t = np.where((latched[:, 0] == Outcome.RUNNING) & (outcome != Outcome.RUNNING),
-                     context.get_time(), latched[:, 2])
+        t = np.where(
+            (latched[:, 0] == Outcome.RUNNING) & (outcome != Outcome.RUNNING),
+            context.get_time(),
+            latched[:, 2],
+        )
         discrete_state.set_value(self._state_index, np.column_stack([outcome, wp, t]).ravel())
 
     def CalcOutcome(self, context: Context, output: BasicVector) -> None:

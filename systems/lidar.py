@@ -5,11 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from crowdsteer.systems.planar_scene import PlanarScene
 from pydrake.geometry import QueryObject
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from crowdsteer.geometry import beam_directions, raycast_circles, raycast_rectangles
-from crowdsteer.systems.planar_scene import PlanarScene
 
 
 @dataclass(frozen=True)
@@ -69,9 +69,7 @@ class Lidar2D(LeafSystem):
         self._frame = mount_frame
         self._mount = np.asarray(mount_xyz_m, float)
         self._shapes = scene.slice_at(float(mount_xyz_m[2])).without_frame(mount_frame)
-        self._query_port = self.DeclareAbstractInputPort(
-            "geometry_query", _query_model_value()
-        )
+        self._query_port = self.DeclareAbstractInputPort("geometry_query", _query_model_value())
         self._seed_index = self.DeclareNumericParameter(BasicVector([0.0]))
         self.DeclareVectorOutputPort("ranges", cfg.num_beams, self.CalcScan)
 
@@ -87,8 +85,12 @@ class Lidar2D(LeafSystem):
         poses = self._scene.frame_poses(query)
         x, y, yaw = poses[self._frame]
         c, s = np.cos(yaw), np.sin(yaw)
-        origin = np.array([x + c * self._mount[0] - s * self._mount[1],
-                           y + s * self._mount[0] + c * self._mount[1]])
+        origin = np.array(
+            [
+                x + c * self._mount[0] - s * self._mount[1],
+                y + s * self._mount[0] + c * self._mount[1],
+            ]
+        )
         rects, circles = self._shapes.in_world(poses)
         ranges = scan(origin, yaw, rects, circles, self._cfg)
         if self._cfg.noise_std_m > 0.0:

@@ -11,6 +11,11 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from crowdsteer.systems.pedestrian_body import (
+    parked_positions,
+    register_pedestrian_bodies,
+    write_poses,
+)
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import FramePoseVector, SceneGraph
 from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
@@ -21,7 +26,6 @@ from crowdsteer.social_force import (
     push_out_of_walls,
     social_acceleration,
 )
-from crowdsteer.systems.pedestrian_body import parked_positions, register_pedestrian_bodies, write_poses
 
 PED_STATE = 6  # x, y, vx, vy, heading, waypoint index
 AGENT_SIZE = 5  # x, y, vx, vy, active: the layout of every crowd system's ``agents`` output
@@ -53,8 +57,9 @@ class PedestrianPlan:
     @staticmethod
     def empty() -> PedestrianPlan:
         z = np.zeros((0, 2))
-        return PedestrianPlan(z, np.zeros((0, 1, 2)), np.zeros(0, int), np.zeros(0),
-                              np.zeros(0, bool))
+        return PedestrianPlan(
+            z, np.zeros((0, 1, 2)), np.zeros(0, int), np.zeros(0), np.zeros(0, bool)
+        )
 
 
 def pedestrian_step(
@@ -93,8 +98,18 @@ def pedestrian_step(
         walking = (wp < plan.route_len) & (t + k * h >= plan.start_time_s)
         e = to_target / np.maximum(dist, 1e-6)[:, None]
         desired = np.where(walking[:, None], e * plan.speed[:, None], 0.0)
-        acc = social_acceleration(pos, vel, desired, active, plan.group, walls[0], walls[1],
-                                  robot_xy, plan.robot_aware, params)
+        acc = social_acceleration(
+            pos,
+            vel,
+            desired,
+            active,
+            plan.group,
+            walls[0],
+            walls[1],
+            robot_xy,
+            plan.robot_aware,
+            params,
+        )
         # People who are not walking stand still (standing people are static obstacles).
         moving = walking | (np.linalg.norm(vel, axis=1) > 0.05)
         vel = np.where(moving[:, None], vel + acc * h, 0.0)
@@ -147,11 +162,14 @@ class Pedestrians(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(dt, 0.0, self.Update)
         deps = {self.xd_ticket()}
         self.DeclareAbstractOutputPort(
-            "geometry_pose", lambda: AbstractValue.Make(FramePoseVector()), self.CalcFramePoses,
+            "geometry_pose",
+            lambda: AbstractValue.Make(FramePoseVector()),
+            self.CalcFramePoses,
             prerequisites_of_calc=deps,
         )
-        self.DeclareVectorOutputPort("agents", count * AGENT_SIZE, self.CalcAgents,
-                                     prerequisites_of_calc=deps)
+        self.DeclareVectorOutputPort(
+            "agents", count * AGENT_SIZE, self.CalcAgents, prerequisites_of_calc=deps
+        )
 
     @property
     def source_id(self):
@@ -181,8 +199,15 @@ class Pedestrians(LeafSystem):
         t0 = time.perf_counter()
         plan = context.get_abstract_parameter(self._plan_index).get_value()
         robots = self._robot_port.Eval(context).reshape(-1, 5)[:, :2]
-        new = pedestrian_step(self.states(context), plan, context.get_time(), self._walls, robots,
-                              self._dt, self._params)
+        new = pedestrian_step(
+            self.states(context),
+            plan,
+            context.get_time(),
+            self._walls,
+            robots,
+            self._dt,
+            self._params,
+        )
         discrete_state.set_value(self._state_index, new.ravel())
         self.update_seconds += time.perf_counter() - t0
 
@@ -199,5 +224,6 @@ class Pedestrians(LeafSystem):
 def parked_plan(count: int) -> PedestrianPlan:
     """A plan that keeps ``count`` pedestrians standing far outside the scene."""
     xy = parked_positions(count)
-    return PedestrianPlan(xy, xy[:, None, :].copy(), np.zeros(count, int), np.zeros(count),
-                          np.zeros(count, bool))
+    return PedestrianPlan(
+        xy, xy[:, None, :].copy(), np.zeros(count, int), np.zeros(count), np.zeros(count, bool)
+    )

@@ -197,8 +197,9 @@ def _convert(shape, X: RigidTransform, frame: int, name: str) -> _Shape | None:
         raise UnsupportedGeometryError(f"geometry '{name}': only a horizontal HalfSpace is allowed")
     if isinstance(shape, Sphere):
         r = shape.radius()
-        return _Shape("circle", half_x=r, half_y=r, z_lo=p[2] - r, z_hi=p[2] + r,
-                      sphere_z=float(p[2]), **base)
+        return _Shape(
+            "circle", half_x=r, half_y=r, z_lo=p[2] - r, z_hi=p[2] + r, sphere_z=float(p[2]), **base
+        )
     if not _is_upright(X):
         raise UnsupportedGeometryError(
             f"geometry '{name}' ({type(shape).__name__}) is tilted; the planar lidar supports "

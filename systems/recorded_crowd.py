@@ -8,13 +8,17 @@ with nobody in it is parked far outside the scene.
 from __future__ import annotations
 
 import numpy as np
+from crowdsteer.systems.pedestrian_body import (
+    parked_positions,
+    register_pedestrian_bodies,
+    write_poses,
+)
+from crowdsteer.systems.pedestrians import AGENT_SIZE
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import FramePoseVector, SceneGraph
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from crowdsteer.trajectories import RecordedCrowdData
-from crowdsteer.systems.pedestrian_body import parked_positions, register_pedestrian_bodies, write_poses
-from crowdsteer.systems.pedestrians import AGENT_SIZE
 
 
 class RecordedCrowd(LeafSystem):
@@ -33,11 +37,14 @@ class RecordedCrowd(LeafSystem):
         self._param_index = self.DeclareNumericParameter(BasicVector(np.zeros(4)))
         deps = {self.time_ticket(), self.all_parameters_ticket()}
         self.DeclareAbstractOutputPort(
-            "geometry_pose", lambda: AbstractValue.Make(FramePoseVector()), self.CalcFramePoses,
+            "geometry_pose",
+            lambda: AbstractValue.Make(FramePoseVector()),
+            self.CalcFramePoses,
             prerequisites_of_calc=deps,
         )
-        self.DeclareVectorOutputPort("agents", self._n * AGENT_SIZE, self.CalcAgents,
-                                     prerequisites_of_calc=deps)
+        self.DeclareVectorOutputPort(
+            "agents", self._n * AGENT_SIZE, self.CalcAgents, prerequisites_of_calc=deps
+        )
 
     @property
     def source_id(self):

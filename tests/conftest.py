@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from crowdsteer.systems.diff_drive import add_robot_model
 from pydrake.geometry import GeometryInstance, ProximityProperties, SceneGraph
 from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
@@ -12,14 +13,14 @@ from pydrake.systems.primitives import ConstantVectorSource
 from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 
 from crowdsteer.robots import get_profile
-from crowdsteer.systems.diff_drive import add_robot_model
 
 
 def add_anchored(scene_graph: SceneGraph, source, shape, xyz, name, perception=False):
     from pydrake.geometry import IllustrationProperties, PerceptionProperties
 
     gid = scene_graph.RegisterAnchoredGeometry(
-        source, GeometryInstance(RigidTransform(list(xyz)), shape, name))
+        source, GeometryInstance(RigidTransform(list(xyz)), shape, name)
+    )
     scene_graph.AssignRole(source, gid, ProximityProperties())
     if perception:
         scene_graph.AssignRole(source, gid, PerceptionProperties())
@@ -49,4 +50,3 @@ def robot_rig():
         return builder, sg, plant, frame
 
     return make
-

@@ -17,8 +17,9 @@ def test_scenarios_lists_names_and_descriptions(capsys):
 
 def test_simulate_json_plot_and_html(tmp_path, capsys):
     png, html = tmp_path / "t.png", tmp_path / "t.html"
-    code = main(["simulate", "empty", "--seed", "1", "--json", "--plot", str(png),
-                 "--html", str(html)])
+    code = main(
+        ["simulate", "empty", "--seed", "1", "--json", "--plot", str(png), "--html", str(html)]
+    )
     assert code == 0
     result = json.loads(capsys.readouterr().out)
     assert result["outcome"] in ("goal", "collision", "timeout")
@@ -44,8 +45,9 @@ def test_simulate_replay_with_any_trajectory_file(tmp_path, capsys):
     ],
 )
 def test_bad_input_exits_2_with_one_message(args, needle):
-    proc = subprocess.run([sys.executable, "-m", "crowdsteer.cli", *args], capture_output=True,
-                          text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "crowdsteer.cli", *args], capture_output=True, text=True, timeout=120
+    )
     assert proc.returncode == 2
     assert needle in proc.stderr and "Traceback" not in proc.stderr
 
@@ -53,6 +55,10 @@ def test_bad_input_exits_2_with_one_message(args, needle):
 def test_bad_trajectory_file_exits_2(tmp_path):
     f = tmp_path / "broken.txt"
     f.write_text("0 1 2\n")
-    proc = subprocess.run([sys.executable, "-m", "crowdsteer.cli", "simulate", "replay",
-                           "--trajectories", str(f)], capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "crowdsteer.cli", "simulate", "replay", "--trajectories", str(f)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 2 and "broken.txt:1" in proc.stderr

@@ -2,9 +2,8 @@
 
 import numpy as np
 import pytest
-from pydrake.geometry import Box
-
 from crowdsteer.systems.depth_camera import DepthCameraConfig, add_depth_camera, postprocess_depth
+from pydrake.geometry import Box
 
 
 def _render(robot_rig, box_x, cfg=DepthCameraConfig()):

@@ -2,10 +2,10 @@
 
 import numpy as np
 import pytest
+from crowdsteer.systems.diff_drive import DiffDriveBase, diff_drive_step
 from pydrake.systems.analysis import Simulator
 
 from crowdsteer.robots import RobotLimits, get_profile
-from crowdsteer.systems.diff_drive import DiffDriveBase, diff_drive_step
 
 LIM = RobotLimits(0.0, 1.0, 0.4)
 
@@ -40,8 +40,9 @@ def test_no_lateral_slip_and_exact_arc():
 
 
 def test_nan_command_stops():
-    s = diff_drive_step(np.array([0, 0, 0, 0.5, 0.0]), np.array([np.nan, np.inf]), LIM, 1.0, 2.0,
-                        0.1)
+    s = diff_drive_step(
+        np.array([0, 0, 0, 0.5, 0.0]), np.array([np.nan, np.inf]), LIM, 1.0, 2.0, 0.1
+    )
     assert s[3] == pytest.approx(0.4) and s[4] == 0.0
 
 

@@ -65,5 +65,6 @@ def test_signed_distances():
 
 
 def test_wrap_angle():
-    np.testing.assert_allclose(wrap_angle(np.array([3 * np.pi / 2, -3 * np.pi / 2])),
-                               [-np.pi / 2, np.pi / 2])
+    np.testing.assert_allclose(
+        wrap_angle(np.array([3 * np.pi / 2, -3 * np.pi / 2])), [-np.pi / 2, np.pi / 2]
+    )

@@ -2,12 +2,12 @@
 
 import numpy as np
 import pytest
-from pydrake.geometry import Mesh, Role
-
-from crowdsteer.paths import sdf_dir
 from crowdsteer.systems.lidar import Lidar2D, LidarConfig
 from crowdsteer.systems.planar_scene import UnsupportedGeometryError, build_planar_scene
+from pydrake.geometry import Mesh, Role
 from tests_helpers import POST, WALL
+
+from crowdsteer.paths import sdf_dir
 
 
 def _scan(robot_rig, q, obstacles, cfg):

@@ -1,12 +1,17 @@
 """Simulated pedestrians reach their waypoints, keep apart, stand, and yield only if aware."""
 
 import numpy as np
+from crowdsteer.systems.pedestrians import (
+    PedestrianPlan,
+    Pedestrians,
+    initial_state,
+    pedestrian_step,
+)
 from pydrake.geometry import SceneGraph
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 
 from crowdsteer.social_force import SocialForceParams
-from crowdsteer.systems.pedestrians import PedestrianPlan, Pedestrians, initial_state, pedestrian_step
 
 NO_WALLS = (np.zeros((0, 5)), np.zeros((0, 3)))
 P = SocialForceParams()
@@ -15,8 +20,14 @@ P = SocialForceParams()
 def _plan(starts, routes, speed=1.3, aware=False, **kw):
     n = len(starts)
     routes = np.array(routes, float).reshape(n, -1, 2)
-    return PedestrianPlan(np.array(starts, float), routes, np.full(n, routes.shape[1]),
-                          np.full(n, speed), np.full(n, aware), **kw)
+    return PedestrianPlan(
+        np.array(starts, float),
+        routes,
+        np.full(n, routes.shape[1]),
+        np.full(n, speed),
+        np.full(n, aware),
+        **kw,
+    )
 
 
 def _run(plan, seconds, walls=NO_WALLS, robots=np.zeros((0, 2))):
@@ -85,8 +96,9 @@ def test_system_state_lives_in_context():
     sim = Simulator(diagram)
     ctx = sim.get_mutable_context()
     diagram.GetInputPort("robots").FixValue(ctx, np.array([50.0, 50, 0, 0, 0]))
-    dut.set_plan(dut.GetMyMutableContextFromRoot(ctx),
-                 _plan([[0, 0], [0, 3]], [[[4, 0]], [[4, 3]]]))
+    dut.set_plan(
+        dut.GetMyMutableContextFromRoot(ctx), _plan([[0, 0], [0, 3]], [[[4, 0]], [[4, 3]]])
+    )
     sim.AdvanceTo(2.0)
     agents = dut.GetOutputPort("agents").Eval(dut.GetMyContextFromRoot(ctx)).reshape(2, 5)
     assert np.all(agents[:, 0] > 1.5) and np.all(agents[:, 4] == 1.0)

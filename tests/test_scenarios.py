@@ -7,9 +7,20 @@ from crowdsteer.lps import least_passage_space
 from crowdsteer.scenario import ScenarioError, list_scenarios, load_scenario
 from crowdsteer.world import build_world
 
-SHIPPED = ["empty", "static-obstacle", "narrow-static", "narrow-ped", "occluded-ped", "dense-ped",
-           "circle", "replay", "train-static", "train-static-random", "train-obstacles",
-           "train-corridor"]
+SHIPPED = [
+    "empty",
+    "static-obstacle",
+    "narrow-static",
+    "narrow-ped",
+    "occluded-ped",
+    "dense-ped",
+    "circle",
+    "replay",
+    "train-static",
+    "train-static-random",
+    "train-obstacles",
+    "train-corridor",
+]
 
 
 def test_all_shipped_scenarios_are_listed_and_load():
@@ -42,8 +53,9 @@ def test_least_passage_space_holds(name):
             # The crowd as it stands at the start of the episode (bodies of radius 0.25 m): it
             # moves, so the passage may even be shut at t = 0; the bound is what is checked.
             peds = np.column_stack([ep.pedestrians.start, np.full(len(ep.pedestrians.start), 0.25)])
-            lps = least_passage_space(rects, np.vstack([circles, peds]), start, goal,
-                                      _bounds(rects), 0.05)
+            lps = least_passage_space(
+                rects, np.vstack([circles, peds]), start, goal, _bounds(rects), 0.05
+            )
         else:
             lps = static_lps
         assert lps < scenario.lps_m, (name, seed, lps)
@@ -72,15 +84,27 @@ robots:
         (GOOD.replace("worlds/open.sdf", "worlds/nope.sdf"), "world", "file not found"),
         (GOOD.replace("worlds/open.sdf", "../../../etc/passwd"), "world", "escapes"),
         (GOOD.replace("worlds/open.sdf", "/etc/passwd"), "world", "absolute paths"),
-        (GOOD + "pedestrians:\n  - {count: -3, spawn: {x: 1, y: 1}, route: [[0, 0]]}\n",
-         "pedestrians[0].count", "between"),
-        (GOOD.replace("goal: {x: 3, y: 0}", "goal: {x: [5, 3], y: 0}"), "robots[0].goal.x",
-         "out of order"),
+        (
+            GOOD + "pedestrians:\n  - {count: -3, spawn: {x: 1, y: 1}, route: [[0, 0]]}\n",
+            "pedestrians[0].count",
+            "between",
+        ),
+        (
+            GOOD.replace("goal: {x: 3, y: 0}", "goal: {x: [5, 3], y: 0}"),
+            "robots[0].goal.x",
+            "out of order",
+        ),
         (GOOD + "sensors: {depth: {min_range_m: 6}}\n", "sensors.depth", "out of order"),
         (GOOD.replace("profile: turtlebot2", "profile: roomba"), "robots[0].profile", "one of"),
         (GOOD + "time_limit_s: abc\n", "time_limit_s", "expected a number"),
-        (GOOD.replace("robots:\n  - {profile: turtlebot2, start: {x: 0, y: 0}, goal: {x: 3, y: 0}}",
-                      "robots: []"), "robots", "non-empty"),
+        (
+            GOOD.replace(
+                "robots:\n  - {profile: turtlebot2, start: {x: 0, y: 0}, goal: {x: 3, y: 0}}",
+                "robots: []",
+            ),
+            "robots",
+            "non-empty",
+        ),
     ],
 )
 def test_validation_errors_name_file_field_reason(tmp_path, edit, field, reason):
@@ -93,7 +117,8 @@ def test_validation_errors_name_file_field_reason(tmp_path, edit, field, reason)
 
 def test_robot_or_goal_inside_wall_is_rejected(tmp_path):
     text = GOOD.replace("worlds/open.sdf", "worlds/open_obstacle.sdf").replace(
-        "goal: {x: 3, y: 0}", "goal: {x: 3.0, y: 0.1}")
+        "goal: {x: 3, y: 0}", "goal: {x: 3.0, y: 0.1}"
+    )
     with pytest.raises(ScenarioError, match=r"robots\[0\]\.goal.*inside a wall"):
         build_world(load_scenario(_write(tmp_path, text)), lidar=False, depth=False)
 

@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
+from crowdsteer.systems.recorded_crowd import RecordedCrowd
 from pydrake.geometry import SceneGraph
 from pydrake.systems.framework import DiagramBuilder
 
 from crowdsteer.paths import data_dir
-from crowdsteer.systems.recorded_crowd import RecordedCrowd
 from crowdsteer.trajectories import RecordedCrowdData, TrajectoryError, parse_eth_ucy
 
 ROWS = """\

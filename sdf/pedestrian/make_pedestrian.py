@@ -31,8 +31,13 @@ def faceted_sphere(cx: float, cy: float, cz: float, r: float, n_lat: int = 4, n_
         phi = -np.pi / 2 + np.pi * k / n_lat
         for m in range(n_lon):
             th = 2 * np.pi * m / n_lon
-            verts.append((cx + r * np.cos(phi) * np.cos(th), cy + r * np.cos(phi) * np.sin(th),
-                          cz + r * np.sin(phi)))
+            verts.append(
+                (
+                    cx + r * np.cos(phi) * np.cos(th),
+                    cy + r * np.cos(phi) * np.sin(th),
+                    cz + r * np.sin(phi),
+                )
+            )
     verts.append((cx, cy, cz + r))
     top = len(verts) - 1
     faces = []

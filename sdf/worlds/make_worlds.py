@@ -85,8 +85,9 @@ WORLDS: dict[str, dict] = {
 }
 
 
-def box_xml(name: str, x0: float, x1: float, y0: float, y1: float, z0: float, z1: float,
-            rgba: str) -> str:
+def box_xml(
+    name: str, x0: float, x1: float, y0: float, y1: float, z0: float, z1: float, rgba: str
+) -> str:
     cx, cy, cz = (x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2
     sx, sy, sz = x1 - x0, y1 - y0, z1 - z0
     geom = f"<geometry><box><size>{sx:.4g} {sy:.4g} {sz:.4g}</size></box></geometry>"
