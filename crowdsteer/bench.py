@@ -58,10 +58,7 @@ def _run(scenario_name: str, steps: int, lidar: bool, depth: bool, seed: int) ->
         t_step += t3 - t2
         if np.any(outcome_port.Eval(ctx) != 0):
             episodes += 1
-            reset(episodes)
-            if depth_port is not None:
-                depth_port.Eval(ctx)  # the reset's first render is not a control step
-                renders0 += 1
+            reset(episodes)  # the next step renders the reset state: still one render a step
     wall = time.perf_counter() - t_start
     renders = (post.render_count - renders0) if post is not None else 0
     return {

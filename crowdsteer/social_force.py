@@ -38,11 +38,16 @@ def _exp_repulsion(overlap: np.ndarray, strength: float, rng: float) -> np.ndarr
     return strength * np.exp(np.minimum(overlap / rng, 10.0))
 
 
-def _anisotropic_weight(vel: np.ndarray, n_from_other: np.ndarray, lam: float) -> np.ndarray:
-    """Weight lam + (1 - lam)(1 + cos phi)/2; phi between own heading and the other's direction."""
-    speed = np.linalg.norm(vel, axis=-1, keepdims=True)
-    e = np.divide(vel, speed, out=np.zeros_like(vel), where=speed > 1e-6)
-    cos_phi = -np.sum(e[:, None, :] * n_from_other, axis=-1)
+def _unit(v: np.ndarray) -> np.ndarray:
+    """Rows of ``v`` (N, 2) scaled to unit length; zero rows stay zero."""
+    n = np.sqrt(v[:, 0] ** 2 + v[:, 1] ** 2)[:, None]
+    return np.divide(v, n, out=np.zeros_like(v), where=n > 1e-6)
+
+
+def _anisotropic_weight(e: np.ndarray, n_from_other: np.ndarray, lam: float) -> np.ndarray:
+    """Weight lam + (1 - lam)(1 + cos phi)/2; phi between own heading ``e`` (unit, (N, 2)) and
+    the direction to the other."""
+    cos_phi = -(e[:, None, 0] * n_from_other[..., 0] + e[:, None, 1] * n_from_other[..., 1])
     return lam + (1.0 - lam) * (1.0 + cos_phi) / 2.0
 
 
@@ -69,17 +74,18 @@ def social_acceleration(
     acc = (desired_vel - vel) / p.tau_s
     if n == 0:
         return acc
+    e = _unit(vel)
     # Pedestrian-pedestrian repulsion.
     diff = pos[:, None, :] - pos[None, :, :]
-    dist = np.linalg.norm(diff, axis=-1)
+    dist = np.sqrt(diff[..., 0] ** 2 + diff[..., 1] ** 2)
     np.fill_diagonal(dist, np.inf)
     pair = active[:, None] & active[None, :]
     nvec = diff / np.maximum(dist, 1e-6)[..., None]
     mag = _exp_repulsion(2 * p.radius_m - dist, p.ped_strength, p.ped_range_m)
-    mag *= _anisotropic_weight(vel, nvec, p.anisotropy)
+    mag *= _anisotropic_weight(e, nvec, p.anisotropy)
     mag = np.where(pair & np.isfinite(dist), mag, 0.0)
-    acc += np.sum(mag[..., None] * nvec, axis=1)
-    acc += _evasion(vel, nvec, mag, p.evasion_gain)
+    acc += np.einsum("ij,ijk->ik", mag, nvec)
+    acc += _evasion(e, nvec, mag, p.evasion_gain)
     # Group cohesion: only pulls when partners drift apart.
     same = (group[:, None] == group[None, :]) & (group[:, None] >= 0) & pair
     stretch = np.where(same & np.isfinite(dist), np.maximum(dist - p.group_spacing_m, 0.0), 0.0)
@@ -89,31 +95,29 @@ def social_acceleration(
     # Robots.
     if robot_pos.shape[0]:
         rd = pos[:, None, :] - robot_pos[None, :, :]
-        rdist = np.linalg.norm(rd, axis=-1)
+        rdist = np.sqrt(rd[..., 0] ** 2 + rd[..., 1] ** 2)
         rn = rd / np.maximum(rdist, 1e-6)[..., None]
         rmag = _exp_repulsion(
             p.radius_m + p.robot_radius_m - rdist, p.robot_strength, p.robot_range_m
         )
-        rmag *= _anisotropic_weight(vel, rn, p.anisotropy)
+        rmag *= _anisotropic_weight(e, rn, p.anisotropy)
         acc += np.sum(np.where(robot_aware[:, None, None], rmag[..., None] * rn, 0.0), axis=1)
     return np.where(active[:, None], acc, 0.0)
 
 
-def _evasion(vel: np.ndarray, nvec: np.ndarray, mag: np.ndarray, gain: float) -> np.ndarray:
+def _evasion(e: np.ndarray, nvec: np.ndarray, mag: np.ndarray, gain: float) -> np.ndarray:
     """Sidestep away from people ahead: plain repulsion only brakes in head-on encounters.
 
     The push is perpendicular to the walking direction, away from the other person, and to the
     right when they are dead ahead (people keep right).
     """
-    speed = np.linalg.norm(vel, axis=-1, keepdims=True)
-    e = np.divide(vel, speed, out=np.zeros_like(vel), where=speed > 1e-6)  # (N, 2)
-    along = np.sum(nvec * e[:, None, :], axis=-1)  # n points from j to i
+    along = nvec[..., 0] * e[:, None, 0] + nvec[..., 1] * e[:, None, 1]  # n points from j to i
     front = np.maximum(-along, 0.0)  # > 0 when j is ahead of i
     lateral = nvec - along[..., None] * e[:, None, :]
-    norm = np.linalg.norm(lateral, axis=-1, keepdims=True)
+    norm = np.sqrt(lateral[..., 0] ** 2 + lateral[..., 1] ** 2)[..., None]
     right = np.stack([e[:, 1], -e[:, 0]], axis=-1)[:, None, :]
     side = np.where(norm > 1e-3, lateral / np.maximum(norm, 1e-9), right)
-    return gain * np.sum((mag * front)[..., None] * side, axis=1)
+    return gain * np.einsum("ij,ijk->ik", mag * front, side)
 
 
 def _wall_acceleration(
@@ -121,13 +125,12 @@ def _wall_acceleration(
 ) -> np.ndarray:
     acc = np.zeros_like(pos)
     if rects.shape[0]:
-        d = distance_to_rectangles(pos, rects)  # (N, R)
-        near = nearest_on_rectangles(pos, rects)
-        away = pos[:, None, :] - near
-        norm = np.linalg.norm(away, axis=-1, keepdims=True)
-        n = np.divide(away, norm, out=np.zeros_like(away), where=norm > 1e-9)
+        # Distance from the nearest point (0 inside a wall, where push_out_of_walls takes over).
+        away = pos[:, None, :] - nearest_on_rectangles(pos, rects)
+        d = np.sqrt(away[..., 0] ** 2 + away[..., 1] ** 2)
+        n = np.divide(away, d[..., None], out=np.zeros_like(away), where=d[..., None] > 1e-9)
         mag = _exp_repulsion(p.radius_m - d, p.wall_strength, p.wall_range_m)
-        acc += np.sum(mag[..., None] * n, axis=1)
+        acc += np.einsum("ij,ijk->ik", mag, n)
     if circles.shape[0]:
         d = distance_to_circles(pos, circles)
         away = pos[:, None, :] - circles[None, :, :2]

@@ -31,6 +31,13 @@ def scan(
 ) -> np.ndarray:
     """Ranges (num_beams,) in metres from ``origin_xy`` (W) with heading ``yaw``."""
     dirs = beam_directions(yaw, np.deg2rad(cfg.fov_deg), cfg.num_beams)
+    # Shapes entirely beyond the maximum range cannot be hit: drop them before the (S, B) work.
+    if circles.shape[0]:
+        reach = np.hypot(*(circles[:, :2] - origin_xy).T) - circles[:, 2]
+        circles = circles[reach <= cfg.max_range_m]
+    if rects.shape[0]:
+        reach = np.hypot(*(rects[:, :2] - origin_xy).T) - np.hypot(rects[:, 3], rects[:, 4])
+        rects = rects[reach <= cfg.max_range_m]
     r = raycast_rectangles(origin_xy, dirs, rects, cfg.max_range_m)
     return np.minimum(r, raycast_circles(origin_xy, dirs, circles, cfg.max_range_m))
 

@@ -70,7 +70,7 @@ def pedestrian_step(
     robot_xy: np.ndarray,
     dt: float,
     params: SocialForceParams,
-    substeps: int = 2,
+    substeps: int = 1,
     reach_m: float = 0.4,
 ) -> np.ndarray:
     """Advance the (N, PED_STATE) pedestrian state by ``dt`` seconds."""
