@@ -130,3 +130,18 @@ def test_same_seed_same_episode():
     np.testing.assert_array_equal(a.pedestrians.start, b.pedestrians.start)
     np.testing.assert_array_equal(a.pedestrians.routes, b.pedestrians.routes)
     assert not np.array_equal(a.pedestrians.start, c.pedestrians.start)
+
+
+def test_jackal_profile_runs_with_both_sensors(tmp_path):
+    text = GOOD.replace("turtlebot2", "jackal")
+    world = build_world(load_scenario(_write(tmp_path, text)))
+    sim = world.make_simulator()
+    ctx = sim.get_mutable_context()
+    world.reset(ctx, world.sample(0))
+    world.diagram.GetInputPort("robot0_command").FixValue(ctx, [2.0, 0.0])
+    sim.AdvanceTo(1.0)
+    state = world.diagram.GetOutputPort("robot0_state").Eval(ctx)
+    assert state[3] == pytest.approx(1.0)  # clipped to the scenario's v_max, not the hardware's
+    ranges = world.diagram.GetOutputPort("robot0_ranges").Eval(ctx)
+    depth = world.diagram.GetOutputPort("robot0_depth").Eval(ctx)
+    assert np.all(np.isfinite(ranges)) and np.all(np.isfinite(depth))
