@@ -34,11 +34,11 @@ def _run(scenario_name: str, steps: int, lidar: bool, depth: bool, seed: int) ->
         sim.Initialize()
 
     reset(0)
-    # Warm up: the first render builds VTK pipelines (50-200 ms).
+    renders0 = post.render_count if post is not None else 0
+    # Warm up: the first render builds VTK pipelines (50-200 ms); it is step 1's image.
     if depth_port is not None:
         depth_port.Eval(ctx)
     t_lidar = t_depth = t_step = 0.0
-    renders0 = post.render_count if post is not None else 0
     ped0 = crowd.update_seconds if crowd is not None else 0.0
     episodes = 0
     t_start = time.perf_counter()

@@ -2,9 +2,8 @@
 
 Diagram (per robot i, names prefixed ``robot{i}_``)::
 
-    command(i) -> DiffDriveBase(i) -> positions -> Mux -> MatrixGain -> MultibodyPositionToGeometryPose
-                                                                   \\-> SceneGraph <- Pedestrians |
-                                                                                     RecordedCrowd
+    command(i) -> DiffDriveBase(i) -> positions -> Mux -> MatrixGain
+        -> MultibodyPositionToGeometryPose -> SceneGraph <- Pedestrians | RecordedCrowd
     SceneGraph.query -> Lidar2D(i) -> ranges(i)
     SceneGraph.query -> RgbdSensor(i) -> DepthPostprocess(i) -> depth(i)
     robot states, agents -> EpisodeMonitor -> outcome, clearance, target

@@ -5,10 +5,10 @@ Run: python examples/run_dense_ped.py
 """
 
 import numpy as np
+from crowdsteer.systems.controllers import go_to_goal
 
 from crowdsteer.robots import RobotLimits
 from crowdsteer.scenario import load_scenario
-from crowdsteer.systems.controllers import go_to_goal
 from crowdsteer.world import build_world
 
 scenario = load_scenario("dense-ped")
@@ -25,8 +25,10 @@ for step in range(80):
     ranges = d.GetOutputPort("robot0_ranges").Eval(context)  # (512,) metres
     depth = d.GetOutputPort("robot0_depth").Eval(context)  # (120, 150) metres
     if step % 10 == 0:
-        print(f"t={context.get_time():4.1f}s  x={state[0]:5.2f} y={state[1]:5.2f}  "
-              f"closest lidar return {ranges.min():.2f} m  median depth {np.median(depth):.2f} m")
+        print(
+            f"t={context.get_time():4.1f}s  x={state[0]:5.2f} y={state[1]:5.2f}  "
+            f"closest lidar return {ranges.min():.2f} m  median depth {np.median(depth):.2f} m"
+        )
     command = go_to_goal(state, d.GetOutputPort("target").Eval(context), limits)
     d.GetInputPort("robot0_command").FixValue(context, command)
     simulator.AdvanceTo(context.get_time() + scenario.dt_s)

@@ -1,1 +1,1 @@
-"""Drake LeafSystems and builder functions of the CrowdSteer world (installed as crowdsteer.systems)."""
+"""Drake LeafSystems and builders of the CrowdSteer world (installed as crowdsteer.systems)."""

@@ -6,7 +6,13 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
+from pydrake.systems.framework import (
+    BasicVector,
+    Context,
+    DiscreteValues,
+    LeafSystem,
+    ValueProducer,
+)
 
 from crowdsteer.events import Outcome, advance_waypoints, classify, clearances
 
@@ -61,6 +67,14 @@ class EpisodeMonitor(LeafSystem):
         self._targets_index = self.DeclareAbstractParameter(AbstractValue.Make(default))
         self._state_index = self.DeclareDiscreteState(num_robots * MONITOR_STATE)
         self.DeclarePeriodicDiscreteUpdateEvent(dt, 0.0, self.Update)
+        # The three outputs and the update share one evaluation per context (a cache entry).
+        self._events = self.DeclareCacheEntry(
+            "events",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make((None, None, None)), calc=self._calc_events
+            ),
+            {self.all_sources_ticket()},
+        )
         self.DeclareVectorOutputPort("outcome", num_robots, self.CalcOutcome)
         self.DeclareVectorOutputPort("clearance", num_robots, self.CalcClearance)
         self.DeclareVectorOutputPort("target", 2 * num_robots, self.CalcTarget)
@@ -100,9 +114,15 @@ class EpisodeMonitor(LeafSystem):
         )
         return outcome, clear, wp
 
+    def _calc_events(self, context: Context, value: AbstractValue) -> None:
+        value.set_value(self._evaluate(context))
+
+    def _events_now(self, context: Context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return self._events.Eval(context)
+
     def Update(self, context: Context, discrete_state: DiscreteValues) -> None:
         latched = context.get_discrete_state(self._state_index).value().reshape(self._r, -1)
-        outcome, _, wp = self._evaluate(context)
+        outcome, _, wp = self._events_now(context)
         t = np.where(
             (latched[:, 0] == Outcome.RUNNING) & (outcome != Outcome.RUNNING),
             context.get_time(),
@@ -111,12 +131,12 @@ class EpisodeMonitor(LeafSystem):
         discrete_state.set_value(self._state_index, np.column_stack([outcome, wp, t]).ravel())
 
     def CalcOutcome(self, context: Context, output: BasicVector) -> None:
-        output.SetFromVector(self._evaluate(context)[0].astype(float))
+        output.SetFromVector(self._events_now(context)[0].astype(float))
 
     def CalcClearance(self, context: Context, output: BasicVector) -> None:
-        output.SetFromVector(self._evaluate(context)[1])
+        output.SetFromVector(self._events_now(context)[1])
 
     def CalcTarget(self, context: Context, output: BasicVector) -> None:
-        wp = self._evaluate(context)[2]
+        wp = self._events_now(context)[2]
         targets = context.get_abstract_parameter(self._targets_index).get_value().targets
         output.SetFromVector(np.concatenate([targets[i][wp[i]] for i in range(self._r)]))
