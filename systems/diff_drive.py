@@ -62,8 +62,8 @@ class DiffDriveBase(LeafSystem):
 
     Input ``command``: (v m/s, w rad/s). Outputs ``pose`` (x, y, yaw in W), ``velocity``
     (measured v, w), ``state`` (x, y, yaw, v, w) and ``positions`` (the PlanarJoint's q).
-    Discrete state (x, y, yaw, v, w) updated every ``dt`` s. Outputs depend on the state only, so fixing the
-    command never invalidates the sensors downstream.
+    Discrete state (x, y, yaw, v, w) updated every ``dt`` s. Outputs depend on the state only,
+    so fixing the command never invalidates the sensors downstream.
     """
 
     def __init__(self, profile: RobotProfile, limits: RobotLimits, dt: float = 0.1):
