@@ -1,0 +1,94 @@
+"""The paper's reward, r = r_g + r_c + r_osc + r_safedist, as named, separately computed terms.
+
+Decisions where the paper is silent or ambiguous (all configurable in ``RewardConfig``):
+- r_g: ``r_waypoint`` when within ``waypoint_tol_m`` of the *current* intermediate waypoint (then
+  the episode's waypoint index moves on, so it is paid once per waypoint), ``r_goal`` within
+  ``goal_tol_m`` of the goal, otherwise ``progress_gain`` x (decrease of the distance to the goal).
+  Goal takes precedence over a waypoint in the same step.
+- r_c: ``r_collision`` when the distance from the robot centre to the nearest obstacle surface is
+  below ``collision_dist_m`` (the paper's 0.3 m, measured like the paper from the robot position;
+  for a Turtlebot, radius 0.177 m, that is 0.123 m of free space).
+- r_osc: -``osc_gain`` |w| when |w| > ``osc_threshold_rad_s``.
+- r_safedist: -``safedist_gain`` |R_Smax - R_min| with R_min the smallest lidar range of the
+  step, applied only while R_min < R_Smax (otherwise the term would punish open space).
+  R_Smax = 0.8 m by default: about a personal-space radius (1.2 m) minus the body radius.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class RewardConfig:
+    r_waypoint: float = 10.0
+    waypoint_tol_m: float = 0.1
+    r_goal: float = 20.0
+    goal_tol_m: float = 0.1
+    progress_gain: float = 2.5
+    r_collision: float = -20.0
+    collision_dist_m: float = 0.3
+    osc_gain: float = 0.1
+    osc_threshold_rad_s: float = 0.3
+    safedist_gain: float = 0.1
+    safe_dist_max_m: float = 0.8  # R_Smax
+    use_osc: bool = True  # False for the crowdsteer-no-osc ablation (Table 2)
+
+
+TERMS = ("r_g", "r_c", "r_osc", "r_safedist")
+
+
+def goal_term(
+    prev_xy: np.ndarray,
+    xy: np.ndarray,
+    goal: np.ndarray,
+    waypoint: np.ndarray | None,
+    cfg: RewardConfig,
+) -> float:
+    """r_g for one step; ``waypoint`` is the current intermediate waypoint or None."""
+    d_goal = float(np.linalg.norm(xy - goal))
+    if d_goal < cfg.goal_tol_m:
+        return cfg.r_goal
+    if waypoint is not None and float(np.linalg.norm(xy - waypoint)) < cfg.waypoint_tol_m:
+        return cfg.r_waypoint
+    return cfg.progress_gain * (float(np.linalg.norm(prev_xy - goal)) - d_goal)
+
+
+def collision_term(obstacle_dist_m: float, cfg: RewardConfig) -> float:
+    """r_c from the distance (m) between the robot position and the nearest obstacle surface."""
+    return cfg.r_collision if obstacle_dist_m < cfg.collision_dist_m else 0.0
+
+
+def oscillation_term(w_rad_s: float, cfg: RewardConfig) -> float:
+    """r_osc: penalizes large angular velocity commands."""
+    if not cfg.use_osc or abs(w_rad_s) <= cfg.osc_threshold_rad_s:
+        return 0.0
+    return -cfg.osc_gain * abs(w_rad_s)
+
+
+def safedist_term(min_range_m: float, cfg: RewardConfig) -> float:
+    """r_safedist from the smallest lidar range (m) of the step."""
+    if min_range_m >= cfg.safe_dist_max_m:
+        return 0.0
+    return -cfg.safedist_gain * abs(cfg.safe_dist_max_m - min_range_m)
+
+
+def reward_terms(
+    prev_xy: np.ndarray,
+    xy: np.ndarray,
+    goal: np.ndarray,
+    waypoint: np.ndarray | None,
+    obstacle_dist_m: float,
+    w_rad_s: float,
+    min_range_m: float,
+    cfg: RewardConfig,
+) -> dict[str, float]:
+    """All four terms by name; the reward is their sum."""
+    return {
+        "r_g": goal_term(prev_xy, xy, goal, waypoint, cfg),
+        "r_c": collision_term(obstacle_dist_m, cfg),
+        "r_osc": oscillation_term(w_rad_s, cfg),
+        "r_safedist": safedist_term(min_range_m, cfg),
+    }
