@@ -64,8 +64,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         for key in ("plot", "html"):
             if key in summary:
                 print(f"  wrote {summary[key]}")
-    if args.meshcat:
-        input("Meshcat is serving the replay; press Enter to quit. ")
+    if args.meshcat and sys.stdin.isatty():
+        try:
+            input("Meshcat is serving the replay; press Enter to quit. ")
+        except (EOFError, KeyboardInterrupt):
+            pass
     return 0
 
 
