@@ -32,6 +32,11 @@ class Appearance:
     ped_id: float
     t: np.ndarray  # (M,)
     xy: np.ndarray  # (M, 2)
+    tan: np.ndarray | None = None  # (M, 2) Catmull-Rom tangents, m/s (computed once)
+
+    def __post_init__(self) -> None:
+        if self.tan is None and self.t.shape[0] > 1:
+            object.__setattr__(self, "tan", _tangents(self.xy, self.t))
 
     @property
     def start(self) -> float:
@@ -119,7 +124,7 @@ def hermite_eval(app: Appearance, t: float, frame_period_s: float) -> tuple[np.n
     t = float(np.clip(t, ts[0], ts[-1]))
     i = int(np.clip(np.searchsorted(ts, t, side="right") - 1, 0, m - 2))
     h = ts[i + 1] - ts[i]
-    tan = _tangents(xy, ts)
+    tan = app.tan
     s = (t - ts[i]) / h
     h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
     h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
@@ -166,6 +171,7 @@ class RecordedCrowdData:
     frame_period_s: float
     appearances: list[Appearance]
     slots: list[list[int]]
+    _index: list | None = None
 
     @staticmethod
     def load(path: str | Path, frame_period_s: float = 0.4) -> RecordedCrowdData:
@@ -188,14 +194,27 @@ class RecordedCrowdData:
         """Positions (S, 2), velocities (S, 2) and presence (S,) of every slot at time ``t``."""
         n = self.num_slots
         pos, vel, present = np.zeros((n, 2)), np.zeros((n, 2)), np.zeros(n, bool)
-        for s, members in enumerate(self.slots):
-            for i in members:
-                app = self.appearances[i]
-                if app.start <= t <= app.end + (self.frame_period_s if app.t.size == 1 else 0):
-                    pos[s], vel[s] = hermite_eval(app, t, self.frame_period_s)
-                    present[s] = True
-                    break
+        for s, (members, starts, ends) in enumerate(self._slot_index()):
+            # Appearances in a slot are disjoint and sorted by start: the candidate is the last
+            # one that started by t.
+            k = int(np.searchsorted(starts, t, side="right")) - 1
+            if k >= 0 and t <= ends[k]:
+                pos[s], vel[s] = hermite_eval(self.appearances[members[k]], t, self.frame_period_s)
+                present[s] = True
         return pos, vel, present
+
+    def _slot_index(self) -> list[tuple[list[int], np.ndarray, np.ndarray]]:
+        if self._index is None:
+            self._index = []
+            for members in self.slots:
+                apps = [self.appearances[i] for i in members]
+                starts = np.array([a.start for a in apps])
+                # A single sample is shown for one frame period.
+                ends = np.array(
+                    [a.end + (self.frame_period_s if a.t.size == 1 else 0.0) for a in apps]
+                )
+                self._index.append((members, starts, ends))
+        return self._index
 
     def all_points(self) -> np.ndarray:
         """Every recorded position (N, 2), for placing the recording in a world."""

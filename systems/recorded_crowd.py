@@ -16,7 +16,7 @@ from crowdsteer.systems.pedestrian_body import (
 from crowdsteer.systems.pedestrians import AGENT_SIZE
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import FramePoseVector, SceneGraph
-from pydrake.systems.framework import BasicVector, Context, LeafSystem
+from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
 from crowdsteer.trajectories import RecordedCrowdData
 
@@ -36,6 +36,15 @@ class RecordedCrowd(LeafSystem):
         self._parked = parked_positions(self._n)
         self._param_index = self.DeclareNumericParameter(BasicVector(np.zeros(4)))
         deps = {self.time_ticket(), self.all_parameters_ticket()}
+        # Both outputs read one sample of the recording per context.
+        self._sample = self.DeclareCacheEntry(
+            "sample",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make((None, None, None)),
+                calc=lambda ctx, v: v.set_value(self._compute(ctx)),
+            ),
+            deps,
+        )
         self.DeclareAbstractOutputPort(
             "geometry_pose",
             lambda: AbstractValue.Make(FramePoseVector()),
@@ -71,6 +80,9 @@ class RecordedCrowd(LeafSystem):
 
     def agents_at(self, context: Context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """World positions (S, 2), velocities (S, 2) and presence (S,) at the context's time."""
+        return self._sample.Eval(context)
+
+    def _compute(self, context: Context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         t0, ox, oy, yaw = context.get_numeric_parameter(self._param_index).get_value()
         pos, vel, present = self._data.sample(context.get_time() + t0)
         c, s = np.cos(yaw), np.sin(yaw)
