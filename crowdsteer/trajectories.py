@@ -44,7 +44,6 @@ class Appearance:
 
     @property
     def end(self) -> float:
-        # A single sample is shown for one frame period (set by the caller through t).
         return float(self.t[-1])
 
 
@@ -115,7 +114,7 @@ def split_appearances(
     return out
 
 
-def hermite_eval(app: Appearance, t: float, frame_period_s: float) -> tuple[np.ndarray, np.ndarray]:
+def hermite_eval(app: Appearance, t: float) -> tuple[np.ndarray, np.ndarray]:
     """Position (2,) and velocity (2,) of an appearance at time ``t`` (clamped to its span)."""
     ts, xy = app.t, app.xy
     m = ts.shape[0]
@@ -199,7 +198,7 @@ class RecordedCrowdData:
             # one that started by t.
             k = int(np.searchsorted(starts, t, side="right")) - 1
             if k >= 0 and t <= ends[k]:
-                pos[s], vel[s] = hermite_eval(self.appearances[members[k]], t, self.frame_period_s)
+                pos[s], vel[s] = hermite_eval(self.appearances[members[k]], t)
                 present[s] = True
         return pos, vel, present
 
