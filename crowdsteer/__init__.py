@@ -10,3 +10,16 @@ _checkout = _Path(__file__).resolve().parent.parent
 if (_checkout / "pyproject.toml").is_file() and (_checkout / "systems" / "__init__.py").is_file():
     if not any((_Path(p) / "systems").is_dir() for p in __path__ if _Path(p) != _checkout):
         __path__.append(str(_checkout))
+
+
+def _register_env() -> None:
+    # Registering is a string entry point: it imports neither Drake nor the environment module.
+    try:
+        import gymnasium
+    except ImportError:  # the "learn" extra is not installed
+        return
+    if "CrowdSteer-v0" not in gymnasium.registry:
+        gymnasium.register("CrowdSteer-v0", entry_point="crowdsteer.env:CrowdSteerEnv")
+
+
+_register_env()

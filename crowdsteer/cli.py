@@ -11,7 +11,15 @@ from pathlib import Path
 from crowdsteer.scenario import ScenarioError
 from crowdsteer.trajectories import TrajectoryError
 
-USER_ERRORS = (ScenarioError, TrajectoryError)
+USER_ERRORS: tuple[type[Exception], ...] = (ScenarioError, TrajectoryError)
+
+
+def _user_errors() -> tuple[type[Exception], ...]:
+    try:  # torch is optional (the "learn" extra)
+        from crowdsteer.checkpoint import CheckpointError
+    except ImportError:
+        return USER_ERRORS
+    return (*USER_ERRORS, CheckpointError)
 
 
 def _cmd_scenarios(args: argparse.Namespace) -> int:
@@ -39,7 +47,9 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     if meshcat is not None and args.meshcat:
         print(f"Meshcat (localhost only): {meshcat.web_url()}", file=sys.stderr)
     t0 = time.perf_counter()
-    world, result = simulate(scenario, args.seed, args.controller, meshcat=meshcat)
+    world, result = simulate(
+        scenario, args.seed, args.controller, meshcat=meshcat, checkpoint=args.checkpoint
+    )
     wall = time.perf_counter() - t0
     summary = result.summary()
     summary["controller"] = args.controller
@@ -72,13 +82,79 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _print(out: dict, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(out))
+    else:
+        for k, v in out.items():
+            print(f"{k:>24}: {v}")
+
+
+def _cmd_train(args: argparse.Namespace) -> int:
+    from crowdsteer.train import Trainer
+    from crowdsteer.train_config import load_train_config
+
+    overrides = {}
+    if args.workers is not None:
+        overrides["workers"] = args.workers
+    if args.backend is not None:
+        overrides["backend"] = args.backend
+    if args.seed is not None:
+        overrides["seed"] = args.seed
+    cfg = load_train_config(args.config, overrides)
+    out = Path(args.out)
+    latest = out / "checkpoints" / "latest.pt"
+    if latest.exists() and not args.resume:
+        raise ScenarioError(
+            str(out), "--out", "holds a run already; pass --resume to continue it or pick another"
+        )
+    if cfg.backend == "ray" and args.ray_address:
+        import os
+
+        os.environ["RAY_ADDRESS"] = args.ray_address
+    trainer = Trainer(cfg, out, resume=args.resume)
+    last = trainer.run()
+    print(
+        f"trained {cfg.method}: {trainer.counters['iteration']} iterations, "
+        f"{trainer.counters['env_steps']} env steps; last mean return "
+        f"{last.get('ep_return', float('nan')):.2f}, "
+        f"success {last.get('goal_rate', float('nan')):.2f}"
+    )
+    print(f"  checkpoint {latest}\n  reward curve {out / 'reward_curve.png'}")
+    print(f"  tensorboard --logdir {out / 'tensorboard'} --host localhost")
+    return 0
+
+
+def _cmd_export(args: argparse.Namespace) -> int:
+    from crowdsteer.export import export_onnx
+    from crowdsteer.methods import parse_method
+
+    choice = parse_method(args.method, args.checkpoint)
+    path = export_onnx(choice.checkpoint, args.onnx, choice.architecture)
+    print(f"wrote {path}")
+    return 0
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
+    if args.what == "train":
+        from crowdsteer.bench_learn import bench_train
+
+        out = bench_train(args.method, args.iterations, args.steps or 2048, args.workers)
+        _print(out, args.json)
+        return 0
+    if args.what == "policy":
+        from crowdsteer.bench_learn import bench_policy
+
+        if args.onnx is not None and not args.onnx.is_file():
+            raise ScenarioError(str(args.onnx), "--onnx", "no such ONNX file")
+        _print(bench_policy(args.method, args.calls, args.threads, args.onnx), args.json)
+        return 0
     if args.what == "sim":
         from crowdsteer.bench import bench_sim
 
-        if args.steps < 1 or args.repeats < 1:
+        if (args.steps is not None and args.steps < 1) or args.repeats < 1:
             raise ScenarioError("bench", "steps", "--steps and --repeats must be >= 1")
-        out = bench_sim(args.scenario, args.steps, args.repeats, args.seed)
+        out = bench_sim(args.scenario, args.steps or 300, args.repeats, args.seed)
         if args.json:
             print(json.dumps(out))
         else:
@@ -99,7 +175,12 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("simulate", help="run one episode headless")
     s.add_argument("scenario", help="shipped scenario name or path to a scenario YAML file")
     s.add_argument("--seed", type=int, default=0)
-    s.add_argument("--controller", default="goal", help="goal (naive go-to-goal)")
+    s.add_argument(
+        "--controller",
+        default="goal",
+        help="goal, dwa, a learned method (crowdsteer-cpu, lidar, depth, ...) or policy:CHECKPOINT",
+    )
+    s.add_argument("--checkpoint", help="checkpoint for a learned --controller (default models/)")
     s.add_argument("--html", type=Path, help="write a self-contained Meshcat HTML replay")
     s.add_argument("--plot", type=Path, help="write a top-down trajectory PNG")
     s.add_argument("--json", action="store_true", help="print one JSON object")
@@ -111,10 +192,34 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--meshcat", action="store_true", help="serve a live view on localhost")
     s.set_defaults(func=_cmd_simulate)
 
+    s = sub.add_parser("train", help="PPO training through a config's curriculum stages")
+    s.add_argument("--config", required=True, help="config file or shipped config name")
+    s.add_argument("--out", required=True, help="run folder (checkpoints, tensorboard, curve)")
+    s.add_argument("--resume", action="store_true", help="continue the run in --out")
+    s.add_argument("--workers", type=int, help="rollout worker processes (overrides config)")
+    s.add_argument("--backend", choices=["local", "serial", "ray"], help="where workers run")
+    s.add_argument("--ray-address", help="Ray cluster address (default: start a local one)")
+    s.add_argument("--seed", type=int)
+    s.set_defaults(func=_cmd_train)
+
+    s = sub.add_parser("export", help="write a policy's mean-action network as ONNX")
+    s.add_argument("--method", default="crowdsteer-cpu")
+    s.add_argument("--checkpoint", help="checkpoint (default models/METHOD.pt)")
+    s.add_argument("--onnx", required=True, type=Path)
+    s.set_defaults(func=_cmd_export)
+
     s = sub.add_parser("bench", help="speed benchmarks (JSON with --json)")
-    s.add_argument("what", choices=["sim"])
+    s.add_argument("what", choices=["sim", "train", "policy"])
+    s.add_argument("--method", default="crowdsteer-cpu", help="network (train, policy)")
+    s.add_argument("--iterations", type=int, default=3, help="measured iterations (train)")
+    s.add_argument("--workers", type=int, default=2, help="rollout workers (train)")
+    s.add_argument("--calls", type=int, default=300, help="inference calls (policy)")
+    s.add_argument("--threads", type=int, default=2, help="torch/onnx threads (policy)")
+    s.add_argument("--onnx", type=Path, help="time this ONNX file with onnxruntime (policy)")
     s.add_argument("--scenario", default="dense-ped")
-    s.add_argument("--steps", type=int, default=300)
+    s.add_argument(
+        "--steps", type=int, default=None, help="sim: steps (300); train: per iteration (2048)"
+    )
     s.add_argument("--repeats", type=int, default=3)
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--json", action="store_true")
@@ -126,7 +231,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except USER_ERRORS as exc:
+    except _user_errors() as exc:
         print(f"crowdsteer: error: {exc}", file=sys.stderr)
         return 2
     except ValueError as exc:

@@ -7,12 +7,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from crowdsteer.events import Outcome, nearest_pedestrian_distance
-from crowdsteer.robots import RobotLimits
 from crowdsteer.scenario import Scenario
-from crowdsteer.systems.controllers import GoToGoal
 from crowdsteer.world import World, build_world
-
-CONTROLLERS = ("goal",)
 
 
 @dataclass
@@ -68,12 +64,11 @@ class EpisodeResult:
         }
 
 
-def make_controllers(kind: str, scenario: Scenario) -> list:
-    """One controller system per robot of ``scenario``."""
-    limits = RobotLimits(scenario.limits.v_min, scenario.limits.v_max, scenario.limits.w_max)
-    if kind == "goal":
-        return [GoToGoal(limits) for _ in scenario.robots]
-    raise ValueError(f"unknown controller '{kind}'; available: {', '.join(CONTROLLERS)}")
+def make_controllers(kind: str, scenario: Scenario, checkpoint: str | None = None) -> list:
+    """One controller system per robot of ``scenario`` for method ``kind`` (see methods.py)."""
+    from crowdsteer.methods import make_method_controllers, parse_method
+
+    return make_method_controllers(parse_method(kind, checkpoint), scenario)
 
 
 def run_episode(world: World, seed: int, record_meshcat: bool = False) -> EpisodeResult:
@@ -136,13 +131,18 @@ def simulate(
     meshcat=None,
     lidar: bool | None = None,
     depth: bool | None = None,
+    checkpoint: str | None = None,
 ) -> tuple[World, EpisodeResult]:
     """Build ``scenario`` with ``controller`` in the loop and run episode ``seed``."""
+    from crowdsteer.methods import sensors_for
+
+    controllers = make_controllers(controller, scenario, checkpoint)
+    need_lidar, need_depth = sensors_for(controllers)
     world = build_world(
         scenario,
-        controllers=make_controllers(controller, scenario),
+        controllers=controllers,
         meshcat=meshcat,
-        lidar=lidar,
-        depth=depth,
+        lidar=need_lidar or bool(lidar),
+        depth=need_depth or bool(depth),
     )
     return world, run_episode(world, seed, record_meshcat=meshcat is not None)

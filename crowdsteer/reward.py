@@ -92,3 +92,29 @@ def reward_terms(
         "r_osc": oscillation_term(w_rad_s, cfg),
         "r_safedist": safedist_term(min_range_m, cfg),
     }
+
+
+def goal_term_from_events(
+    reached_goal: bool,
+    reached_waypoint: bool,
+    prev_xy: np.ndarray,
+    xy: np.ndarray,
+    target: np.ndarray,
+    cfg: RewardConfig,
+) -> float:
+    """r_g as the environment pays it, from the episode monitor's events.
+
+    The monitor decides "reached" with the scenario's tolerances (``events`` in the scenario file;
+    0.3 m goal / 0.5 m waypoint by default), not the paper's 0.1 m: at 1 m/s and 0.1 s control
+    steps a 0.1 m disc is easily stepped over, so the paper's tolerance would pay the bonus by luck.
+    Progress is measured toward ``target``, the waypoint or goal that was current before the step,
+    so a route with waypoints pays for following it rather than for cutting toward the goal.
+    """
+    if reached_goal:
+        return cfg.r_goal
+    if reached_waypoint:
+        return cfg.r_waypoint
+    t = np.asarray(target, float)
+    return cfg.progress_gain * (
+        float(np.linalg.norm(np.asarray(prev_xy) - t)) - float(np.linalg.norm(np.asarray(xy) - t))
+    )

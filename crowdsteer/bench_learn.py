@@ -1,0 +1,117 @@
+"""Learning benchmarks: training throughput (``bench train``), policy latency (``bench policy``)."""
+
+from __future__ import annotations
+
+import platform
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from crowdsteer.networks import count_macs, count_parameters, example_observation, make_network
+
+# Where each method's throughput is measured: the scene of its first real training stage.
+BENCH_SCENARIO = {
+    "crowdsteer": "train-obstacles",
+    "crowdsteer-cpu": "train-obstacles",
+    "depth": "train-obstacles",
+    "lidar": "train-fan",
+}
+TARGETS = {
+    "crowdsteer-cpu": {"env_steps_per_s": 150},
+    "lidar": {"env_steps_per_s": 800},
+    "crowdsteer": {"p99_ms": 10.0},
+}
+
+
+def bench_train(
+    method: str,
+    iterations: int = 3,
+    steps_per_iteration: int = 2048,
+    workers: int = 2,
+    scenario: str | None = None,
+    backend: str = "local",
+) -> dict:
+    """Median throughput over ``iterations`` PPO iterations after one warm-up iteration."""
+    from crowdsteer.train import Trainer
+    from crowdsteer.train_config import StageConfig, TrainConfig
+
+    scen = scenario or BENCH_SCENARIO.get(method, "train-obstacles")
+    cfg = TrainConfig(
+        method=method,
+        stages=(StageConfig("bench", (scen,), iterations + 1, steps_per_iteration),),
+        workers=workers,
+        backend=backend,
+        checkpoint_every=10**6,
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        trainer = Trainer(cfg, Path(tmp), quiet=True)
+        trainer.run()
+        rows = trainer.history[1:]  # the first iteration includes process start and VTK warm-up
+
+    def med(k: str) -> float:
+        return round(float(np.median([r[k] for r in rows])), 3)
+
+    return {
+        "method": method,
+        "scenario": scen,
+        "workers": workers,
+        "backend": backend,
+        "steps_per_iteration": steps_per_iteration,
+        "iterations_measured": len(rows),
+        "rollout_steps_per_s": med("rollout_steps_per_s"),
+        "env_steps_per_s": med("env_steps_per_s"),
+        "update_s": med("update_s"),
+        "rollout_s": med("rollout_s"),
+        "targets": TARGETS.get(method, {}),
+        "torch_threads": torch.get_num_threads(),
+        "machine": platform.machine(),
+    }
+
+
+def _latencies(fn, calls: int) -> np.ndarray:
+    for _ in range(10):
+        fn()
+    out = np.empty(calls)
+    for i in range(calls):
+        t0 = time.perf_counter()
+        fn()
+        out[i] = time.perf_counter() - t0
+    return out * 1e3
+
+
+def bench_policy(
+    method: str, calls: int = 300, threads: int = 2, onnx: str | Path | None = None
+) -> dict:
+    """Single-observation mean-action latency (ms) in PyTorch, or onnxruntime with ``onnx``."""
+    torch.set_num_threads(threads)
+    model = make_network(method).eval()
+    obs = example_observation(model, 1)
+    result = {
+        "method": method,
+        "parameters": count_parameters(model),
+        "policy_parameters": sum(p.numel() for p in model.actor_parameters()),
+        "macs": count_macs(model),
+        "threads": threads,
+        "calls": calls,
+        "targets": TARGETS.get(method, {}),
+    }
+    if onnx is not None:
+        import onnxruntime as ort
+
+        opts = ort.SessionOptions()
+        opts.intra_op_num_threads = threads
+        sess = ort.InferenceSession(str(onnx), opts, providers=["CPUExecutionProvider"])
+        feeds = {i.name: obs[i.name].numpy() for i in sess.get_inputs()}
+        ms = _latencies(lambda: sess.run(None, feeds), calls)
+        result["runtime"] = f"onnxruntime {ort.__version__}"
+        result["onnx"] = str(onnx)
+    else:
+        with torch.inference_mode():
+            ms = _latencies(lambda: model(obs), calls)
+        result["runtime"] = f"torch {torch.__version__}"
+    result["p50_ms"] = round(float(np.percentile(ms, 50)), 3)
+    result["p99_ms"] = round(float(np.percentile(ms, 99)), 3)
+    return result

@@ -1,0 +1,200 @@
+"""Classical planning maths for the DWA baseline: occupancy grid, A* global plan, DWA scoring.
+
+Frames: everything in the world frame W, metres and radians.
+"""
+
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass
+
+import numpy as np
+
+from crowdsteer.geometry import min_distance, wrap_angle
+from crowdsteer.lps import clearance_grid
+
+
+@dataclass(frozen=True)
+class Grid:
+    """Cells whose centre is closer than the inflation radius to a wall are blocked."""
+
+    blocked: np.ndarray  # (nx, ny) bool
+    xs: np.ndarray
+    ys: np.ndarray
+    resolution: float
+
+    def index(self, p: np.ndarray) -> tuple[int, int]:
+        i = int(np.clip(np.rint((p[0] - self.xs[0]) / self.resolution), 0, len(self.xs) - 1))
+        j = int(np.clip(np.rint((p[1] - self.ys[0]) / self.resolution), 0, len(self.ys) - 1))
+        return i, j
+
+    def point(self, ij: tuple[int, int]) -> np.ndarray:
+        return np.array([self.xs[ij[0]], self.ys[ij[1]]])
+
+
+def occupancy_grid(
+    rects: np.ndarray,
+    circles: np.ndarray,
+    bounds: tuple[float, float, float, float],
+    inflate_m: float,
+    resolution: float = 0.1,
+) -> Grid:
+    """Grid over ``bounds`` (x0, x1, y0, y1) with obstacles inflated by ``inflate_m``."""
+    dist, xs, ys = clearance_grid(rects, circles, bounds, resolution)
+    return Grid(dist <= inflate_m, xs, ys, resolution)
+
+
+_MOVES = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
+
+
+def astar(grid: Grid, start: np.ndarray, goal: np.ndarray) -> np.ndarray | None:
+    """Shortest 8-connected path (K, 2) of cell centres from ``start`` to ``goal``; None if none.
+
+    Blocked start/goal cells are allowed (a robot may start inside the inflation margin).
+    """
+    s, g = grid.index(start), grid.index(goal)
+    nx, ny = grid.blocked.shape
+    open_heap = [(0.0, 0.0, s)]
+    came: dict = {s: None}
+    cost = {s: 0.0}
+    while open_heap:
+        _, c, cur = heapq.heappop(open_heap)
+        if cur == g:
+            path = []
+            while cur is not None:
+                path.append(grid.point(cur))
+                cur = came[cur]
+            return np.array(path[::-1])
+        if c > cost[cur]:
+            continue
+        for di, dj in _MOVES:
+            n = (cur[0] + di, cur[1] + dj)
+            if not (0 <= n[0] < nx and 0 <= n[1] < ny) or (grid.blocked[n] and n != g):
+                continue
+            nc = c + (1.4142135 if di and dj else 1.0)
+            if nc < cost.get(n, np.inf):
+                cost[n] = nc
+                came[n] = cur
+                h = float(np.hypot(n[0] - g[0], n[1] - g[1]))
+                heapq.heappush(open_heap, (nc + h, nc, n))
+    return None
+
+
+def lookahead_point(path: np.ndarray, xy: np.ndarray, distance_m: float) -> np.ndarray:
+    """The path point ``distance_m`` along the path beyond the point nearest to ``xy``."""
+    k = int(np.argmin(np.linalg.norm(path - xy, axis=1)))
+    seg = np.linalg.norm(np.diff(path[k:], axis=0), axis=1)
+    along = np.concatenate([[0.0], np.cumsum(seg)])
+    j = int(np.searchsorted(along, distance_m))
+    return path[min(k + j, len(path) - 1)]
+
+
+@dataclass(frozen=True)
+class DwaConfig:
+    horizon_s: float = 2.0
+    sim_dt_s: float = 0.2
+    v_samples: int = 7
+    w_samples: int = 15
+    heading_weight: float = 1.0
+    clearance_weight: float = 0.6
+    velocity_weight: float = 0.4
+    clearance_cap_m: float = 1.0
+    safety_margin_m: float = 0.05
+    lookahead_m: float = 1.2
+
+
+def rollout_arcs(state: np.ndarray, v: np.ndarray, w: np.ndarray, cfg: DwaConfig) -> np.ndarray:
+    """Positions (S, T, 2) and final yaw (S,) of constant-(v, w) arcs from ``state`` (x, y, yaw)."""
+    steps = int(round(cfg.horizon_s / cfg.sim_dt_s))
+    t = cfg.sim_dt_s * np.arange(1, steps + 1)
+    yaw = state[2] + w[:, None] * t[None, :]
+    # Exact unicycle arcs; straight lines where w is ~0.
+    small = np.abs(w) < 1e-6
+    ws = np.where(small, 1.0, w)[:, None]
+    x = np.where(
+        small[:, None],
+        state[0] + v[:, None] * t * np.cos(state[2]),
+        state[0] + v[:, None] / ws * (np.sin(yaw) - np.sin(state[2])),
+    )
+    y = np.where(
+        small[:, None],
+        state[1] + v[:, None] * t * np.sin(state[2]),
+        state[1] - v[:, None] / ws * (np.cos(yaw) - np.cos(state[2])),
+    )
+    return np.stack([x, y], axis=-1), yaw[:, -1]
+
+
+def dwa_command(
+    state: np.ndarray,
+    obstacles: np.ndarray,
+    aim: np.ndarray,
+    radius_m: float,
+    window: tuple[float, float, float, float],
+    cfg: DwaConfig,
+    decel_m_s2: float = 1.0,
+) -> np.ndarray:
+    """Best admissible (v, w) in ``window`` (v_lo, v_hi, w_lo, w_hi) toward ``aim``.
+
+    ``obstacles`` (M, 2) are lidar hit points in W. An arc is admissible when the robot can
+    brake to a stop (at ``decel_m_s2``) before it first comes within radius + safety margin of
+    an obstacle (Fox et al. 1997); stopping arcs (v = 0) are admissible unless already in contact.
+    If none is, the robot turns in place toward ``aim``.
+    """
+    v_lo, v_hi, w_lo, w_hi = window
+    vv, ww = np.meshgrid(
+        np.linspace(v_lo, v_hi, cfg.v_samples),
+        np.linspace(w_lo, w_hi, cfg.w_samples),
+        indexing="ij",
+    )
+    v, w = vv.ravel(), ww.ravel()
+    pts, yaw_end = rollout_arcs(state, v, w, cfg)
+    steps = pts.shape[1]
+    if obstacles.shape[0]:
+        d = np.linalg.norm(pts[:, :, None, :] - obstacles[None, None, :, :], axis=-1).min(axis=2)
+        d = d - radius_m  # (S, T) clearance along each arc
+        clear = d.min(axis=1)
+        hit = d < cfg.safety_margin_m
+        first = np.where(hit.any(axis=1), hit.argmax(axis=1), steps)
+        t_hit = first * cfg.sim_dt_s
+        ok = (v * t_hit >= v**2 / (2 * decel_m_s2) + 1e-3) | ((v < 1e-3) & (first > 0))
+        ok &= first > 0
+    else:
+        clear = np.full(v.shape, cfg.clearance_cap_m)
+        ok = np.ones(v.shape, bool)
+    end = pts[:, -1]
+    bearing = np.arctan2(aim[1] - end[:, 1], aim[0] - end[:, 0])
+    heading = 1.0 - np.abs(wrap_angle(bearing - yaw_end)) / np.pi
+    score = (
+        cfg.heading_weight * heading
+        + cfg.clearance_weight * np.clip(clear, 0.0, cfg.clearance_cap_m) / cfg.clearance_cap_m
+        + cfg.velocity_weight * v / max(v_hi, 1e-6)
+    )
+    if not np.any(ok):
+        turn = np.sign(wrap_angle(np.arctan2(aim[1] - state[1], aim[0] - state[0]) - state[2]))
+        return np.array([0.0, w_hi if turn >= 0 else w_lo])
+    k = int(np.argmax(np.where(ok, score, -np.inf)))
+    return np.array([v[k], w[k]])
+
+
+def scan_points(
+    state: np.ndarray,
+    ranges: np.ndarray,
+    fov_rad: float,
+    max_range_m: float,
+    mount_xy: tuple[float, float] = (0.0, 0.0),
+    stride: int = 4,
+) -> np.ndarray:
+    """Lidar hits (M, 2) in W; no-hit (max-range) and non-finite beams are dropped."""
+    r = np.asarray(ranges, float)[::stride]
+    n = len(ranges)
+    ang = np.linspace(-fov_rad / 2, fov_rad / 2, n)[::stride] + state[2]
+    keep = np.isfinite(r) & (r < max_range_m - 1e-3) & (r >= 0.0)
+    c, s = np.cos(state[2]), np.sin(state[2])
+    ox = state[0] + c * mount_xy[0] - s * mount_xy[1]
+    oy = state[1] + s * mount_xy[0] + c * mount_xy[1]
+    return np.column_stack([ox + r[keep] * np.cos(ang[keep]), oy + r[keep] * np.sin(ang[keep])])
+
+
+def path_is_free(path: np.ndarray, rects: np.ndarray, circles: np.ndarray, radius: float) -> bool:
+    """True when every path point keeps ``radius`` from the walls (a test helper for plans)."""
+    return bool(np.all(min_distance(path, rects, circles) > radius))

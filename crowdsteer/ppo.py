@@ -1,0 +1,185 @@
+"""PPO maths as pure functions, and one update over a batch of samples.
+
+The paper's objective (Section 4.3, after Heess et al. 2017) is maximized per minibatch::
+
+    L = mean(ratio * A) - beta * KL[pi_old | pi] - xi * max(0, KL - 2 KL_target)^2
+
+with beta adapted after each update (doubled when KL > 1.5 KL_target, halved when
+KL < KL_target / 1.5). ``objective: clip`` uses the clipped surrogate instead. Both add a value
+loss and an entropy bonus; the losses below are to be *minimized*.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+
+@dataclass(frozen=True)
+class PPOConfig:
+    objective: str = "kl"  # "kl" (the paper's adaptive-KL penalty) or "clip"
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    lr: float = 3e-4
+    epochs: int = 4
+    minibatch: int = 256
+    clip: float = 0.2
+    kl_target: float = 0.015
+    beta_init: float = 1.0
+    xi: float = 50.0
+    value_coef: float = 0.5
+    entropy_coef: float = 1e-3
+    max_grad_norm: float = 0.5
+    normalize_advantages: bool = True
+
+
+def gae(
+    rewards: np.ndarray,
+    values: np.ndarray,
+    terminated: np.ndarray,
+    last_value: float,
+    gamma: float,
+    lam: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Generalized advantage estimates and returns of one trajectory of length T.
+
+    ``values`` (T,) are V(s_t); ``last_value`` is V(s_T) of the state after the last step, used
+    unless the last step ``terminated`` (a timeout or a cut-off rollout bootstraps). Only the
+    last entry of ``terminated`` may be true: one trajectory is one stream up to its end.
+    """
+    t_len = len(rewards)
+    adv = np.zeros(t_len)
+    next_value = 0.0 if terminated[-1] else last_value
+    running = 0.0
+    for t in reversed(range(t_len)):
+        nonterminal = 0.0 if (t == t_len - 1 and terminated[-1]) else 1.0
+        delta = rewards[t] + gamma * next_value * nonterminal - values[t]
+        running = delta + gamma * lam * nonterminal * running
+        adv[t] = running
+        next_value = values[t]
+    return adv, adv + values
+
+
+def gaussian_log_prob(mean: torch.Tensor, std: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+    """log N(action; mean, diag(std^2)) summed over action dimensions, (B,)."""
+    var = std**2
+    return (-((action - mean) ** 2) / (2 * var) - torch.log(std) - 0.5 * math.log(2 * math.pi)).sum(
+        -1
+    )
+
+
+def gaussian_entropy(std: torch.Tensor) -> torch.Tensor:
+    return (0.5 + 0.5 * math.log(2 * math.pi) + torch.log(std)).sum(-1)
+
+
+def gaussian_kl(
+    mean_old: torch.Tensor, std_old: torch.Tensor, mean: torch.Tensor, std: torch.Tensor
+) -> torch.Tensor:
+    """KL[N_old | N] per sample (B,), diagonal Gaussians."""
+    return (
+        torch.log(std / std_old) + (std_old**2 + (mean_old - mean) ** 2) / (2 * std**2) - 0.5
+    ).sum(-1)
+
+
+def kl_penalty_loss(
+    ratio: torch.Tensor,
+    adv: torch.Tensor,
+    kl: torch.Tensor,
+    beta: float,
+    xi: float,
+    kl_target: float,
+) -> torch.Tensor:
+    """Negative of the paper's objective (to minimize)."""
+    kl_mean = kl.mean()
+    hinge = torch.clamp(kl_mean - 2.0 * kl_target, min=0.0) ** 2
+    return -(ratio * adv).mean() + beta * kl_mean + xi * hinge
+
+
+def clipped_loss(ratio: torch.Tensor, adv: torch.Tensor, clip: float) -> torch.Tensor:
+    """Negative clipped surrogate (Schulman et al. 2017)."""
+    return -torch.min(ratio * adv, torch.clamp(ratio, 1 - clip, 1 + clip) * adv).mean()
+
+
+def adapt_beta(beta: float, kl: float, kl_target: float) -> float:
+    """The paper's adaptive KL coefficient, bounded to [1e-4, 1e3]."""
+    if kl > 1.5 * kl_target:
+        beta *= 2.0
+    elif kl < kl_target / 1.5:
+        beta /= 2.0
+    return float(min(max(beta, 1e-4), 1e3))
+
+
+@dataclass
+class Batch:
+    """Flat samples from all robots' trajectories (tensors, first dimension N)."""
+
+    obs: dict[str, torch.Tensor]
+    actions: torch.Tensor
+    log_probs: torch.Tensor
+    means: torch.Tensor
+    advantages: torch.Tensor
+    returns: torch.Tensor
+
+    def __len__(self) -> int:
+        return int(self.actions.shape[0])
+
+
+def obs_to_float(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """Depth is stored as uint8 levels (see crowdsteer.observation); the networks take floats."""
+    out = dict(obs)
+    if "depth" in out and out["depth"].dtype == torch.uint8:
+        from crowdsteer.observation import DEPTH_LEVELS
+
+        out["depth"] = out["depth"].float() / DEPTH_LEVELS
+    return out
+
+
+def ppo_update(
+    model, optimizer, batch: Batch, cfg: PPOConfig, beta: float, generator: torch.Generator
+) -> tuple[dict[str, float], float]:
+    """``cfg.epochs`` passes of minibatch SGD; returns (statistics, new beta)."""
+    n = len(batch)
+    adv = batch.advantages
+    if cfg.normalize_advantages and n > 1:
+        adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+    with torch.no_grad():
+        std_old = model.std().detach()
+    stats = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "kl": 0.0, "clip_frac": 0.0}
+    count = 0
+    for _ in range(cfg.epochs):
+        perm = torch.randperm(n, generator=generator)
+        for start in range(0, n, cfg.minibatch):
+            idx = perm[start : start + cfg.minibatch]
+            obs = obs_to_float({k: v[idx] for k, v in batch.obs.items()})
+            mean, value = model.heads(obs)
+            std = model.std()
+            logp = gaussian_log_prob(mean, std, batch.actions[idx])
+            ratio = torch.exp(logp - batch.log_probs[idx])
+            kl = gaussian_kl(batch.means[idx], std_old, mean, std)
+            if cfg.objective == "kl":
+                pol = kl_penalty_loss(ratio, adv[idx], kl, beta, cfg.xi, cfg.kl_target)
+            else:
+                pol = clipped_loss(ratio, adv[idx], cfg.clip)
+            vloss = 0.5 * ((value - batch.returns[idx]) ** 2).mean()
+            ent = gaussian_entropy(std)
+            loss = pol + cfg.value_coef * vloss - cfg.entropy_coef * ent
+            optimizer.zero_grad(set_to_none=True)
+            loss.backward()
+            # Clipped separately: the value gradients must not shrink the policy's.
+            torch.nn.utils.clip_grad_norm_(model.actor_parameters(), cfg.max_grad_norm)
+            torch.nn.utils.clip_grad_norm_(model.critic_parameters(), cfg.max_grad_norm)
+            optimizer.step()
+            stats["policy_loss"] += pol.item()
+            stats["value_loss"] += vloss.item()
+            stats["entropy"] += ent.item()
+            stats["kl"] += kl.mean().item()
+            stats["clip_frac"] += float(((ratio - 1).abs() > cfg.clip).float().mean())
+            count += 1
+    stats = {k: v / max(count, 1) for k, v in stats.items()}
+    if cfg.objective == "kl":
+        beta = adapt_beta(beta, stats["kl"], cfg.kl_target)
+    stats["beta"] = beta
+    return stats, beta

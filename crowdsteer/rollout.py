@@ -1,0 +1,181 @@
+"""Rollout workers: each owns its simulators (diagram + render engine) and collects samples from
+every robot of its scenes with a copy of the current policy.
+
+Determinism: an iteration's work for worker ``w`` is a pure function of (weights, seed, iteration,
+w): episodes start fresh at every iteration with seeds drawn from those numbers, and the action
+noise comes from a generator seeded the same way. That is what lets ``--resume`` continue a run
+exactly. Streams still running when the worker has its samples are cut and bootstrapped with
+V(s_T); only episodes that end inside the iteration count toward success statistics.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from crowdsteer.env import CrowdCore, EnvConfig
+from crowdsteer.networks import make_network
+from crowdsteer.observation import DEPTH_LEVELS
+from crowdsteer.ppo import gae
+from crowdsteer.reward import TERMS
+
+SEED_STRIDE = 1_000_003
+
+
+@dataclass(frozen=True)
+class WorkerTask:
+    """What one worker must do in one iteration."""
+
+    iteration: int
+    worker: int
+    steps: int  # samples to collect (robot-steps)
+    seed: int
+    gamma: float
+    gae_lambda: float
+
+
+def task_seed(task: WorkerTask) -> int:
+    return (task.seed * 7919 + task.iteration * SEED_STRIDE + task.worker * 104_729) % (2**31 - 1)
+
+
+def stack_obs(obs_list: list[dict[str, np.ndarray]], keys) -> dict[str, torch.Tensor]:
+    return {k: torch.from_numpy(np.stack([o[k] for o in obs_list])) for k in keys}
+
+
+class _Stream:
+    """One robot's trajectory inside the current episode."""
+
+    def __init__(self):
+        self.obs: list[dict[str, np.ndarray]] = []
+        self.actions, self.logp, self.means, self.values, self.rewards = [], [], [], [], []
+        self.terms = {k: 0.0 for k in TERMS}
+        self.terminated = False
+
+
+class RolloutWorker:
+    """Holds one ``CrowdCore`` per scene; ``collect`` runs one iteration's task."""
+
+    def __init__(self, env_cfgs: list[EnvConfig], method: str, torch_threads: int = 1):
+        torch.set_num_threads(torch_threads)
+        self.cores = [CrowdCore(c) for c in env_cfgs]
+        core = self.cores[0]
+        lim = core.limits
+        self.model = make_network(
+            method,
+            num_beams=core.spec.num_beams,
+            depth_shape=core.spec.depth_shape,
+            v_max=lim.v_max,
+            w_max=lim.w_max,
+        )
+        self.model.eval()
+        self.keys = self.model.input_keys
+
+    def _flush(self, s: _Stream, last_value: float, task: WorkerTask, out: dict) -> None:
+        if not s.rewards:
+            return
+        term = np.zeros(len(s.rewards), bool)
+        term[-1] = s.terminated
+        adv, ret = gae(
+            np.array(s.rewards), np.array(s.values), term, last_value, task.gamma, task.gae_lambda
+        )
+        out["obs"].extend(s.obs)
+        out["actions"].extend(s.actions)
+        out["log_probs"].extend(s.logp)
+        out["means"].extend(s.means)
+        out["advantages"].extend(adv.tolist())
+        out["returns"].extend(ret.tolist())
+
+    def collect(self, state_dict: dict, task: WorkerTask) -> dict:
+        """Samples and episode statistics for ``task`` with weights ``state_dict``."""
+        self.model.load_state_dict(state_dict)
+        gen = torch.Generator().manual_seed(task_seed(task))
+        rng = np.random.default_rng(task_seed(task))
+        out: dict = {
+            k: [] for k in ("obs", "actions", "log_probs", "means", "advantages", "returns")
+        }
+        episodes: list[dict] = []
+        collected = 0
+        sim_steps = 0
+        while collected < task.steps:
+            core = self.cores[int(rng.integers(len(self.cores)))]
+            seed = int(rng.integers(2**31 - 1))
+            obs = core.reset(seed)
+            streams = [_Stream() for _ in range(core.num_robots)]
+            while not core.all_done and collected < task.steps:
+                active = np.flatnonzero(~core.done)
+                with torch.no_grad():
+                    x = stack_obs([obs[i] for i in active], self.keys)
+                    mean, value = self.model.heads(x)
+                    std = self.model.std()
+                    act = mean + std * torch.randn(mean.shape, generator=gen)
+                    logp = _log_prob(mean, std, act)
+                actions = np.zeros((core.num_robots, 2))
+                actions[active] = act.numpy()
+                next_obs, rew, term, trunc, infos = core.step(actions)
+                sim_steps += 1
+                for j, i in enumerate(active):
+                    s = streams[i]
+                    s.obs.append(_compact(obs[i]))
+                    s.actions.append(act[j].numpy())
+                    s.logp.append(float(logp[j]))
+                    s.means.append(mean[j].numpy())
+                    s.values.append(float(value[j]))
+                    s.rewards.append(float(rew[i]))
+                    for k, v in infos[i]["reward_terms"].items():
+                        s.terms[k] += v
+                    collected += 1
+                    if term[i] or trunc[i]:
+                        s.terminated = bool(term[i])
+                        last_v = 0.0 if term[i] else self._value(next_obs[i])
+                        self._flush(s, last_v, task, out)
+                        episodes.append(
+                            {
+                                "scenario": core.scenario.name,
+                                "outcome": infos[i]["outcome"],
+                                "return": float(np.sum(s.rewards)),
+                                "length": len(s.rewards),
+                                **{k: float(v) for k, v in s.terms.items()},
+                            }
+                        )
+                        streams[i] = _Stream()
+                        streams[i].rewards = None  # finished: no more samples this episode
+                obs = next_obs
+            # The iteration's budget is spent: cut open streams and bootstrap them.
+            for i, s in enumerate(streams):
+                if s.rewards:
+                    self._flush(s, self._value(obs[i]), task, out)
+        return _pack(out, self.keys) | {"episodes": episodes, "sim_steps": sim_steps}
+
+    def _value(self, obs: dict[str, np.ndarray]) -> float:
+        with torch.no_grad():
+            return float(self.model.value(stack_obs([obs], self.keys))[0])
+
+
+def _log_prob(mean: torch.Tensor, std: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
+    from crowdsteer.ppo import gaussian_log_prob
+
+    return gaussian_log_prob(mean, std, act)
+
+
+def _compact(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Depth as uint8 levels (lossless: observations are quantized to 1/255 already)."""
+    if "depth" not in obs:
+        return obs
+    out = dict(obs)
+    out["depth"] = np.round(obs["depth"] * DEPTH_LEVELS).astype(np.uint8)
+    return out
+
+
+def _pack(out: dict, keys) -> dict:
+    n = len(out["actions"])
+    obs = {k: np.stack([o[k] for o in out["obs"]]) for k in keys} if n else {}
+    return {
+        "obs": obs,
+        "actions": np.array(out["actions"], np.float32).reshape(n, 2),
+        "log_probs": np.array(out["log_probs"], np.float32),
+        "means": np.array(out["means"], np.float32).reshape(n, 2),
+        "advantages": np.array(out["advantages"], np.float32),
+        "returns": np.array(out["returns"], np.float32),
+    }

@@ -1,0 +1,293 @@
+"""``crowdsteer train``: PPO through the curriculum stages of a training config.
+
+Per iteration: every worker collects ``steps_per_iteration / workers`` samples from its scenes
+(all robots of a scene are separate trajectory streams driven by the same policy), the learner
+runs ``ppo_update`` over all of them, then logs and (every ``checkpoint_every`` iterations and at
+each stage's end) writes ``OUT/checkpoints/latest.pt`` atomically. ``--resume`` reloads it and
+continues with the identical next iteration (see the determinism note in rollout.py).
+
+Writes into OUT: ``checkpoints/latest.pt``, ``checkpoints/stage{k}-{name}.pt`` (the weights at
+each stage's end; the next stage starts from them), ``tensorboard/``, ``metrics.csv`` and
+``reward_curve.png`` (mean episode return per iteration and stage, like the paper's Figure 6).
+"""
+
+from __future__ import annotations
+
+import csv
+import shutil
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from crowdsteer.checkpoint import CheckpointError, load_checkpoint, load_policy, save_checkpoint
+from crowdsteer.env import EnvConfig
+from crowdsteer.networks import make_network
+from crowdsteer.ppo import Batch, ppo_update
+from crowdsteer.reward import TERMS
+from crowdsteer.rollout import WorkerTask
+from crowdsteer.scenario import load_scenario
+from crowdsteer.train_config import TrainConfig, config_from_dict
+from crowdsteer.workers import make_pool
+
+OUTCOMES = ("goal", "collision", "timeout")
+
+
+def merge_results(results: list[dict]) -> Batch:
+    parts = [r for r in results if len(r["actions"])]
+    keys = parts[0]["obs"].keys()
+
+    def cat(name):
+        return torch.from_numpy(np.concatenate([r[name] for r in parts]))
+
+    obs = {k: torch.from_numpy(np.concatenate([r["obs"][k] for r in parts])) for k in keys}
+    return Batch(
+        obs, cat("actions"), cat("log_probs"), cat("means"), cat("advantages"), cat("returns")
+    )
+
+
+def episode_stats(episodes: list[dict]) -> dict[str, float]:
+    """Means over the episodes that ended inside one iteration (NaN when none did)."""
+    n = len(episodes)
+    out: dict[str, float] = {"episodes": float(n)}
+    for o in OUTCOMES:
+        out[f"{o}_rate"] = sum(e["outcome"] == o for e in episodes) / n if n else float("nan")
+    for k in ("return", "length", *TERMS):
+        out[f"ep_{k}"] = float(np.mean([e[k] for e in episodes])) if n else float("nan")
+    return out
+
+
+def write_reward_curve(history: list[dict], path: Path, title: str) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
+    stages = sorted({h["stage"] for h in history})
+    for s in stages:
+        rows = [h for h in history if h["stage"] == s and np.isfinite(h["ep_return"])]
+        if rows:
+            ax.plot(
+                [h["iteration"] for h in rows],
+                [h["ep_return"] for h in rows],
+                label=f"stage {s}: {rows[0]['stage_name']}",
+            )
+    ax.set_xlabel("iteration")
+    ax.set_ylabel("mean episode return")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    if stages:
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+class Trainer:
+    """Owns the model, optimizer, counters and outputs of one training run."""
+
+    def __init__(self, cfg: TrainConfig, out: Path, resume: bool = False, quiet: bool = False):
+        self.cfg, self.out, self.quiet = cfg, Path(out), quiet
+        self.ckpt_dir = self.out / "checkpoints"
+        self.latest = self.ckpt_dir / "latest.pt"
+        torch.manual_seed(cfg.seed)
+        first = load_scenario(cfg.stages[0].scenarios[0])
+        ls, ds, lim = first.sensors.lidar, first.sensors.depth, first.limits
+        self.net_info = {
+            "num_beams": ls.num_beams,
+            "depth_shape": [ds.height, ds.width],
+            "v_max": lim.v_max,
+            "w_max": lim.w_max,
+        }
+        self.model = make_network(
+            cfg.method,
+            num_beams=ls.num_beams,
+            depth_shape=(ds.height, ds.width),
+            v_max=lim.v_max,
+            w_max=lim.w_max,
+        )
+        self.optimizer = torch.optim.Adam(self.model.parameters(), lr=cfg.ppo.lr)
+        self.beta = cfg.ppo.beta_init
+        self.counters = {"stage": 0, "stage_iteration": 0, "iteration": 0, "env_steps": 0}
+        self.history: list[dict] = []
+        self.worker_restarts = 0
+        self._restarts_before = 0
+        if resume:
+            self._resume()
+        elif cfg.init_checkpoint:
+            init = load_policy(cfg.init_checkpoint, cfg.method)
+            self.model.load_state_dict(init.state_dict())
+
+    # -- checkpoints --------------------------------------------------------------------------
+    def payload(self) -> dict:
+        return {
+            "method": self.cfg.method,
+            "net": self.net_info,
+            "model": self.model.state_dict(),
+            "optimizer": self.optimizer.state_dict(),
+            "beta": self.beta,
+            "counters": dict(self.counters),
+            "config": self.cfg.to_dict(),
+            "history": self.history,
+            "torch_rng": torch.get_rng_state(),
+            "worker_restarts": self.worker_restarts,
+        }
+
+    def _resume(self) -> None:
+        data = load_checkpoint(self.latest)
+        if data["method"] != self.cfg.method:
+            raise CheckpointError(
+                self.latest,
+                f"holds a '{data['method']}' run, the config trains '{self.cfg.method}'",
+            )
+        stored = config_from_dict(data["config"])
+        if [s.name for s in stored.stages] != [s.name for s in self.cfg.stages]:
+            raise CheckpointError(self.latest, "its stages differ from the config's")
+        try:
+            self.model.load_state_dict(data["model"])
+            self.optimizer.load_state_dict(data["optimizer"])
+        except (RuntimeError, ValueError, KeyError) as exc:
+            raise CheckpointError(self.latest, f"does not fit this network: {exc}") from exc
+        self.beta = float(data["beta"])
+        self.counters = dict(data["counters"])
+        self.history = list(data["history"])
+        self.worker_restarts = int(data.get("worker_restarts", 0))
+        torch.set_rng_state(data["torch_rng"])
+
+    def save(self, stage_end: str | None = None) -> None:
+        save_checkpoint(self.latest, self.payload())
+        if stage_end is not None:
+            shutil.copyfile(self.latest, self.ckpt_dir / f".{stage_end}.tmp")
+            (self.ckpt_dir / f".{stage_end}.tmp").replace(self.ckpt_dir / f"{stage_end}.pt")
+
+    # -- one iteration ------------------------------------------------------------------------
+    def iteration(self, pool, stage_idx: int) -> dict:
+        cfg, stage = self.cfg, self.cfg.stages[stage_idx]
+        nw = max(1, pool.num_workers)
+        per = -(-stage.steps_per_iteration // nw)
+        it = self.counters["iteration"]
+        tasks = [
+            WorkerTask(it, w, per, cfg.seed, cfg.ppo.gamma, cfg.ppo.gae_lambda) for w in range(nw)
+        ]
+        state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}
+        t0 = time.perf_counter()
+        results = pool.run(state, tasks)
+        t1 = time.perf_counter()
+        batch = merge_results(results)
+        gen = torch.Generator().manual_seed(cfg.seed * 1_000_003 + it)
+        self.model.train()
+        stats, self.beta = ppo_update(self.model, self.optimizer, batch, cfg.ppo, self.beta, gen)
+        self.model.eval()
+        t2 = time.perf_counter()
+        n = len(batch)
+        self.counters["iteration"] += 1
+        self.counters["stage_iteration"] += 1
+        self.counters["env_steps"] += n
+        self.worker_restarts = getattr(pool, "restarts", 0) + self._restarts_before
+        episodes = [e for r in results for e in r["episodes"]]
+        row = {
+            "stage": stage_idx,
+            "stage_name": stage.name,
+            "iteration": it,
+            "env_steps": self.counters["env_steps"],
+            **episode_stats(episodes),
+            **stats,
+            "log_std_v": self.model.log_std[0].item(),
+            "log_std_w": self.model.log_std[1].item(),
+            "rollout_s": t1 - t0,
+            "update_s": t2 - t1,
+            "rollout_steps_per_s": n / max(t1 - t0, 1e-9),
+            "env_steps_per_s": n / max(t2 - t0, 1e-9),
+            "worker_restarts": self.worker_restarts,
+        }
+        self.history.append(row)
+        return row
+
+    # -- the run ------------------------------------------------------------------------------
+    def run(self) -> dict:
+        from torch.utils.tensorboard import SummaryWriter
+        from tqdm import tqdm
+
+        cfg = self.cfg
+        self.out.mkdir(parents=True, exist_ok=True)
+        writer = SummaryWriter(str(self.out / "tensorboard"), purge_step=self.counters["iteration"])
+        bar = tqdm(
+            total=cfg.total_iterations,
+            initial=self.counters["iteration"],
+            desc=cfg.method,
+            unit="it",
+            disable=self.quiet,
+        )
+        spec = make_network(cfg.method).spec
+        try:
+            while self.counters["stage"] < len(cfg.stages):
+                k = self.counters["stage"]
+                stage = cfg.stages[k]
+                if self.counters["stage_iteration"] >= stage.iterations:
+                    self._next_stage(k)
+                    continue
+                env_cfgs = [
+                    EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=cfg.reward)
+                    for s in stage.scenarios
+                ]
+                pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
+                self._restarts_before = self.worker_restarts
+                try:
+                    while self.counters["stage_iteration"] < stage.iterations:
+                        row = self.iteration(pool, k)
+                        self._log(writer, row)
+                        bar.update(1)
+                        bar.set_postfix(
+                            stage=stage.name,
+                            ret=f"{row['ep_return']:.1f}",
+                            succ=f"{row['goal_rate']:.2f}",
+                            sps=f"{row['env_steps_per_s']:.0f}",
+                        )
+                        done = self.counters["stage_iteration"] >= stage.iterations
+                        if done or self.counters["iteration"] % cfg.checkpoint_every == 0:
+                            self.save(f"stage{k}-{stage.name}" if done else None)
+                finally:
+                    pool.close()
+                self._next_stage(k)
+        finally:
+            bar.close()
+            writer.close()
+            if self.history:
+                self._write_tables()
+        return self.history[-1] if self.history else {}
+
+    def _next_stage(self, k: int) -> None:
+        self.counters["stage"] = k + 1
+        self.counters["stage_iteration"] = 0
+        self.save()
+
+    def _log(self, writer, row: dict) -> None:
+        step = row["iteration"]
+        for key, value in row.items():
+            if isinstance(value, float | int) and key not in ("stage", "iteration"):
+                if np.isfinite(value):
+                    writer.add_scalar(_tb_name(key), value, step)
+        writer.flush()
+
+    def _write_tables(self) -> None:
+        keys = list(self.history[0].keys())
+        with open(self.out / "metrics.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=keys)
+            w.writeheader()
+            for h in self.history:
+                w.writerow({k: h.get(k) for k in keys})
+        write_reward_curve(self.history, self.out / "reward_curve.png", f"{self.cfg.method} PPO")
+
+
+def _tb_name(key: str) -> str:
+    if key.startswith("ep_r_"):
+        return f"reward_terms/{key[3:]}"
+    if key.startswith("ep_") or key.endswith("_rate") or key == "episodes":
+        return f"episode/{key}"
+    if key in ("policy_loss", "value_loss", "entropy", "kl", "beta", "clip_frac", "log_std_v",
+               "log_std_w"):  # fmt: skip
+        return f"ppo/{key}"
+    return f"speed/{key}"

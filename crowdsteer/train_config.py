@@ -1,0 +1,166 @@
+"""Training configuration files (YAML): method, PPO settings, reward, and the curriculum stages.
+
+Validated at load like scenario files: an error names the file, the field and the reason.
+Shipped configs live in ``crowdsteer/configs/`` and can be named without a path.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from crowdsteer.networks import METHODS
+from crowdsteer.ppo import PPOConfig
+from crowdsteer.reward import RewardConfig
+from crowdsteer.scenario import ScenarioError, _Loader, resolve_scenario
+
+CONFIG_DIR = Path(__file__).resolve().parent / "configs"
+
+
+class ConfigError(ScenarioError):
+    """A training config that cannot be used: ``file: field: reason``."""
+
+
+@dataclass(frozen=True)
+class StageConfig:
+    name: str
+    scenarios: tuple[str, ...]  # episodes are drawn from these, one diagram each per worker
+    iterations: int
+    steps_per_iteration: int = 2048  # samples (robot-steps) per iteration, over all workers
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    method: str
+    stages: tuple[StageConfig, ...]
+    seed: int = 0
+    workers: int = 2
+    backend: str = "local"
+    checkpoint_every: int = 5
+    ppo: PPOConfig = field(default_factory=PPOConfig)
+    reward: RewardConfig = field(default_factory=RewardConfig)
+    init_checkpoint: str | None = None  # start the first stage from these weights
+    source: str = ""
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["stages"] = [asdict(s) | {"scenarios": list(s.scenarios)} for s in self.stages]
+        return d
+
+    @property
+    def total_iterations(self) -> int:
+        return sum(s.iterations for s in self.stages)
+
+
+def resolve_config(name_or_path: str | Path) -> Path:
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml") or p.exists():
+        return p
+    shipped = CONFIG_DIR / f"{name_or_path}.yaml"
+    if shipped.is_file():
+        return shipped
+    names = ", ".join(sorted(x.stem for x in CONFIG_DIR.glob("*.yaml")))
+    raise ConfigError(str(name_or_path), "", f"no such config file or shipped config ({names})")
+
+
+def _flat(ld: _Loader, cls, v: Any, f: str):
+    """A frozen dataclass of numbers, ints, bools and strings from a mapping (unknown keys fail)."""
+    defaults = cls()
+    v = ld.mapping(v, f, {x.name for x in fields(cls)})
+    kw = {}
+    for k, val in v.items():
+        kind = type(getattr(defaults, k))
+        if kind is bool:
+            kw[k] = ld.boolean(val, f"{f}.{k}")
+        elif kind is int:
+            kw[k] = ld.integer(val, f"{f}.{k}", 1, 10_000_000)
+        elif kind is str:
+            kw[k] = ld.string(val, f"{f}.{k}")
+        else:
+            kw[k] = ld.number(val, f"{f}.{k}", -1e6, 1e6)
+    return cls(**kw)
+
+
+def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -> TrainConfig:
+    path = resolve_config(name_or_path)
+    src = str(path)
+    try:
+        raw = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise ConfigError(src, "", f"cannot read: {exc}") from None
+    if not isinstance(raw, dict):
+        raise ConfigError(src, "", "the file must hold a mapping of fields")
+    raw.update(overrides or {})
+    ld = _Loader(src, path.parent)
+    ld.err = lambda f, reason: ConfigError(src, f, reason)  # type: ignore[method-assign]
+    allowed = {x.name for x in fields(TrainConfig)} - {"source"}
+    raw = ld.mapping(raw, "", allowed, {"method", "stages"})
+    method = ld.string(raw["method"], "method", METHODS)
+    if not isinstance(raw["stages"], list) or not raw["stages"]:
+        raise ConfigError(src, "stages", "expected a non-empty list of stages")
+    stages = []
+    for i, s in enumerate(raw["stages"]):
+        f = f"stages[{i}]"
+        s = ld.mapping(
+            s, f, {"name", "scenarios", "iterations", "steps_per_iteration"},
+            {"name", "scenarios", "iterations"},
+        )  # fmt: skip
+        scen = s["scenarios"]
+        if isinstance(scen, str):
+            scen = [scen]
+        if not isinstance(scen, list) or not scen:
+            raise ConfigError(src, f"{f}.scenarios", "expected a scenario name or a list of them")
+        for j, name in enumerate(scen):
+            ld.string(name, f"{f}.scenarios[{j}]")
+            try:
+                resolve_scenario(name)
+            except ScenarioError as exc:
+                raise ConfigError(src, f"{f}.scenarios[{j}]", exc.reason) from None
+        stages.append(
+            StageConfig(
+                ld.string(s["name"], f"{f}.name"),
+                tuple(scen),
+                ld.integer(s["iterations"], f"{f}.iterations", 1, 1_000_000),
+                ld.integer(
+                    s.get("steps_per_iteration", 2048), f"{f}.steps_per_iteration", 1, 10**7
+                ),
+            )
+        )
+    ppo = _flat(ld, PPOConfig, raw.get("ppo", {}), "ppo")
+    if ppo.objective not in ("kl", "clip"):
+        raise ConfigError(src, "ppo.objective", f"must be kl or clip, got {ppo.objective!r}")
+    init = raw.get("init_checkpoint")
+    return TrainConfig(
+        method=method,
+        stages=tuple(stages),
+        seed=ld.integer(raw.get("seed", 0), "seed", 0, 2**31 - 1),
+        workers=ld.integer(raw.get("workers", 2), "workers", 0, 1024),
+        backend=ld.string(raw.get("backend", "local"), "backend", ("local", "serial", "ray")),
+        checkpoint_every=ld.integer(raw.get("checkpoint_every", 5), "checkpoint_every", 1, 10**6),
+        ppo=ppo,
+        reward=_flat(ld, RewardConfig, raw.get("reward", {}), "reward"),
+        init_checkpoint=None if init is None else ld.string(init, "init_checkpoint"),
+        source=src,
+    )
+
+
+def config_from_dict(d: dict) -> TrainConfig:
+    """Rebuild a config stored in a checkpoint (plain data) without re-reading any file."""
+    return TrainConfig(
+        method=d["method"],
+        stages=tuple(
+            StageConfig(s["name"], tuple(s["scenarios"]), s["iterations"], s["steps_per_iteration"])
+            for s in d["stages"]
+        ),
+        seed=d["seed"],
+        workers=d["workers"],
+        backend=d["backend"],
+        checkpoint_every=d["checkpoint_every"],
+        ppo=PPOConfig(**d["ppo"]),
+        reward=RewardConfig(**d["reward"]),
+        init_checkpoint=d.get("init_checkpoint"),
+        source=d.get("source", ""),
+    )

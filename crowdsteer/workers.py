@@ -1,0 +1,230 @@
+"""Where rollout workers run: in this process, in local processes, or as Ray actors.
+
+Every pool has ``run(state_dict, tasks) -> results`` and ``close()``. The process and Ray pools
+detect a worker that dies or exceeds ``timeout_s``, replace it, rerun its task (tasks are
+deterministic, so the rerun gives the same samples) and count the event in ``restarts``.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import time
+import warnings
+from typing import Any
+
+from crowdsteer.env import EnvConfig
+from crowdsteer.rollout import RolloutWorker, WorkerTask
+
+MAX_RETRIES = 3
+
+
+class WorkerFailure(RuntimeError):
+    pass
+
+
+class SerialPool:
+    """One worker in this process (tests, debugging, ``--workers 0``)."""
+
+    def __init__(self, env_cfgs: list[EnvConfig], method: str, num_workers: int = 1, **_: Any):
+        self.worker = RolloutWorker(env_cfgs, method, torch_threads=1)
+        self.num_workers = max(1, num_workers)
+        self.restarts = 0
+
+    def run(self, state_dict: dict, tasks: list[WorkerTask]) -> list[dict]:
+        return [self.worker.collect(state_dict, t) for t in tasks]
+
+    def close(self) -> None:
+        pass
+
+
+def _worker_main(conn, env_cfgs, method) -> None:
+    worker = RolloutWorker(env_cfgs, method, torch_threads=1)
+    conn.send(("ready", None))
+    while True:
+        msg = conn.recv()
+        if msg is None:
+            return
+        state_dict, task = msg
+        conn.send(("ok", worker.collect(state_dict, task)))
+
+
+class ProcessPool:
+    """``num_workers`` local processes (spawned: each builds its own diagram and VTK engine)."""
+
+    def __init__(
+        self,
+        env_cfgs: list[EnvConfig],
+        method: str,
+        num_workers: int = 2,
+        timeout_s: float = 900.0,
+        **_: Any,
+    ):
+        self._ctx = mp.get_context("spawn")
+        self._args = (env_cfgs, method)
+        self.num_workers = num_workers
+        self.timeout_s = timeout_s
+        self.restarts = 0
+        self._procs: list = [None] * num_workers
+        self._conns: list = [None] * num_workers
+        for w in range(num_workers):
+            self._start(w)
+        for w in range(num_workers):
+            self._wait_ready(w)
+
+    def _start(self, w: int) -> None:
+        parent, child = self._ctx.Pipe()
+        p = self._ctx.Process(target=_worker_main, args=(child, *self._args), daemon=True)
+        p.start()
+        child.close()
+        self._procs[w], self._conns[w] = p, parent
+
+    def _wait_ready(self, w: int) -> None:
+        if not self._conns[w].poll(self.timeout_s):
+            raise WorkerFailure(f"rollout worker {w} did not start within {self.timeout_s:g} s")
+        try:
+            self._conns[w].recv()
+        except EOFError as exc:
+            raise WorkerFailure(f"rollout worker {w} died while starting") from exc
+
+    def _replace(self, w: int, why: str) -> None:
+        self.restarts += 1
+        warnings.warn(f"rollout worker {w} {why}; replacing it", RuntimeWarning, stacklevel=3)
+        p = self._procs[w]
+        if p is not None and p.is_alive():
+            p.kill()
+        if p is not None:
+            p.join(5)
+        self._start(w)
+        self._wait_ready(w)
+
+    def _receive(self, w: int, deadline: float):
+        conn, p = self._conns[w], self._procs[w]
+        while time.monotonic() < deadline:
+            if conn.poll(0.2):
+                try:
+                    return conn.recv()[1]
+                except (EOFError, OSError):
+                    return None
+            if not p.is_alive():
+                return None
+        return None
+
+    def run(self, state_dict: dict, tasks: list[WorkerTask]) -> list[dict]:
+        results: list = [None] * len(tasks)
+        pending = list(range(len(tasks)))
+        for _attempt in range(MAX_RETRIES + 1):
+            # Tasks go out round-robin, at most one in flight per worker.
+            for start in range(0, len(pending), self.num_workers):
+                chunk = pending[start : start + self.num_workers]
+                for w, ti in enumerate(chunk):
+                    try:
+                        self._conns[w].send((state_dict, tasks[ti]))
+                    except (BrokenPipeError, OSError):
+                        pass  # detected as a dead worker below
+                deadline = time.monotonic() + self.timeout_s
+                for w, ti in enumerate(chunk):
+                    res = self._receive(w, deadline)
+                    if res is None:
+                        alive = self._procs[w].is_alive()
+                        self._replace(w, "hung" if alive else "died")
+                    else:
+                        results[ti] = res
+            pending = [i for i, r in enumerate(results) if r is None]
+            if not pending:
+                return results
+        raise WorkerFailure(f"tasks {pending} failed {MAX_RETRIES + 1} times")
+
+    def kill_worker(self, w: int) -> None:
+        """Fault injection for tests: kill worker ``w`` abruptly."""
+        self._procs[w].kill()
+        self._procs[w].join(5)
+
+    def close(self) -> None:
+        for w, conn in enumerate(self._conns):
+            try:
+                conn.send(None)
+            except (BrokenPipeError, OSError):
+                pass
+            p = self._procs[w]
+            p.join(5)
+            if p.is_alive():
+                p.kill()
+
+
+class RayPool:
+    """The same workers as Ray actors on an existing cluster (``address``) or a local one."""
+
+    def __init__(
+        self,
+        env_cfgs: list[EnvConfig],
+        method: str,
+        num_workers: int = 2,
+        timeout_s: float = 900.0,
+        address: str | None = None,
+        **_: Any,
+    ):
+        try:
+            import ray
+        except ImportError as exc:
+            raise WorkerFailure("--backend ray needs Ray: pip install 'ray>=2.9'") from exc
+        self._ray = ray
+        if not ray.is_initialized():
+            # Dashboard off; a local cluster binds to localhost only.
+            kwargs = {"include_dashboard": False, "log_to_driver": False}
+            if address:
+                ray.init(address=address, **kwargs)
+            else:
+                ray.init(num_cpus=max(num_workers, 1), _node_ip_address="127.0.0.1", **kwargs)
+        self._actor_cls = ray.remote(num_cpus=1)(RolloutWorker)
+        self._args = (env_cfgs, method)
+        self.num_workers = num_workers
+        self.timeout_s = timeout_s
+        self.restarts = 0
+        self.actors = [self._actor_cls.remote(*self._args) for _ in range(num_workers)]
+
+    def run(self, state_dict: dict, tasks: list[WorkerTask]) -> list[dict]:
+        ray = self._ray
+        ref = ray.put(state_dict)
+        results: list = [None] * len(tasks)
+        pending = list(range(len(tasks)))
+        for _attempt in range(MAX_RETRIES + 1):
+            for start in range(0, len(pending), self.num_workers):
+                chunk = pending[start : start + self.num_workers]
+                futures = [
+                    self.actors[w].collect.remote(ref, tasks[ti]) for w, ti in enumerate(chunk)
+                ]
+                for w, (ti, fut) in enumerate(zip(chunk, futures, strict=True)):
+                    try:
+                        results[ti] = ray.get(fut, timeout=self.timeout_s)
+                    except (ray.exceptions.RayActorError, ray.exceptions.GetTimeoutError) as exc:
+                        self.restarts += 1
+                        warnings.warn(
+                            f"ray rollout worker {w} failed ({type(exc).__name__}); replacing it",
+                            RuntimeWarning,
+                            stacklevel=2,
+                        )
+                        ray.kill(self.actors[w])
+                        self.actors[w] = self._actor_cls.remote(*self._args)
+            pending = [i for i, r in enumerate(results) if r is None]
+            if not pending:
+                return results
+        raise WorkerFailure(f"tasks {pending} failed {MAX_RETRIES + 1} times")
+
+    def kill_worker(self, w: int) -> None:
+        self._ray.kill(self.actors[w])
+
+    def close(self) -> None:
+        for a in self.actors:
+            self._ray.kill(a)
+
+
+def make_pool(backend: str, env_cfgs: list[EnvConfig], method: str, num_workers: int, **kw):
+    if backend == "local":
+        if num_workers <= 0:
+            return SerialPool(env_cfgs, method, 1)
+        return ProcessPool(env_cfgs, method, num_workers, **kw)
+    if backend == "serial":
+        return SerialPool(env_cfgs, method, num_workers)
+    if backend == "ray":
+        return RayPool(env_cfgs, method, max(1, num_workers), **kw)
+    raise ValueError(f"unknown backend '{backend}'; available: local, serial, ray")
