@@ -125,6 +125,61 @@ def _cmd_train(args: argparse.Namespace) -> int:
     return 0
 
 
+def _parse_list(text: str, what: str) -> list[str]:
+    items = [t.strip() for t in text.split(",") if t.strip()]
+    if not items:
+        raise ValueError(f"--{what} needs at least one name")
+    return items
+
+
+def _cmd_evaluate(args: argparse.Namespace) -> int:
+    from crowdsteer.checkpoint import load_policy
+    from crowdsteer.evaluate import evaluate
+    from crowdsteer.methods import parse_method
+    from crowdsteer.scenario import load_scenario
+
+    if args.ablation == "oscillation":
+        methods = _parse_list(args.methods or "crowdsteer-cpu,crowdsteer-no-osc", "methods")
+        scenarios = _parse_list(args.scenarios or "empty,static-obstacle", "scenarios")
+    else:
+        methods = _parse_list(args.methods or "dwa,lidar,depth,crowdsteer-cpu", "methods")
+        scenarios = _parse_list(
+            args.scenarios or "narrow-static,narrow-ped,occluded-ped,dense-ped", "scenarios"
+        )
+    if args.episodes < 1:
+        raise ValueError("--episodes must be >= 1")
+    checkpoints = {}
+    for item in args.checkpoint or []:
+        if "=" not in item:
+            raise ValueError(f"--checkpoint takes METHOD=PATH, got '{item}'")
+        m, path = item.split("=", 1)
+        checkpoints[m] = path
+    # Validate everything before any episode runs or any file is written.
+    for s in scenarios:
+        load_scenario(s)
+    for m in methods:
+        choice = parse_method(m, checkpoints.get(m))
+        if choice.kind == "policy":
+            load_policy(choice.checkpoint, choice.architecture)
+    if args.trajectories is not None and not Path(args.trajectories).is_file():
+        raise ScenarioError(str(args.trajectories), "--trajectories", "no such file")
+    out = Path(args.out)
+    summary = evaluate(
+        methods, scenarios, args.episodes, args.seed, out, args.workers, checkpoints,
+        str(args.trajectories) if args.trajectories else None, args.resume, not args.no_replays,
+    )  # fmt: skip
+    for m in methods:
+        for s in scenarios:
+            c = summary[m][s]
+            print(
+                f"{m:>18} {s:<16} success {c['success_rate']['mean']:.2f} "
+                f"collision {c['collision_rate']['mean']:.2f} "
+                f"time {c['time_s']['mean']:.1f} s  path {c['path_length_m']['mean']:.2f} m"
+            )
+    print(f"wrote {out / 'summary.json'}, {out / 'results.csv'}, {out / 'table1.md'}")
+    return 0
+
+
 def _cmd_export(args: argparse.Namespace) -> int:
     from crowdsteer.export import export_onnx
     from crowdsteer.methods import parse_method
@@ -201,6 +256,20 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--ray-address", help="Ray cluster address (default: start a local one)")
     s.add_argument("--seed", type=int)
     s.set_defaults(func=_cmd_train)
+
+    s = sub.add_parser("evaluate", help="methods x scenarios, same seeds; tables and plots")
+    s.add_argument("--methods", help="comma-separated (default dwa,lidar,depth,crowdsteer-cpu)")
+    s.add_argument("--scenarios", help="comma-separated (default the paper's four)")
+    s.add_argument("--episodes", type=int, default=30)
+    s.add_argument("--seed", type=int, default=1000)
+    s.add_argument("--out", required=True, type=Path)
+    s.add_argument("--workers", type=int, default=2, help="parallel processes")
+    s.add_argument("--checkpoint", action="append", help="METHOD=PATH (repeatable)")
+    s.add_argument("--ablation", choices=["oscillation"], help="Table 2 defaults")
+    s.add_argument("--trajectories", type=Path, help="ETH/UCY file for the replay scenario")
+    s.add_argument("--resume", action="store_true", help="run only the missing episodes")
+    s.add_argument("--no-replays", action="store_true", help="skip the Meshcat HTML replays")
+    s.set_defaults(func=_cmd_evaluate)
 
     s = sub.add_parser("export", help="write a policy's mean-action network as ONNX")
     s.add_argument("--method", default="crowdsteer-cpu")

@@ -122,6 +122,7 @@ class CrowdCore:
     def reset(self, seed: int) -> list[dict[str, np.ndarray]]:
         """Start episode ``seed``; returns one observation per robot."""
         episode = self.world.sample(seed)
+        self.episode = episode
         self.episode_seed = seed
         self.world.reset(self.ctx, episode)
         self.sim.Initialize()
@@ -202,6 +203,11 @@ class CrowdCore:
     @property
     def robot_states(self) -> np.ndarray:
         return self._last[0]
+
+    @property
+    def raw_readings(self) -> tuple[np.ndarray, np.ndarray, list[np.ndarray]]:
+        """(states (R, 5), targets (R, 2), lidar ranges per robot) of the current step."""
+        return self._last
 
 
 def _spaces(spec: ObservationSpec):

@@ -195,6 +195,72 @@ def scan_points(
     return np.column_stack([ox + r[keep] * np.cos(ang[keep]), oy + r[keep] * np.sin(ang[keep])])
 
 
+@dataclass(frozen=True)
+class DwaParams:
+    """Everything DWA needs about one robot and its lidar (units: m, s, rad)."""
+
+    grid: Grid
+    v_min: float
+    v_max: float
+    w_max: float
+    radius_m: float
+    accel_m_s2: float
+    alpha_rad_s2: float
+    lidar_fov_rad: float
+    lidar_max_range_m: float
+    lidar_mount_xy: tuple[float, float]
+    dt: float = 0.1
+    cfg: DwaConfig = DwaConfig()
+
+
+def plan_route(grid: Grid, start: np.ndarray, targets: np.ndarray) -> np.ndarray:
+    """A* through ``targets`` in order; a leg with no path falls back to a straight line."""
+    pts, cur = [np.asarray(start, float)[None]], np.asarray(start, float)
+    for t in np.asarray(targets, float).reshape(-1, 2):
+        leg = astar(grid, cur, t)
+        pts.append(leg if leg is not None else np.array([cur, t]))
+        pts.append(t[None])
+        cur = t
+    return np.vstack(pts)
+
+
+def path_length_astar(grid: Grid, start: np.ndarray, targets: np.ndarray) -> float:
+    """Length (m) of the shortest grid path through ``targets``; inf if a leg has none."""
+    total, cur = 0.0, np.asarray(start, float)
+    for t in np.asarray(targets, float).reshape(-1, 2):
+        leg = astar(grid, cur, t)
+        if leg is None:
+            return float("inf")
+        pts = np.vstack([cur[None], leg[1:-1], t[None]]) if len(leg) > 2 else np.array([cur, t])
+        total += float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+        cur = t
+    return total
+
+
+def dwa_control(
+    state: np.ndarray, target: np.ndarray, ranges: np.ndarray, path: np.ndarray, p: DwaParams
+) -> np.ndarray:
+    """One DWA step: aim along the global ``path``, score arcs against the scan, clip to limits."""
+    state = np.asarray(state, float)
+    target = np.asarray(target, float)
+    if len(path) == 0:
+        path = np.array([state[:2], target])
+    cfg = p.cfg
+    aim = lookahead_point(path, state[:2], cfg.lookahead_m)
+    if np.linalg.norm(target - state[:2]) < cfg.lookahead_m:
+        aim = target
+    obstacles = scan_points(state, ranges, p.lidar_fov_rad, p.lidar_max_range_m, p.lidar_mount_xy)
+    v, w = (state[3], state[4]) if np.all(np.isfinite(state[3:5])) else (0.0, 0.0)
+    window = (
+        max(p.v_min, v - p.accel_m_s2 * p.dt),
+        min(p.v_max, v + p.accel_m_s2 * p.dt),
+        max(-p.w_max, w - p.alpha_rad_s2 * p.dt),
+        min(p.w_max, w + p.alpha_rad_s2 * p.dt),
+    )
+    cmd = dwa_command(state, obstacles, aim, p.radius_m, window, cfg, p.accel_m_s2)
+    return np.array([np.clip(cmd[0], p.v_min, p.v_max), np.clip(cmd[1], -p.w_max, p.w_max)])
+
+
 def path_is_free(path: np.ndarray, rects: np.ndarray, circles: np.ndarray, radius: float) -> bool:
     """True when every path point keeps ``radius`` from the walls (a test helper for plans)."""
     return bool(np.all(min_distance(path, rects, circles) > radius))

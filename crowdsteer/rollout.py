@@ -34,6 +34,8 @@ class WorkerTask:
     seed: int
     gamma: float
     gae_lambda: float
+    kind: str = "ppo"  # "ppo": policy samples; "demo": expert (DWA) demonstrations
+    action_noise: float = 0.3  # demo: executed = expert + noise (fraction of limits); labels clean
 
 
 def task_seed(task: WorkerTask) -> int:
@@ -89,6 +91,10 @@ class RolloutWorker:
 
     def collect(self, state_dict: dict, task: WorkerTask) -> dict:
         """Samples and episode statistics for ``task`` with weights ``state_dict``."""
+        if task.kind == "demo":
+            from crowdsteer.imitation import demonstrate
+
+            return demonstrate(self.cores, self.keys, task)
         self.model.load_state_dict(state_dict)
         gen = torch.Generator().manual_seed(task_seed(task))
         rng = np.random.default_rng(task_seed(task))

@@ -223,6 +223,8 @@ class Trainer:
         )
         spec = make_network(cfg.method).spec
         try:
+            if cfg.pretrain.steps > 0 and not self.counters.get("pretrained"):
+                self._pretrain(spec, writer)
             while self.counters["stage"] < len(cfg.stages):
                 k = self.counters["stage"]
                 stage = cfg.stages[k]
@@ -258,6 +260,47 @@ class Trainer:
             if self.history:
                 self._write_tables()
         return self.history[-1] if self.history else {}
+
+    def _pretrain(self, spec, writer) -> None:
+        """Behaviour cloning of DWA (optional warm start, see crowdsteer/imitation.py)."""
+        from crowdsteer.imitation import behaviour_cloning
+
+        cfg, pre = self.cfg, self.cfg.pretrain
+        scenarios = pre.scenarios or cfg.stages[0].scenarios
+        env_cfgs = [
+            EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=cfg.reward) for s in scenarios
+        ]
+        pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
+        nw = max(1, pool.num_workers)
+        tasks = [
+            WorkerTask(-1, w, -(-pre.steps // nw), cfg.seed, cfg.ppo.gamma, cfg.ppo.gae_lambda,
+                       kind="demo", action_noise=pre.action_noise)
+            for w in range(nw)
+        ]  # fmt: skip
+        t0 = time.perf_counter()
+        try:
+            results = pool.run({k: v.clone() for k, v in self.model.state_dict().items()}, tasks)
+        finally:
+            pool.close()
+        batch = merge_results(results)
+        losses = behaviour_cloning(
+            self.model, batch.obs, batch.actions, pre.epochs, pre.lr, pre.minibatch, cfg.seed
+        )
+        for e, loss in enumerate(losses):
+            writer.add_scalar("pretrain/bc_loss", loss, e)
+        episodes = [e for r in results for e in r["episodes"]]
+        self.counters["pretrained"] = 1
+        self.counters["pretrain_samples"] = len(batch)
+        self.pretrain_info = {
+            "samples": len(batch),
+            "expert_success": sum(e["outcome"] == "goal" for e in episodes) / max(len(episodes), 1),
+            "bc_loss_first_last": [losses[0], losses[-1]],
+            "seconds": time.perf_counter() - t0,
+        }
+        self.save()
+        shutil.copyfile(self.latest, self.ckpt_dir / "pretrained.pt")
+        if not self.quiet:
+            print(f"pretrain: {self.pretrain_info}")
 
     def _next_stage(self, k: int) -> None:
         self.counters["stage"] = k + 1

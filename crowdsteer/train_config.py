@@ -33,6 +33,18 @@ class StageConfig:
 
 
 @dataclass(frozen=True)
+class PretrainConfig:
+    """Behaviour cloning of the DWA planner before PPO; ``steps: 0`` (default) disables it."""
+
+    steps: int = 0
+    epochs: int = 20
+    lr: float = 1e-3
+    minibatch: int = 256
+    action_noise: float = 0.3
+    scenarios: tuple[str, ...] = ()  # default: the first stage's
+
+
+@dataclass(frozen=True)
 class TrainConfig:
     method: str
     stages: tuple[StageConfig, ...]
@@ -43,11 +55,13 @@ class TrainConfig:
     ppo: PPOConfig = field(default_factory=PPOConfig)
     reward: RewardConfig = field(default_factory=RewardConfig)
     init_checkpoint: str | None = None  # start the first stage from these weights
+    pretrain: PretrainConfig = field(default_factory=PretrainConfig)
     source: str = ""
 
     def to_dict(self) -> dict:
         d = asdict(self)
         d["stages"] = [asdict(s) | {"scenarios": list(s.scenarios)} for s in self.stages]
+        d["pretrain"]["scenarios"] = list(self.pretrain.scenarios)
         return d
 
     @property
@@ -57,7 +71,9 @@ class TrainConfig:
 
 def resolve_config(name_or_path: str | Path) -> Path:
     p = Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or p.exists():
+    if p.suffix in (".yaml", ".yml") or p.is_file():
+        if not p.is_file():
+            raise ConfigError(str(p), "", "config file not found")
         return p
     shipped = CONFIG_DIR / f"{name_or_path}.yaml"
     if shipped.is_file():
@@ -133,6 +149,21 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     if ppo.objective not in ("kl", "clip"):
         raise ConfigError(src, "ppo.objective", f"must be kl or clip, got {ppo.objective!r}")
     init = raw.get("init_checkpoint")
+    pre_raw = ld.mapping(
+        raw.get("pretrain", {}), "pretrain", {x.name for x in fields(PretrainConfig)}
+    )
+    pre_scen = pre_raw.pop("scenarios", [])
+    if not isinstance(pre_scen, list):
+        raise ConfigError(src, "pretrain.scenarios", "expected a list of scenario names")
+    for j, name in enumerate(pre_scen):
+        ld.string(name, f"pretrain.scenarios[{j}]")
+        try:
+            resolve_scenario(name)
+        except ScenarioError as exc:
+            raise ConfigError(src, f"pretrain.scenarios[{j}]", exc.reason) from None
+    pre = _flat(ld, PretrainConfig, {"steps": 1, **pre_raw}, "pretrain")
+    pre = PretrainConfig(**{**asdict(pre), "steps": int(pre_raw.get("steps", 0)),
+                            "scenarios": tuple(pre_scen)})  # fmt: skip
     return TrainConfig(
         method=method,
         stages=tuple(stages),
@@ -143,6 +174,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
         ppo=ppo,
         reward=_flat(ld, RewardConfig, raw.get("reward", {}), "reward"),
         init_checkpoint=None if init is None else ld.string(init, "init_checkpoint"),
+        pretrain=pre,
         source=src,
     )
 
@@ -162,5 +194,11 @@ def config_from_dict(d: dict) -> TrainConfig:
         ppo=PPOConfig(**d["ppo"]),
         reward=RewardConfig(**d["reward"]),
         init_checkpoint=d.get("init_checkpoint"),
+        pretrain=PretrainConfig(
+            **{
+                **d.get("pretrain", {}),
+                "scenarios": tuple(d.get("pretrain", {}).get("scenarios", ())),
+            }
+        ),
         source=d.get("source", ""),
     )

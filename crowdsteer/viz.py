@@ -9,6 +9,20 @@ import numpy as np
 ROBOT_COLORS = ("#1f5fbf", "#d9822b", "#2a9d4b", "#9b3fbf", "#c0392b", "#16a0a0")
 
 
+def draw_static_map(ax, static_map: tuple[np.ndarray, np.ndarray]) -> None:
+    """Walls and obstacles (grey) of a static footprint onto matplotlib axes."""
+    from matplotlib.patches import Circle, Polygon
+
+    rects, circles = static_map
+    for cx, cy, yaw, hx, hy in rects:
+        c, s = np.cos(yaw), np.sin(yaw)
+        corners = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
+        pts = corners @ np.array([[c, s], [-s, c]]) + [cx, cy]
+        ax.add_patch(Polygon(pts, closed=True, color="#888888"))
+    for cx, cy, r in circles:
+        ax.add_patch(Circle((cx, cy), r, color="#888888"))
+
+
 def plot_trajectories(
     static_map: tuple[np.ndarray, np.ndarray],
     episodes: list,
@@ -22,17 +36,9 @@ def plot_trajectories(
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from matplotlib.patches import Circle, Polygon
 
     fig, ax = plt.subplots(figsize=(8, 6), dpi=110)
-    rects, circles = static_map
-    for cx, cy, yaw, hx, hy in rects:
-        c, s = np.cos(yaw), np.sin(yaw)
-        corners = np.array([[-hx, -hy], [hx, -hy], [hx, hy], [-hx, hy]])
-        pts = corners @ np.array([[c, s], [-s, c]]) + [cx, cy]
-        ax.add_patch(Polygon(pts, closed=True, color="#888888"))
-    for cx, cy, r in circles:
-        ax.add_patch(Circle((cx, cy), r, color="#888888"))
+    draw_static_map(ax, static_map)
     xs, ys = [], []
     for e_i, ep in enumerate(episodes):
         for j in range(ep.agents.shape[1]):

@@ -1,0 +1,86 @@
+"""Optional warm start: behaviour cloning of the DWA planner before PPO.
+
+The issue allows it to fit the 2-core CPU budget; the pure-PPO path stays the default of the
+paper's configs, and a model card says which was used. Demonstrations follow DART (Laskey et al.
+2017): the executed action is the expert's plus Gaussian noise, so the data covers the states a
+slightly wrong policy visits, while the label stays the expert's clean action.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from crowdsteer.planning import dwa_control, plan_route
+from crowdsteer.systems.dwa import dwa_params
+
+
+def demonstrate(cores: list, keys: tuple[str, ...], task) -> dict:
+    """Expert samples (obs, action) from ``cores``' scenes; same output layout as ``collect``."""
+    from crowdsteer.rollout import _compact, _pack, task_seed
+
+    rng = np.random.default_rng(task_seed(task))
+    params = {id(c): [dwa_params(c.scenario, i, c.world.static_map) for i in range(c.num_robots)]
+              for c in cores}  # fmt: skip
+    out: dict = {k: [] for k in ("obs", "actions", "log_probs", "means", "advantages", "returns")}
+    episodes: list[dict] = []
+    collected = 0
+    while collected < task.steps:
+        core = cores[int(rng.integers(len(cores)))]
+        obs = core.reset(int(rng.integers(2**31 - 1)))
+        ep = core.episode
+        p = params[id(core)]
+        paths = [
+            plan_route(p[i].grid, ep.robot_poses[i][:2], ep.targets[i])
+            for i in range(core.num_robots)
+        ]  # noqa: E501
+        while not core.all_done and collected < task.steps:
+            states, targets, ranges = core.raw_readings
+            active = np.flatnonzero(~core.done)
+            expert = np.zeros((core.num_robots, 2))
+            for i in active:
+                expert[i] = dwa_control(states[i], targets[i], ranges[i], paths[i], p[i])
+                out["obs"].append(_compact(obs[i]))
+                out["actions"].append(expert[i].copy())
+                collected += 1
+            scale = np.array([core.limits.v_max, core.limits.w_max])
+            executed = expert + rng.normal(0.0, task.action_noise, expert.shape) * scale
+            obs, _, term, trunc, infos = core.step(executed)
+            for i in active:
+                if term[i] or trunc[i]:
+                    episodes.append(
+                        {"scenario": core.scenario.name, "outcome": infos[i]["outcome"]}
+                    )
+    n = len(out["actions"])
+    out["log_probs"] = out["advantages"] = out["returns"] = [0.0] * n
+    out["means"] = out["actions"]
+    return _pack(out, keys) | {"episodes": episodes, "sim_steps": n}
+
+
+def behaviour_cloning(
+    model, obs: dict[str, torch.Tensor], actions: torch.Tensor, epochs: int, lr: float,
+    minibatch: int, seed: int,
+) -> list[float]:  # fmt: skip
+    """Fit the policy mean to expert ``actions`` (MSE in units of the action limits)."""
+    from crowdsteer.ppo import obs_to_float
+
+    gen = torch.Generator().manual_seed(seed)
+    opt = torch.optim.Adam(model.actor_parameters(), lr=lr)
+    scale = model.action_scale
+    n = actions.shape[0]
+    losses = []
+    model.train()
+    for _ in range(epochs):
+        perm = torch.randperm(n, generator=gen)
+        total = 0.0
+        for s in range(0, n, minibatch):
+            idx = perm[s : s + minibatch]
+            pred = model.mean(obs_to_float({k: v[idx] for k, v in obs.items()}))
+            loss = (((pred - actions[idx]) / scale) ** 2).mean()
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            opt.step()
+            total += loss.item() * len(idx)
+        losses.append(total / n)
+    model.eval()
+    return losses
