@@ -22,6 +22,7 @@ class Grid:
     xs: np.ndarray
     ys: np.ndarray
     resolution: float
+    cost: np.ndarray | None = None  # (nx, ny) >= 1: multiplier of a step into the cell
 
     def index(self, p: np.ndarray) -> tuple[int, int]:
         i = int(np.clip(np.rint((p[0] - self.xs[0]) / self.resolution), 0, len(self.xs) - 1))
@@ -41,8 +42,13 @@ def occupancy_grid(
 ) -> Grid:
     """Grid over ``bounds`` (x0, x1, y0, y1) with obstacles inflated by ``inflate_m``."""
     dist, xs, ys = clearance_grid(rects, circles, bounds, resolution)
-    return Grid(dist <= inflate_m, xs, ys, resolution)
+    # Costmap-style inflation cost: steps near walls cost more, so plans run down gap centres.
+    cost = 1.0 + COST_GAIN * np.clip((COST_RANGE_M - (dist - inflate_m)) / COST_RANGE_M, 0.0, 1.0)
+    return Grid(dist <= inflate_m, xs, ys, resolution, cost)
 
+
+COST_GAIN = 4.0
+COST_RANGE_M = 0.4
 
 _MOVES = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
 
@@ -71,7 +77,8 @@ def astar(grid: Grid, start: np.ndarray, goal: np.ndarray) -> np.ndarray | None:
             n = (cur[0] + di, cur[1] + dj)
             if not (0 <= n[0] < nx and 0 <= n[1] < ny) or (grid.blocked[n] and n != g):
                 continue
-            nc = c + (1.4142135 if di and dj else 1.0)
+            step = 1.4142135 if di and dj else 1.0
+            nc = c + step * (grid.cost[n] if grid.cost is not None else 1.0)
             if nc < cost.get(n, np.inf):
                 cost[n] = nc
                 came[n] = cur
@@ -89,10 +96,13 @@ def lookahead_point(path: np.ndarray, xy: np.ndarray, distance_m: float) -> np.n
     return path[min(k + j, len(path) - 1)]
 
 
+MIN_CLEARANCE_M = 0.01  # no arc may come closer than this, whatever the robot's situation
+
+
 @dataclass(frozen=True)
 class DwaConfig:
     horizon_s: float = 2.0
-    sim_dt_s: float = 0.2
+    sim_dt_s: float = 0.1
     v_samples: int = 7
     w_samples: int = 15
     heading_weight: float = 1.0
@@ -100,7 +110,8 @@ class DwaConfig:
     velocity_weight: float = 0.4
     clearance_cap_m: float = 1.0
     safety_margin_m: float = 0.05
-    lookahead_m: float = 1.2
+    lookahead_m: float = 0.8
+    path_weight: float = 2.0  # per metre between an arc's end and the global path (ROS path bias)
 
 
 def rollout_arcs(state: np.ndarray, v: np.ndarray, w: np.ndarray, cfg: DwaConfig) -> np.ndarray:
@@ -132,6 +143,8 @@ def dwa_command(
     window: tuple[float, float, float, float],
     cfg: DwaConfig,
     decel_m_s2: float = 1.0,
+    path: np.ndarray | None = None,
+    static_map: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """Best admissible (v, w) in ``window`` (v_lo, v_hi, w_lo, w_hi) toward ``aim``.
 
@@ -149,11 +162,21 @@ def dwa_command(
     v, w = vv.ravel(), ww.ravel()
     pts, yaw_end = rollout_arcs(state, v, w, cfg)
     steps = pts.shape[1]
+    d = np.full(pts.shape[:2], np.inf)
+    now = np.inf
     if obstacles.shape[0]:
         d = np.linalg.norm(pts[:, :, None, :] - obstacles[None, None, :, :], axis=-1).min(axis=2)
         d = d - radius_m  # (S, T) clearance along each arc
+        now = float(np.min(np.linalg.norm(obstacles - state[:2], axis=1))) - radius_m
+    if static_map is not None:
+        # The costmap's static layer: walls the scan cannot see (behind the 240 deg field of view).
+        ds = min_distance(pts.reshape(-1, 2), *static_map).reshape(d.shape) - radius_m
+        d = np.minimum(d, ds)
+        now = min(now, float(min_distance(state[None, :2], *static_map)[0]) - radius_m)
+    if np.isfinite(now):
         clear = d.min(axis=1)
-        hit = d < cfg.safety_margin_m
+        # Already inside the margin (e.g. squeezed in a gap): arcs that get no closer are allowed.
+        hit = (d < min(cfg.safety_margin_m, now - 0.002)) | (d < MIN_CLEARANCE_M)
         first = np.where(hit.any(axis=1), hit.argmax(axis=1), steps)
         t_hit = first * cfg.sim_dt_s
         ok = (v * t_hit >= v**2 / (2 * decel_m_s2) + 1e-3) | ((v < 1e-3) & (first > 0))
@@ -169,6 +192,9 @@ def dwa_command(
         + cfg.clearance_weight * np.clip(clear, 0.0, cfg.clearance_cap_m) / cfg.clearance_cap_m
         + cfg.velocity_weight * v / max(v_hi, 1e-6)
     )
+    if path is not None and len(path):
+        off = np.linalg.norm(end[:, None, :] - path[None, :, :], axis=-1).min(axis=1)
+        score = score - cfg.path_weight * off
     if not np.any(ok):
         turn = np.sign(wrap_angle(np.arctan2(aim[1] - state[1], aim[0] - state[0]) - state[2]))
         return np.array([0.0, w_hi if turn >= 0 else w_lo])
@@ -182,7 +208,7 @@ def scan_points(
     fov_rad: float,
     max_range_m: float,
     mount_xy: tuple[float, float] = (0.0, 0.0),
-    stride: int = 4,
+    stride: int = 2,
 ) -> np.ndarray:
     """Lidar hits (M, 2) in W; no-hit (max-range) and non-finite beams are dropped."""
     r = np.asarray(ranges, float)[::stride]
@@ -211,6 +237,7 @@ class DwaParams:
     lidar_mount_xy: tuple[float, float]
     dt: float = 0.1
     cfg: DwaConfig = DwaConfig()
+    static_map: tuple[np.ndarray, np.ndarray] | None = None  # walls as (rects, circles)
 
 
 def plan_route(grid: Grid, start: np.ndarray, targets: np.ndarray) -> np.ndarray:
@@ -257,7 +284,10 @@ def dwa_control(
         max(-p.w_max, w - p.alpha_rad_s2 * p.dt),
         min(p.w_max, w + p.alpha_rad_s2 * p.dt),
     )
-    cmd = dwa_command(state, obstacles, aim, p.radius_m, window, cfg, p.accel_m_s2)
+    near = path[np.linalg.norm(path - state[:2], axis=1) < 3.0]
+    cmd = dwa_command(
+        state, obstacles, aim, p.radius_m, window, cfg, p.accel_m_s2, near, p.static_map
+    )
     return np.array([np.clip(cmd[0], p.v_min, p.v_max), np.clip(cmd[1], -p.w_max, p.w_max)])
 
 

@@ -15,7 +15,8 @@ from pydrake.systems.framework import BasicVector, Context, LeafSystem
 from crowdsteer.planning import DwaParams, dwa_control, occupancy_grid, plan_route
 from crowdsteer.robots import get_profile
 
-PLAN_INFLATION_M = 0.1  # extra margin beyond the robot radius for the global plan
+PLAN_INFLATION_M = 0.03  # beyond the robot radius: narrow-static leaves 0.65 m gaps
+PLAN_RESOLUTION_M = 0.05
 
 
 def _bounds(rects: np.ndarray, circles: np.ndarray, pad: float = 1.0):
@@ -37,13 +38,17 @@ def dwa_params(scenario, robot: int, static_map) -> DwaParams:
     prof = get_profile(scenario.robots[robot].profile)
     rects, circles = static_map
     grid = occupancy_grid(
-        rects, circles, _bounds(rects, circles), prof.footprint_radius_m + PLAN_INFLATION_M
+        rects,
+        circles,
+        _bounds(rects, circles),
+        prof.footprint_radius_m + PLAN_INFLATION_M,
+        PLAN_RESOLUTION_M,
     )
     ls, lim = scenario.sensors.lidar, scenario.limits
     return DwaParams(
         grid, lim.v_min, lim.v_max, lim.w_max, prof.footprint_radius_m,
         prof.max_accel_m_s2, prof.max_alpha_rad_s2, np.deg2rad(ls.fov_deg), ls.max_range_m,
-        prof.lidar_xyz_m[:2], scenario.dt_s,
+        prof.lidar_xyz_m[:2], scenario.dt_s, static_map=(rects, circles),
     )  # fmt: skip
 
 
