@@ -11,7 +11,6 @@ from __future__ import annotations
 import os
 import pickle
 import tempfile
-import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -68,7 +67,7 @@ def load_checkpoint(path: str | Path) -> dict[str, Any]:
         raise CheckpointError(
             path, f"refused: holds objects other than tensors and plain data ({_short(exc)})"
         ) from exc
-    except (RuntimeError, EOFError, zipfile.BadZipFile, OSError, ValueError) as exc:
+    except Exception as exc:  # torch raises many types for damaged files (KeyError, EOFError...)
         raise CheckpointError(
             path, f"not a readable checkpoint (truncated or corrupt?): {_short(exc)}"
         ) from exc

@@ -113,7 +113,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
 
         os.environ["RAY_ADDRESS"] = args.ray_address
     trainer = Trainer(cfg, out, resume=args.resume)
-    last = trainer.run()
+    last = trainer.run(stop_after=args.stop_after)
     print(
         f"trained {cfg.method}: {trainer.counters['iteration']} iterations, "
         f"{trainer.counters['env_steps']} env steps; last mean return "
@@ -255,6 +255,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--backend", choices=["local", "serial", "ray"], help="where workers run")
     s.add_argument("--ray-address", help="Ray cluster address (default: start a local one)")
     s.add_argument("--seed", type=int)
+    s.add_argument(
+        "--stop-after", type=int, help="stop (checkpointed) after N iterations; --resume later"
+    )
     s.set_defaults(func=_cmd_train)
 
     s = sub.add_parser("evaluate", help="methods x scenarios, same seeds; tables and plots")

@@ -78,7 +78,7 @@ def write_reward_curve(history: list[dict], path: Path, title: str) -> Path:
     ax.set_ylabel("mean episode return")
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    if stages:
+    if ax.get_legend_handles_labels()[0]:
         ax.legend()
     fig.tight_layout()
     fig.savefig(path)
@@ -207,7 +207,9 @@ class Trainer:
         return row
 
     # -- the run ------------------------------------------------------------------------------
-    def run(self) -> dict:
+    def run(self, stop_after: int | None = None) -> dict:
+        """Train to the end of the last stage, or stop (checkpointed) after ``stop_after``
+        iterations of this call — for splitting a long run across working periods."""
         from torch.utils.tensorboard import SummaryWriter
         from tqdm import tqdm
 
@@ -222,6 +224,7 @@ class Trainer:
             disable=self.quiet,
         )
         spec = make_network(cfg.method).spec
+        done_here = 0
         try:
             if cfg.pretrain.steps > 0 and not self.counters.get("pretrained"):
                 self._pretrain(spec, writer)
@@ -239,7 +242,10 @@ class Trainer:
                 self._restarts_before = self.worker_restarts
                 try:
                     while self.counters["stage_iteration"] < stage.iterations:
+                        if stop_after is not None and done_here >= stop_after:
+                            break
                         row = self.iteration(pool, k)
+                        done_here += 1
                         self._log(writer, row)
                         bar.update(1)
                         bar.set_postfix(
@@ -253,6 +259,9 @@ class Trainer:
                             self.save(f"stage{k}-{stage.name}" if done else None)
                 finally:
                     pool.close()
+                if self.counters["stage_iteration"] < stage.iterations:
+                    self.save()  # stopped early (stop_after): resume continues from here
+                    break
                 self._next_stage(k)
         finally:
             bar.close()

@@ -1,0 +1,88 @@
+"""Checkpoints: atomic writes, weights-only loading, one clear error per kind of bad file."""
+
+from __future__ import annotations
+
+import os
+import pickle
+
+import pytest
+import torch
+
+from crowdsteer.checkpoint import CheckpointError, load_checkpoint, load_policy, save_checkpoint
+from crowdsteer.networks import make_network
+
+
+def _save(path, method="lidar"):
+    net = make_network(method)
+    save_checkpoint(path, {"method": method, "model": net.state_dict(), "net": {}})
+    return net
+
+
+def test_round_trip_and_no_temporary_files(tmp_path):
+    net = _save(tmp_path / "a.pt")
+    loaded = load_policy(tmp_path / "a.pt", "lidar")
+    for k, v in net.state_dict().items():
+        assert torch.equal(v, loaded.state_dict()[k])
+    assert sorted(os.listdir(tmp_path)) == ["a.pt"]
+
+
+def test_failed_write_keeps_previous_file(tmp_path, monkeypatch):
+    _save(tmp_path / "a.pt")
+    before = (tmp_path / "a.pt").read_bytes()
+
+    def boom(*a, **k):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(torch, "save", boom)
+    with pytest.raises(OSError):
+        _save(tmp_path / "a.pt")
+    assert (tmp_path / "a.pt").read_bytes() == before
+    assert sorted(os.listdir(tmp_path)) == ["a.pt"]
+
+
+def test_truncated_file(tmp_path):
+    _save(tmp_path / "a.pt")
+    data = (tmp_path / "a.pt").read_bytes()
+    (tmp_path / "b.pt").write_bytes(data[: len(data) // 2])
+    with pytest.raises(CheckpointError, match="truncated or corrupt"):
+        load_checkpoint(tmp_path / "b.pt")
+
+
+def test_other_architecture(tmp_path):
+    _save(tmp_path / "a.pt", "lidar")
+    with pytest.raises(CheckpointError, match="holds a 'lidar' network"):
+        load_policy(tmp_path / "a.pt", "crowdsteer-cpu")
+    # Same method name but weights of another shape.
+    other = make_network("crowdsteer-cpu").state_dict()
+    save_checkpoint(tmp_path / "c.pt", {"method": "lidar", "model": other})
+    with pytest.raises(CheckpointError, match="do not fit"):
+        load_policy(tmp_path / "c.pt")
+
+
+def test_not_a_checkpoint(tmp_path):
+    (tmp_path / "x.pt").write_text("hello")
+    with pytest.raises(CheckpointError):
+        load_checkpoint(tmp_path / "x.pt")
+    torch.save({"weights": torch.zeros(2)}, tmp_path / "y.pt")
+    with pytest.raises(CheckpointError, match="not a CrowdSteer checkpoint"):
+        load_checkpoint(tmp_path / "y.pt")
+    with pytest.raises(CheckpointError, match="no such"):
+        load_checkpoint(tmp_path / "missing.pt")
+
+
+class _Evil:
+    def __reduce__(self):
+        return (os.system, (f"touch {_Evil.marker}",))
+
+
+def test_pickle_that_would_run_code_is_refused(tmp_path):
+    _Evil.marker = str(tmp_path / "pwned")
+    torch.save({"format": 1, "method": "lidar", "model": _Evil()}, tmp_path / "evil.pt")
+    with pytest.raises(CheckpointError, match="refused"):
+        load_checkpoint(tmp_path / "evil.pt")
+    assert not (tmp_path / "pwned").exists()
+    # A plain pickle (not torch's zip format) is refused as well.
+    (tmp_path / "evil2.pt").write_bytes(pickle.dumps(_Evil()))
+    with pytest.raises(CheckpointError):
+        load_checkpoint(tmp_path / "evil2.pt")
+    assert not (tmp_path / "pwned").exists()

@@ -1,0 +1,40 @@
+"""DWA baseline: the global plan never crosses walls; the controller reaches goals."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from crowdsteer.systems.dwa import _static_map, dwa_params
+
+from crowdsteer.episode import simulate
+from crowdsteer.planning import astar, occupancy_grid, path_is_free, path_length_astar, plan_route
+from crowdsteer.scenario import load_scenario
+from crowdsteer.world import build_world
+
+
+def test_astar_goes_around_a_wall():
+    rects = np.array([[0.0, 0.0, 0.0, 0.1, 2.0]])  # wall x in [-0.1, 0.1], y in [-2, 2]
+    grid = occupancy_grid(rects, np.zeros((0, 3)), (-3, 3, -3, 3), 0.2, 0.1)
+    path = astar(grid, np.array([-1.0, 0.0]), np.array([1.0, 0.0]))
+    assert path is not None and path_is_free(path, rects, np.zeros((0, 3)), 0.2)
+    assert np.max(np.abs(path[:, 1])) > 2.0  # it had to go round an end
+    assert path_length_astar(grid, np.array([-1.0, 0]), np.array([[1.0, 0]])) > 4.0
+
+
+@pytest.mark.parametrize("name", ["narrow-static", "occluded-ped", "train-corridor"])
+def test_plans_never_pass_through_walls(name):
+    sc = load_scenario(name)
+    sm = _static_map(sc)
+    p = dwa_params(sc, 0, sm)
+    world = build_world(sc, lidar=False, depth=False)
+    for seed in range(3):
+        ep = world.sample(seed)
+        path = plan_route(p.grid, ep.robot_poses[0][:2], ep.targets[0])
+        assert path_is_free(path[1:-1], *sm, 0.15), f"{name} seed {seed}"
+
+
+@pytest.mark.parametrize("name", ["empty", "narrow-static"])
+def test_dwa_reaches_the_goal(name):
+    _, res = simulate(load_scenario(name), 0, "dwa")
+    assert res.outcome == "goal", res.summary()
+    assert res.min_clearance_m[0] > 0.0

@@ -1,0 +1,86 @@
+"""The policy LeafSystem: same observations as the training environment, safe on faulty sensors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from crowdsteer.systems.policy import PolicyController
+
+from crowdsteer.env import observation_spec
+from crowdsteer.methods import sensors_for
+from crowdsteer.networks import make_network
+from crowdsteer.observation import ObservationBuilder
+from crowdsteer.robots import RobotLimits
+from crowdsteer.scenario import load_scenario
+from crowdsteer.world import build_world
+
+LIMITS = RobotLimits(0.0, 1.0, 0.4)
+
+
+def test_observation_in_diagram_matches_environment_builder():
+    torch.manual_seed(0)
+    sc = load_scenario("narrow-ped")
+    ctrl = PolicyController(make_network("crowdsteer-cpu"), LIMITS, sc.dt_s)
+    lidar, depth = sensors_for([ctrl])
+    world = build_world(sc, lidar=lidar, depth=depth, controllers=[ctrl])
+    sim = world.make_simulator()
+    ctx = sim.get_mutable_context()
+    world.reset(ctx, world.sample(3))
+    sim.Initialize()
+    d = world.diagram
+    builder = ObservationBuilder(observation_spec(sc))
+    cctx = ctrl.GetMyContextFromRoot(ctx)
+    for k in range(12):
+        state = d.GetOutputPort("robot0_state").Eval(ctx)
+        ref = builder.observe(
+            state,
+            d.GetOutputPort("target").Eval(ctx),
+            d.GetOutputPort("robot0_ranges").Eval(ctx),
+            d.GetOutputPort("robot0_depth").Eval(ctx),
+            reset=(k == 0),
+        )
+        got = ctrl.observation(cctx)
+        for key in ("lidar", "depth", "goal", "velocity"):
+            np.testing.assert_allclose(got[key], ref[key], atol=1e-6, err_msg=f"{key} step {k}")
+        sim.AdvanceTo(ctx.get_time() + sc.dt_s)
+    assert state[0] != 0.0  # the policy drove the robot
+
+
+@pytest.mark.parametrize("method", ["crowdsteer-cpu", "lidar", "depth"])
+def test_faulty_sensors_give_finite_commands_in_limits(method):
+    torch.manual_seed(1)
+    ctrl = PolicyController(make_network(method), LIMITS)
+    ctx = ctrl.CreateDefaultContext()
+    ctrl.GetInputPort("state").FixValue(ctx, [0, 0, 0, np.nan, np.inf])
+    ctrl.GetInputPort("target").FixValue(ctx, [np.nan, 1e9])
+    if ctrl.HasInputPort("ranges"):
+        r = np.full(512, np.nan)
+        r[::3] = np.inf
+        r[1::3] = -5.0
+        ctrl.GetInputPort("ranges").FixValue(ctx, r)
+    if ctrl.HasInputPort("depth"):
+        from pydrake.common.value import AbstractValue
+
+        blank = np.full((120, 150), np.nan, np.float32)
+        ctrl.GetInputPort("depth").FixValue(ctx, AbstractValue.Make(blank))
+    obs = ctrl.observation(ctx)
+    assert all(np.all(np.isfinite(v)) for v in obs.values())
+    cmd = ctrl.GetOutputPort("command").Eval(ctx)
+    assert np.all(np.isfinite(cmd))
+    assert LIMITS.v_min <= cmd[0] <= LIMITS.v_max and abs(cmd[1]) <= LIMITS.w_max
+
+
+def test_dwa_survives_faulty_scan():
+    from crowdsteer.systems.dwa import DwaController
+
+    sc = load_scenario("narrow-static")
+    ctrl = DwaController.for_scenario(sc, 0)
+    ctx = ctrl.CreateDefaultContext()
+    ctrl.GetInputPort("state").FixValue(ctx, [0, 0, 0, np.nan, 0])
+    ctrl.GetInputPort("target").FixValue(ctx, [6.5, 0])
+    r = np.full(512, np.nan)
+    r[::2] = -1.0
+    ctrl.GetInputPort("ranges").FixValue(ctx, r)
+    cmd = ctrl.GetOutputPort("command").Eval(ctx)
+    assert np.all(np.isfinite(cmd)) and 0.0 <= cmd[0] <= 1.0 and abs(cmd[1]) <= 0.4

@@ -1,0 +1,87 @@
+"""PPO maths against plain reference computations."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from crowdsteer.ppo import (
+    adapt_beta,
+    clipped_loss,
+    gae,
+    gaussian_entropy,
+    gaussian_kl,
+    gaussian_log_prob,
+    kl_penalty_loss,
+)
+
+
+def reference_gae(rewards, values, terminated_last, last_value, gamma, lam):
+    """Direct sums: A_t = sum_k (gamma lam)^k delta_{t+k}, written without recursion."""
+    t_len = len(rewards)
+    v_next = [*values[1:], 0.0 if terminated_last else last_value]
+    deltas = [rewards[t] + gamma * v_next[t] - values[t] for t in range(t_len)]
+    adv = []
+    for t in range(t_len):
+        adv.append(sum((gamma * lam) ** k * deltas[t + k] for k in range(t_len - t)))
+    return np.array(adv)
+
+
+@pytest.mark.parametrize("terminated", [True, False])
+def test_gae_matches_reference_loop(terminated):
+    rng = np.random.default_rng(0)
+    r, v = rng.normal(size=17), rng.normal(size=17)
+    term = np.zeros(17, bool)
+    term[-1] = terminated
+    adv, ret = gae(r, v, term, 0.7, 0.99, 0.95)
+    np.testing.assert_allclose(adv, reference_gae(r, v, terminated, 0.7, 0.99, 0.95), atol=1e-12)
+    np.testing.assert_allclose(ret, adv + v)
+
+
+def test_gae_hand_computed_two_steps():
+    # gamma = 0.5, lambda = 1: delta_1 = 1 - 0 (terminal) - 1 = 0; delta_0 = 0 + 0.5*1 - 0 = 0.5
+    adv, _ = gae(np.array([0.0, 1.0]), np.array([0.0, 1.0]), np.array([False, True]), 9.0, 0.5, 1.0)
+    np.testing.assert_allclose(adv, [0.5, 0.0])
+
+
+def test_log_prob_and_entropy_match_torch_distributions():
+    mean, std = torch.tensor([[0.3, -0.1]]), torch.tensor([0.5, 0.2])
+    a = torch.tensor([[0.1, 0.05]])
+    ref = torch.distributions.Normal(mean, std)
+    assert torch.allclose(gaussian_log_prob(mean, std, a), ref.log_prob(a).sum(-1))
+    assert torch.allclose(gaussian_entropy(std), ref.entropy().sum(-1)[0])
+
+
+def test_kl_matches_torch_and_is_zero_for_equal():
+    m0, s0 = torch.tensor([[0.2, 0.0]]), torch.tensor([0.3, 0.1])
+    m1, s1 = torch.tensor([[0.5, 0.1]]), torch.tensor([0.4, 0.2])
+    ref = torch.distributions.kl_divergence(
+        torch.distributions.Normal(m0, s0), torch.distributions.Normal(m1, s1)
+    ).sum(-1)
+    assert torch.allclose(gaussian_kl(m0, s0, m1, s1), ref)
+    assert float(gaussian_kl(m0, s0, m0, s0)) == pytest.approx(0.0, abs=1e-7)
+
+
+def test_kl_penalty_loss_hand_computed():
+    ratio, adv = torch.tensor([1.0, 2.0]), torch.tensor([1.0, -1.0])
+    kl = torch.tensor([0.01, 0.05])  # mean 0.03; target 0.01 -> hinge (0.03 - 0.02)^2 = 1e-4
+    loss = kl_penalty_loss(ratio, adv, kl, beta=2.0, xi=100.0, kl_target=0.01)
+    # -(1 - 2)/2 + 2 * 0.03 + 100 * 1e-4 = 0.5 + 0.06 + 0.01
+    assert float(loss) == pytest.approx(0.57)
+
+
+def test_clipped_loss_hand_computed():
+    ratio, adv = torch.tensor([1.5, 0.5, 1.1]), torch.tensor([1.0, -1.0, 2.0])
+    # min(1.5, 1.2) = 1.2; min(-0.5, -0.8) = -0.8; min(2.2, 2.2) = 2.2 -> mean 0.8667
+    assert float(clipped_loss(ratio, adv, 0.2)) == pytest.approx(-(1.2 - 0.8 + 2.2) / 3)
+
+
+def test_adaptive_beta_rule():
+    assert adapt_beta(1.0, 0.03, 0.01) == 2.0
+    assert adapt_beta(1.0, 0.005, 0.01) == 0.5
+    assert adapt_beta(1.0, 0.01, 0.01) == 1.0
+    assert adapt_beta(1e-4, 0.0, 0.01) == 1e-4  # bounded
+    assert math.isfinite(adapt_beta(1e3, 1.0, 0.01))

@@ -1,0 +1,177 @@
+"""Training: the CLI end to end, exact resume, config errors, worker faults, the Ray backend."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import warnings
+
+import numpy as np
+import pytest
+import torch
+
+from crowdsteer.checkpoint import load_checkpoint
+from crowdsteer.cli import main
+from crowdsteer.env import EnvConfig
+from crowdsteer.rollout import WorkerTask
+from crowdsteer.train import Trainer
+from crowdsteer.train_config import ConfigError, StageConfig, TrainConfig, load_train_config
+from crowdsteer.workers import ProcessPool, SerialPool
+
+
+def tiny(iterations: int, backend: str = "serial", workers: int = 0, **kw) -> TrainConfig:
+    return TrainConfig(
+        method="lidar",
+        stages=(StageConfig("a", ("empty",), iterations, 96),),
+        backend=backend,
+        workers=workers,
+        checkpoint_every=1,
+        **kw,
+    )
+
+
+def test_smoke_config_through_the_cli(tmp_path, capsys):
+    assert main(["train", "--config", "smoke", "--out", str(tmp_path / "run")]) == 0
+    run = tmp_path / "run"
+    for f in ("checkpoints/latest.pt", "checkpoints/stage0-empty.pt", "checkpoints/stage1-static.pt",
+              "metrics.csv", "reward_curve.png"):  # fmt: skip
+        assert (run / f).is_file(), f
+    assert any((run / "tensorboard").iterdir())
+    data = load_checkpoint(run / "checkpoints" / "latest.pt")
+    assert data["counters"]["iteration"] == 3 and data["config"]["method"] == "lidar"
+    assert {"optimizer", "beta", "torch_rng", "history"} <= set(data)
+    # A second run into the same folder without --resume is refused.
+    assert main(["train", "--config", "smoke", "--out", str(run)]) == 2
+
+
+def test_resume_continues_exactly(tmp_path):
+    straight = Trainer(tiny(3), tmp_path / "a", quiet=True)
+    straight.run()
+    first = Trainer(tiny(3), tmp_path / "b", quiet=True)
+    first.run(stop_after=2)
+    assert first.counters["iteration"] == 2
+    # Same run, stopped after iteration 2 and resumed in a new process-like Trainer.
+    resumed = Trainer(tiny(3), tmp_path / "b", resume=True, quiet=True)
+    resumed.run()
+    assert resumed.counters["iteration"] == 3
+    for k, v in straight.model.state_dict().items():
+        assert torch.equal(v, resumed.model.state_dict()[k]), k
+    assert straight.beta == resumed.beta
+
+
+def test_sigkill_then_resume_finishes(tmp_path):
+    """Kill -9 the training process once its first checkpoint exists, then --resume."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "crowdsteer.cli", "train", "--config", "smoke", "--out", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    latest = out / "checkpoints" / "latest.pt"
+    deadline = time.monotonic() + 120
+    while not latest.exists() and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    if proc.poll() is None:
+        os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    done = load_checkpoint(latest)["counters"]["iteration"]  # the file is whole, never partial
+    assert 1 <= done <= 3
+    assert main(["train", "--config", "smoke", "--out", str(out), "--resume"]) == 0
+    assert load_checkpoint(latest)["counters"]["iteration"] == 3
+    assert not list((out / "checkpoints").glob(".*.tmp"))
+
+
+def test_config_errors_name_file_field_reason(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("method: lidar\nstages: [{name: a, scenarios: [nowhere], iterations: 1}]\n")
+    with pytest.raises(
+        ConfigError, match=r"bad.yaml: stages\[0\].scenarios\[0\]: unknown scenario"
+    ):
+        load_train_config(bad)
+    bad.write_text(
+        "method: lidar\nppo: {lr: fast}\nstages: [{name: a, scenarios: empty, iterations: 1}]\n"
+    )
+    with pytest.raises(ConfigError, match=r"ppo.lr: expected a number"):
+        load_train_config(bad)
+    bad.write_text("method: resnet\nstages: []\n")
+    with pytest.raises(ConfigError, match="method: must be one of"):
+        load_train_config(bad)
+    assert main(["train", "--config", str(tmp_path / "missing.yaml"), "--out", str(tmp_path)]) == 2
+
+
+def _task(it=0):
+    return WorkerTask(it, 0, 48, 0, 0.99, 0.95)
+
+
+def test_dead_worker_is_replaced_and_gives_the_same_samples():
+    from crowdsteer.networks import make_network
+
+    cfgs = [EnvConfig("empty", depth=False)]
+    state = make_network("lidar").state_dict()
+    ref = SerialPool(cfgs, "lidar").run(state, [_task()])[0]
+    pool = ProcessPool(cfgs, "lidar", num_workers=1, timeout_s=120)
+    try:
+        pool.kill_worker(0)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            got = pool.run(state, [_task()])[0]
+        assert pool.restarts == 1
+        assert any("replacing" in str(w.message) for w in caught)
+    finally:
+        pool.close()
+    np.testing.assert_array_equal(got["actions"], ref["actions"])
+    np.testing.assert_array_equal(got["obs"]["lidar"], ref["obs"]["lidar"])
+
+
+@pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason="Ray not installed")
+def test_ray_backend_runs_and_replaces_a_dead_actor():
+    import ray
+
+    from crowdsteer.networks import make_network
+    from crowdsteer.workers import RayPool
+
+    cfgs = [EnvConfig("empty", depth=False)]
+    state = make_network("lidar").state_dict()
+    ref = SerialPool(cfgs, "lidar").run(state, [_task()])[0]
+    pool = RayPool(cfgs, "lidar", num_workers=1, timeout_s=300)
+    try:
+        got = pool.run(state, [_task()])[0]
+        np.testing.assert_array_equal(got["actions"], ref["actions"])
+        pool.kill_worker(0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            again = pool.run(state, [_task()])[0]
+        assert pool.restarts == 1
+        np.testing.assert_array_equal(again["actions"], ref["actions"])
+    finally:
+        pool.close()
+        ray.shutdown()
+
+
+@pytest.mark.slow
+def test_learning_on_empty_reaches_goals(tmp_path):
+    """Untrained vs trained mean policy on held-out seeds (DWA warm start + PPO, a few minutes)."""
+    from crowdsteer.episode import simulate
+    from crowdsteer.scenario import load_scenario
+
+    assert main(["train", "--config", "empty-lidar-bc", "--out", str(tmp_path / "run")]) == 0
+    sc = load_scenario("empty")
+    seeds = range(5000, 5020)
+
+    def success(ckpt) -> float:
+        return float(
+            np.mean([simulate(sc, s, f"policy:{ckpt}")[1].outcome == "goal" for s in seeds])
+        )
+
+    untrained = tmp_path / "untrained.pt"
+    t = Trainer(load_train_config("empty-lidar-bc"), tmp_path / "u", quiet=True)
+    from crowdsteer.checkpoint import save_checkpoint
+
+    save_checkpoint(untrained, t.payload())
+    before, after = success(untrained), success(tmp_path / "run" / "checkpoints" / "latest.pt")
+    print(json.dumps({"untrained_success": before, "trained_success": after}))
+    assert before < 0.5
+    assert after >= 0.8
