@@ -180,6 +180,60 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from crowdsteer.episode import make_controllers, run_episode
+    from crowdsteer.methods import sensors_for
+    from crowdsteer.scenario import load_scenario
+    from crowdsteer.viz import make_meshcat, plot_trajectories, write_meshcat_html
+    from crowdsteer.world import build_world
+
+    if args.episodes < 1:
+        raise ValueError("--episodes must be >= 1")
+    scenario = load_scenario(args.scenario)
+    controllers = make_controllers(args.method, scenario, args.checkpoint)
+    lidar, depth = sensors_for(controllers)
+    meshcat = make_meshcat()
+    if args.meshcat:
+        print(f"Meshcat (localhost only): {meshcat.web_url()}")
+    world = build_world(
+        scenario, lidar=lidar, depth=depth, controllers=controllers, meshcat=meshcat
+    )
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    results = []
+    t_all = time.perf_counter()
+    for k in range(args.episodes):
+        seed = args.seed + k
+        t0 = time.perf_counter()
+        res = run_episode(world, seed, record_meshcat=(k == 0))
+        if k == 0:
+            html = write_meshcat_html(meshcat, out / f"{scenario.name}-{args.method}.html")
+        results.append(res)
+        mpd = res.min_pedestrian_distance_m()
+        print(
+            f"episode {k + 1}/{args.episodes} (seed {seed}): {res.outcome:<9} "
+            f"time {res.time_s():5.1f} s  path {res.path_length_m():5.2f} m  "
+            f"min distance to pedestrians {mpd:.2f} m  ({time.perf_counter() - t0:.1f} s wall)",
+            flush=True,
+        )
+    png = plot_trajectories(
+        world.static_map,
+        results,
+        out / f"{scenario.name}-{args.method}.png",
+        f"{args.method} on {scenario.name}",
+        labels=[f"seed {r.seed}: {r.outcome}" for r in results],
+    )
+    wins = sum(r.outcome == "goal" for r in results)
+    print(f"{wins}/{len(results)} reached the goal ({time.perf_counter() - t_all:.0f} s)")
+    print(f"  Meshcat replay (open in a browser): {html}\n  trajectories: {png}")
+    if args.meshcat and sys.stdin.isatty():
+        try:
+            input("Meshcat is serving the last episode; press Enter to quit. ")
+        except (EOFError, KeyboardInterrupt):
+            pass
+    return 0
+
+
 def _cmd_export(args: argparse.Namespace) -> int:
     from crowdsteer.export import export_onnx
     from crowdsteer.methods import parse_method
@@ -259,6 +313,16 @@ def build_parser() -> argparse.ArgumentParser:
         "--stop-after", type=int, help="stop (checkpointed) after N iterations; --resume later"
     )
     s.set_defaults(func=_cmd_train)
+
+    s = sub.add_parser("demo", help="watch the shipped policy cross a dense crowd")
+    s.add_argument("--scenario", default="dense-ped")
+    s.add_argument("--method", default="crowdsteer-cpu")
+    s.add_argument("--checkpoint", help="checkpoint for a learned --method (default models/)")
+    s.add_argument("--episodes", type=int, default=3)
+    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--out", default="demo-output")
+    s.add_argument("--meshcat", action="store_true", help="serve the live view on localhost")
+    s.set_defaults(func=_cmd_demo)
 
     s = sub.add_parser("evaluate", help="methods x scenarios, same seeds; tables and plots")
     s.add_argument("--methods", help="comma-separated (default dwa,lidar,depth,crowdsteer-cpu)")

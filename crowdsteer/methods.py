@@ -60,6 +60,8 @@ def parse_method(text: str, checkpoint: str | Path | None = None) -> MethodChoic
         return MethodChoice(text, text)
     if text in LEARNED:
         path = Path(checkpoint) if checkpoint else default_checkpoint(text)
+        if checkpoint and not path.is_file():
+            raise CheckpointError(path, "no such checkpoint file")
         if not path.is_file():
             raise CheckpointError(
                 path,

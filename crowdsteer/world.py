@@ -74,42 +74,46 @@ class World:
     def sample(self, seed: int) -> EpisodeSpec:
         return sample_episode(self.scenario, seed, self.static_map)
 
+    def _sub(self, system, context: Context) -> Context:
+        return self.diagram.GetMutableSubsystemContext(system, context)
+
     def reset(self, context: Context, episode: EpisodeSpec) -> None:
-        """Put an episode's initial conditions into ``context`` (time reset to 0)."""
-        context.SetTime(0.0)
+        """Put an episode's initial conditions into ``context`` (time reset to 0).
+
+        ``context`` is this world's diagram context; when the world is a subsystem of a larger
+        diagram, pass its subcontext and set the root context's time yourself.
+        """
+        try:
+            context.SetTime(0.0)
+        except RuntimeError:  # a subcontext: Drake lets only the root context change time
+            pass
         for i, base in enumerate(self.bases):
             x, y, yaw = episode.robot_poses[i]
-            base.set_state(base.GetMyMutableContextFromRoot(context), x, y, yaw)
+            base.set_state(self._sub(base, context), x, y, yaw)
         for k, lidar in enumerate(self.lidars):
             if lidar is not None:
-                lidar.set_noise_seed(
-                    lidar.GetMyMutableContextFromRoot(context), episode.seed * 31 + k
-                )
+                lidar.set_noise_seed(self._sub(lidar, context), episode.seed * 31 + k)
         for k, depth in enumerate(self.depths):
             if depth is not None:
-                depth.set_noise_seed(
-                    depth.GetMyMutableContextFromRoot(context), episode.seed * 37 + k
-                )
+                depth.set_noise_seed(self._sub(depth, context), episode.seed * 37 + k)
         if isinstance(self.crowd, Pedestrians):
-            self.crowd.set_plan(
-                self.crowd.GetMyMutableContextFromRoot(context), episode.pedestrians
-            )
+            self.crowd.set_plan(self._sub(self.crowd, context), episode.pedestrians)
         elif isinstance(self.crowd, RecordedCrowd):
             rc = self.scenario.recorded_crowd
             self.crowd.set_placement(
-                self.crowd.GetMyMutableContextFromRoot(context),
+                self._sub(self.crowd, context),
                 episode.recorded_time_offset_s,
                 rc.offset,
                 np.deg2rad(rc.yaw_deg),
             )
         self.monitor.set_targets(
-            self.monitor.GetMyMutableContextFromRoot(context),
+            self._sub(self.monitor, context),
             MonitorTargets([t.copy() for t in episode.targets]),
         )
         for c in self.controllers:
             reset = getattr(c, "reset", None)
             if reset is not None:
-                reset(c.GetMyMutableContextFromRoot(context), episode)
+                reset(self._sub(c, context), episode)
 
     def make_simulator(self) -> Simulator:
         return Simulator(self.diagram)

@@ -33,8 +33,9 @@ def tiny(iterations: int, backend: str = "serial", workers: int = 0, **kw) -> Tr
 def test_smoke_config_through_the_cli(tmp_path, capsys):
     assert main(["train", "--config", "smoke", "--out", str(tmp_path / "run")]) == 0
     run = tmp_path / "run"
-    for f in ("checkpoints/latest.pt", "checkpoints/stage0-empty.pt", "checkpoints/stage1-static.pt",
-              "metrics.csv", "reward_curve.png"):  # fmt: skip
+    files = ("checkpoints/latest.pt", "checkpoints/stage0-empty.pt",
+             "checkpoints/stage1-static.pt", "metrics.csv", "reward_curve.png")  # fmt: skip
+    for f in files:
         assert (run / f).is_file(), f
     assert any((run / "tensorboard").iterdir())
     data = load_checkpoint(run / "checkpoints" / "latest.pt")

@@ -6,8 +6,9 @@ workers: 2
 backend: local
 checkpoint_every: 2
 pretrain:
-  steps: 8000
+  steps: 16000
   epochs: 20
+  action_noise: 0.2
   scenarios: [train-static-random, train-obstacles, train-corridor]
 ppo: {objective: kl, epochs: 4, minibatch: 256, lr: 0.0003, entropy_coef: 0.0}
 stages:
