@@ -10,8 +10,9 @@ from crowdsteer.cli import main
 
 
 def _run(out, *extra):
-    return main(["evaluate", "--methods", "goal,dwa", "--scenarios", "empty,narrow-ped",
-                 "--episodes", "2", "--workers", "1", "--seed", "5", "--out", str(out), *extra])  # fmt: skip
+    args = ["evaluate", "--methods", "goal,dwa", "--scenarios", "empty,narrow-ped",
+            "--episodes", "2", "--workers", "1", "--seed", "5", "--out", str(out)]  # fmt: skip
+    return main([*args, *extra])
 
 
 def test_outputs_determinism_and_resume(tmp_path):
