@@ -200,6 +200,11 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     )
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    tag = (
+        Path(args.method.split(":", 1)[1]).stem
+        if args.method.startswith("policy:")
+        else args.method
+    )
     results = []
     t_all = time.perf_counter()
     for k in range(args.episodes):
@@ -207,7 +212,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         t0 = time.perf_counter()
         res = run_episode(world, seed, record_meshcat=(k == 0))
         if k == 0:
-            html = write_meshcat_html(meshcat, out / f"{scenario.name}-{args.method}.html")
+            html = write_meshcat_html(meshcat, out / f"{scenario.name}-{tag}.html")
         results.append(res)
         mpd = res.min_pedestrian_distance_m()
         print(
@@ -219,7 +224,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     png = plot_trajectories(
         world.static_map,
         results,
-        out / f"{scenario.name}-{args.method}.png",
+        out / f"{scenario.name}-{tag}.png",
         f"{args.method} on {scenario.name}",
         labels=[f"seed {r.seed}: {r.outcome}" for r in results],
     )

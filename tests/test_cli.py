@@ -41,7 +41,7 @@ def test_simulate_replay_with_any_trajectory_file(tmp_path, capsys):
     [
         (["simulate", "no-such-scene"], "unknown scenario"),
         (["simulate", "replay", "--trajectories", "/nonexistent.txt"], "not found"),
-        (["simulate", "empty", "--controller", "teleport"], "unknown controller"),
+        (["simulate", "empty", "--controller", "teleport"], "unknown method"),
     ],
 )
 def test_bad_input_exits_2_with_one_message(args, needle):
