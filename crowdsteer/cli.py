@@ -35,6 +35,15 @@ def _cmd_scenarios(args: argparse.Namespace) -> int:
     return 0
 
 
+def _wait_for_meshcat(serving: bool, what: str) -> None:
+    """Keep the Meshcat server alive until Enter, only when a person is at a terminal."""
+    if serving and sys.stdin.isatty():
+        try:
+            input(f"Meshcat is serving {what}; press Enter to quit. ")
+        except (EOFError, KeyboardInterrupt):
+            pass
+
+
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from crowdsteer.episode import simulate
     from crowdsteer.scenario import load_scenario, replace_recorded_file
@@ -74,11 +83,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         for key in ("plot", "html"):
             if key in summary:
                 print(f"  wrote {summary[key]}")
-    if args.meshcat and sys.stdin.isatty():
-        try:
-            input("Meshcat is serving the replay; press Enter to quit. ")
-        except (EOFError, KeyboardInterrupt):
-            pass
+    _wait_for_meshcat(args.meshcat, "the replay")
     return 0
 
 
@@ -231,11 +236,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     wins = sum(r.outcome == "goal" for r in results)
     print(f"{wins}/{len(results)} reached the goal ({time.perf_counter() - t_all:.0f} s)")
     print(f"  Meshcat replay (open in a browser): {html}\n  trajectories: {png}")
-    if args.meshcat and sys.stdin.isatty():
-        try:
-            input("Meshcat is serving the last episode; press Enter to quit. ")
-        except (EOFError, KeyboardInterrupt):
-            pass
+    _wait_for_meshcat(args.meshcat, "the first episode")
     return 0
 
 

@@ -100,6 +100,18 @@ def _flat(ld: _Loader, cls, v: Any, f: str):
     return cls(**kw)
 
 
+def _scenario_names(ld: _Loader, src: str, names: Any, f: str) -> None:
+    """Every entry of ``names`` (a list) names a shipped scenario or a scenario file."""
+    if not isinstance(names, list):
+        raise ConfigError(src, f, "expected a list of scenario names")
+    for j, name in enumerate(names):
+        ld.string(name, f"{f}[{j}]")
+        try:
+            resolve_scenario(name)
+        except ScenarioError as exc:
+            raise ConfigError(src, f"{f}[{j}]", exc.reason) from None
+
+
 def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -> TrainConfig:
     path = resolve_config(name_or_path)
     src = str(path)
@@ -127,14 +139,9 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
         scen = s["scenarios"]
         if isinstance(scen, str):
             scen = [scen]
-        if not isinstance(scen, list) or not scen:
+        if not scen:
             raise ConfigError(src, f"{f}.scenarios", "expected a scenario name or a list of them")
-        for j, name in enumerate(scen):
-            ld.string(name, f"{f}.scenarios[{j}]")
-            try:
-                resolve_scenario(name)
-            except ScenarioError as exc:
-                raise ConfigError(src, f"{f}.scenarios[{j}]", exc.reason) from None
+        _scenario_names(ld, src, scen, f"{f}.scenarios")
         stages.append(
             StageConfig(
                 ld.string(s["name"], f"{f}.name"),
@@ -153,14 +160,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
         raw.get("pretrain", {}), "pretrain", {x.name for x in fields(PretrainConfig)}
     )
     pre_scen = pre_raw.pop("scenarios", [])
-    if not isinstance(pre_scen, list):
-        raise ConfigError(src, "pretrain.scenarios", "expected a list of scenario names")
-    for j, name in enumerate(pre_scen):
-        ld.string(name, f"pretrain.scenarios[{j}]")
-        try:
-            resolve_scenario(name)
-        except ScenarioError as exc:
-            raise ConfigError(src, f"pretrain.scenarios[{j}]", exc.reason) from None
+    _scenario_names(ld, src, pre_scen, "pretrain.scenarios")
     pre = _flat(ld, PretrainConfig, {"steps": 1, **pre_raw}, "pretrain")
     pre = PretrainConfig(**{**asdict(pre), "steps": int(pre_raw.get("steps", 0)),
                             "scenarios": tuple(pre_scen)})  # fmt: skip

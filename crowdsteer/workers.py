@@ -22,6 +22,21 @@ class WorkerFailure(RuntimeError):
     pass
 
 
+def run_with_retries(num_tasks: int, num_workers: int, run_chunk) -> list[dict]:
+    """Tasks go out round-robin, at most one in flight per worker; ``run_chunk(task_indices)``
+    returns the results it got. Missing ones (a worker died or hung) are rerun."""
+    results: list = [None] * num_tasks
+    pending = list(range(num_tasks))
+    for _attempt in range(MAX_RETRIES + 1):
+        for start in range(0, len(pending), num_workers):
+            for ti, res in run_chunk(pending[start : start + num_workers]).items():
+                results[ti] = res
+        pending = [i for i, r in enumerate(results) if r is None]
+        if not pending:
+            return results
+    raise WorkerFailure(f"tasks {pending} failed {MAX_RETRIES + 1} times")
+
+
 class SerialPool:
     """One worker in this process (tests, debugging, ``--workers 0``)."""
 
@@ -110,29 +125,23 @@ class ProcessPool:
         return None
 
     def run(self, state_dict: dict, tasks: list[WorkerTask]) -> list[dict]:
-        results: list = [None] * len(tasks)
-        pending = list(range(len(tasks)))
-        for _attempt in range(MAX_RETRIES + 1):
-            # Tasks go out round-robin, at most one in flight per worker.
-            for start in range(0, len(pending), self.num_workers):
-                chunk = pending[start : start + self.num_workers]
-                for w, ti in enumerate(chunk):
-                    try:
-                        self._conns[w].send((state_dict, tasks[ti]))
-                    except (BrokenPipeError, OSError):
-                        pass  # detected as a dead worker below
-                deadline = time.monotonic() + self.timeout_s
-                for w, ti in enumerate(chunk):
-                    res = self._receive(w, deadline)
-                    if res is None:
-                        alive = self._procs[w].is_alive()
-                        self._replace(w, "hung" if alive else "died")
-                    else:
-                        results[ti] = res
-            pending = [i for i, r in enumerate(results) if r is None]
-            if not pending:
-                return results
-        raise WorkerFailure(f"tasks {pending} failed {MAX_RETRIES + 1} times")
+        def run_chunk(chunk: list[int]) -> dict[int, dict]:
+            for w, ti in enumerate(chunk):
+                try:
+                    self._conns[w].send((state_dict, tasks[ti]))
+                except (BrokenPipeError, OSError):
+                    pass  # detected as a dead worker below
+            deadline = time.monotonic() + self.timeout_s
+            done = {}
+            for w, ti in enumerate(chunk):
+                res = self._receive(w, deadline)
+                if res is None:
+                    self._replace(w, "hung" if self._procs[w].is_alive() else "died")
+                else:
+                    done[ti] = res
+            return done
+
+        return run_with_retries(len(tasks), self.num_workers, run_chunk)
 
     def kill_worker(self, w: int) -> None:
         """Fault injection for tests: kill worker ``w`` abruptly."""
@@ -185,30 +194,25 @@ class RayPool:
     def run(self, state_dict: dict, tasks: list[WorkerTask]) -> list[dict]:
         ray = self._ray
         ref = ray.put(state_dict)
-        results: list = [None] * len(tasks)
-        pending = list(range(len(tasks)))
-        for _attempt in range(MAX_RETRIES + 1):
-            for start in range(0, len(pending), self.num_workers):
-                chunk = pending[start : start + self.num_workers]
-                futures = [
-                    self.actors[w].collect.remote(ref, tasks[ti]) for w, ti in enumerate(chunk)
-                ]
-                for w, (ti, fut) in enumerate(zip(chunk, futures, strict=True)):
-                    try:
-                        results[ti] = ray.get(fut, timeout=self.timeout_s)
-                    except (ray.exceptions.RayActorError, ray.exceptions.GetTimeoutError) as exc:
-                        self.restarts += 1
-                        warnings.warn(
-                            f"ray rollout worker {w} failed ({type(exc).__name__}); replacing it",
-                            RuntimeWarning,
-                            stacklevel=2,
-                        )
-                        ray.kill(self.actors[w])
-                        self.actors[w] = self._actor_cls.remote(*self._args)
-            pending = [i for i, r in enumerate(results) if r is None]
-            if not pending:
-                return results
-        raise WorkerFailure(f"tasks {pending} failed {MAX_RETRIES + 1} times")
+
+        def run_chunk(chunk: list[int]) -> dict[int, dict]:
+            futures = [self.actors[w].collect.remote(ref, tasks[ti]) for w, ti in enumerate(chunk)]
+            done = {}
+            for w, (ti, fut) in enumerate(zip(chunk, futures, strict=True)):
+                try:
+                    done[ti] = ray.get(fut, timeout=self.timeout_s)
+                except (ray.exceptions.RayActorError, ray.exceptions.GetTimeoutError) as exc:
+                    self.restarts += 1
+                    warnings.warn(
+                        f"ray rollout worker {w} failed ({type(exc).__name__}); replacing it",
+                        RuntimeWarning,
+                        stacklevel=2,
+                    )
+                    ray.kill(self.actors[w])
+                    self.actors[w] = self._actor_cls.remote(*self._args)
+            return done
+
+        return run_with_retries(len(tasks), self.num_workers, run_chunk)
 
     def kill_worker(self, w: int) -> None:
         self._ray.kill(self.actors[w])
