@@ -257,6 +257,11 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         out = bench_train(args.method, args.iterations, args.steps or 2048, args.workers)
         _print(out, args.json)
         return 0
+    if args.what == "soak":
+        from crowdsteer.soak import soak
+
+        _print(soak(args.scenario, args.steps or 50_000, args.resets, args.seed), args.json)
+        return 0
     if args.what == "policy":
         from crowdsteer.bench_learn import bench_policy
 
@@ -351,7 +356,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_export)
 
     s = sub.add_parser("bench", help="speed benchmarks (JSON with --json)")
-    s.add_argument("what", choices=["sim", "train", "policy"])
+    s.add_argument("what", choices=["sim", "train", "policy", "soak"])
+    s.add_argument("--resets", type=int, default=2000, help="episode resets (soak)")
     s.add_argument("--method", default="crowdsteer-cpu", help="network (train, policy)")
     s.add_argument("--iterations", type=int, default=3, help="measured iterations (train)")
     s.add_argument("--workers", type=int, default=2, help="rollout workers (train)")

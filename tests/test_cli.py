@@ -62,3 +62,13 @@ def test_bad_trajectory_file_exits_2(tmp_path):
         timeout=120,
     )
     assert proc.returncode == 2 and "broken.txt:1" in proc.stderr
+
+
+@pytest.mark.slow
+def test_soak_dense_ped_no_failure_no_leak(capsys):
+    """50,000 steps and 2,000 resets with both sensors (tens of minutes on 2 cores)."""
+    assert main(["bench", "soak", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["failures"] == 0, out["first_failures"]
+    assert out["resets"] >= 2000
+    assert out["growth_after_warmup_pct"] < 5.0
