@@ -471,10 +471,21 @@ def replace_recorded_file(scenario: Scenario, file: str | Path) -> Scenario:
             "recorded_crowd",
             "--trajectories needs a scenario with a recorded crowd (e.g. replay)",
         )
+    from crowdsteer.trajectories import RecordedCrowdData, busiest_cell
+
     p = Path(file)
     if not p.is_file():
         raise ScenarioError(str(p), "recorded_crowd.file", "trajectory file not found")
-    return replace(scenario, recorded_crowd=replace(scenario.recorded_crowd, file=p.resolve()))
+    rc = scenario.recorded_crowd
+    # The scenario's start and goal sit on opposite sides of the origin: put the new file's
+    # busiest 2 m cell there, and draw time offsets inside its recording.
+    data = RecordedCrowdData.load(p, rc.frame_period_s)
+    centre = busiest_cell(data.all_points())
+    hi = max(0.0, data.duration_s - scenario.time_limit_s)
+    times = Range(min(rc.time_offset_s.lo, hi), min(rc.time_offset_s.hi, hi))
+    new = replace(rc, file=p.resolve(), offset=(float(-centre[0]), float(-centre[1])),
+                  time_offset_s=times)  # fmt: skip
+    return replace(scenario, recorded_crowd=new)
 
 
 __all__ = [

@@ -218,3 +218,13 @@ class RecordedCrowdData:
     def all_points(self) -> np.ndarray:
         """Every recorded position (N, 2), for placing the recording in a world."""
         return np.concatenate([a.xy for a in self.appearances])
+
+
+def busiest_cell(points: np.ndarray, cell_m: float = 2.0) -> np.ndarray:
+    """Centre (2,) of the ``cell_m`` square grid cell holding the most recorded positions."""
+    pts = np.asarray(points, float).reshape(-1, 2)
+    if len(pts) == 0:
+        return np.zeros(2)
+    ij = np.floor(pts / cell_m).astype(np.int64)
+    cells, counts = np.unique(ij, axis=0, return_counts=True)
+    return (cells[int(np.argmax(counts))] + 0.5) * cell_m

@@ -96,3 +96,17 @@ def test_bad_files_fail_clearly(tmp_path, text, message):
 def test_shipped_eth_file_loads():
     data = RecordedCrowdData.load(data_dir() / "eth_ucy" / "biwi_eth.txt")
     assert data.num_slots >= 5 and data.duration_s > 300
+
+
+def test_busiest_cell_and_replacing_the_recording_recentres_it():
+    import numpy as np
+
+    from crowdsteer.scenario import load_scenario, replace_recorded_file
+    from crowdsteer.trajectories import busiest_cell
+
+    pts = np.array([[0.5, 0.5], [9.1, 3.2], [9.5, 3.9], [8.2, 2.1]])
+    np.testing.assert_allclose(busiest_cell(pts, 2.0), [9.0, 3.0])
+    sc = load_scenario("replay")
+    eth = sc.recorded_crowd.file.parent / "biwi_eth.txt"
+    new = replace_recorded_file(sc, eth)
+    assert new.recorded_crowd.offset == (-11.0, -5.0)  # same file: the shipped placement
