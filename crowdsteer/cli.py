@@ -172,6 +172,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     summary = evaluate(
         methods, scenarios, args.episodes, args.seed, out, args.workers, checkpoints,
         str(args.trajectories) if args.trajectories else None, args.resume, not args.no_replays,
+        ablation=args.ablation,
     )  # fmt: skip
     for m in methods:
         for s in scenarios:

@@ -137,6 +137,7 @@ def evaluate(
     resume: bool = False,
     replays: bool = True,
     progress: bool = True,
+    ablation: str | None = None,
 ) -> dict:
     """Run (or resume) the evaluation and write every output file; returns the summary."""
     from tqdm import tqdm
@@ -173,7 +174,7 @@ def evaluate(
             for rows in pool.imap_unordered(run_job, jobs):
                 save(rows)
     bar.close()
-    return write_outputs(out, methods, scenarios, episodes, trajectories)
+    return write_outputs(out, methods, scenarios, episodes, trajectories, ablation)
 
 
 def load_rows(out: Path, methods, scenarios, episodes) -> list[dict]:
@@ -195,7 +196,9 @@ METRIC_ORDER = [
 ]  # fmt: skip
 
 
-def write_outputs(out: Path, methods, scenarios, episodes, trajectories=None) -> dict:
+def write_outputs(
+    out: Path, methods, scenarios, episodes, trajectories=None, ablation: str | None = None
+) -> dict:
     rows = load_rows(out, methods, scenarios, episodes)
     summary: dict = {}
     for m in methods:
@@ -213,7 +216,7 @@ def write_outputs(out: Path, methods, scenarios, episodes, trajectories=None) ->
             w.writerow({k: r[k] for k in cols})
     os.replace(out / "results.csv.tmp", out / "results.csv")
     _write_atomic(out / "table1.md", table1(summary, methods, scenarios))
-    if set(methods) >= {"crowdsteer", "crowdsteer-no-osc"} or any("no-osc" in m for m in methods):
+    if ablation == "oscillation" or "crowdsteer-no-osc" in methods:
         _write_atomic(out / "table2.md", table2(summary, methods, scenarios))
     plot_all(out, rows, methods, scenarios, trajectories)
     return summary

@@ -72,3 +72,13 @@ def test_architecture_mismatch_is_one_clear_error(tmp_path, capsys):
                "--scenarios", "empty", "--episodes", "1", "--out", str(out)])  # fmt: skip
     assert rc == 2 and "holds a 'lidar' network" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_oscillation_ablation_writes_table2(tmp_path):
+    out = tmp_path / "t2"
+    args = ["evaluate", "--ablation", "oscillation", "--methods", "goal,dwa", "--scenarios",
+            "empty", "--episodes", "1", "--workers", "1", "--no-replays"]  # fmt: skip
+    rc = main([*args, "--out", str(out)])
+    assert rc == 0
+    text = (out / "table2.md").read_text()
+    assert "| empty |" in text and "9.8 / 2.0" in text  # ours beside the paper's
