@@ -72,3 +72,12 @@ def test_soak_dense_ped_no_failure_no_leak(capsys):
     assert out["failures"] == 0, out["first_failures"]
     assert out["resets"] >= 2000
     assert out["growth_after_warmup_pct"] < 5.0
+
+
+def test_demo_runs_the_shipped_default_policy(tmp_path, capsys):
+    out = tmp_path / "demo"
+    assert main(["demo", "--episodes", "1", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "episode 1/1 (seed 0):" in text and "min distance to pedestrians" in text
+    assert (out / "dense-ped-crowdsteer-cpu.html").stat().st_size > 10_000
+    assert (out / "dense-ped-crowdsteer-cpu.png").is_file()
