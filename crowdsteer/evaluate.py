@@ -62,15 +62,21 @@ def _load(scenario: str, trajectories: str | None):
     return replace_recorded_file(sc, trajectories) if trajectories else sc
 
 
+_GRIDS: dict = {}
+
+
 def shortest_path_m(world, robot: int, start: np.ndarray, targets: np.ndarray) -> float:
+    """Geometric shortest collision-free path (m) for SPL: A* without inflation cost."""
     from crowdsteer.planning import occupancy_grid, path_length_astar
     from crowdsteer.robots import get_profile
     from crowdsteer.systems.dwa import _bounds
 
     rects, circles = world.static_map
     r = get_profile(world.scenario.robots[robot].profile).footprint_radius_m
-    grid = occupancy_grid(rects, circles, _bounds(rects, circles), r)
-    return path_length_astar(grid, start, targets)
+    key = (world.scenario.source, r)
+    if key not in _GRIDS:  # one grid per scene and robot size in this process
+        _GRIDS[key] = occupancy_grid(rects, circles, _bounds(rects, circles), r, 0.05, 0.0)
+    return path_length_astar(_GRIDS[key], start, targets)
 
 
 def run_job(job: Job) -> list[dict]:

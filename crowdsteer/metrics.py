@@ -6,12 +6,16 @@ every control step of period ``dt``):
   time after which it never again leaves a disc of ``STUCK_RADIUS_M`` around its position for
   the rest of the episode, provided that lasts at least ``STUCK_WINDOW_S`` (the paper's
   "indefinite oscillation"). Successful episodes until the goal.
-- Oscillations: sign reversals of w between consecutive control steps where both |w| exceed
-  ``OSC_THRESHOLD_RAD_S`` (0.1 rad/s, so jitter around 0 does not count).
+- Oscillations: sign reversals of the heading rate w_t = wrap(yaw_{t+1} - yaw_t) / dt, counted
+  over the steps where |w| > ``OSC_THRESHOLD_RAD_S`` (0.1 rad/s) only, so that a turn-rate
+  reversal counts even though an acceleration-limited w passes through small values, and
+  jitter around 0 does not count.
 - Social zones (centre-to-centre distance to the nearest pedestrian): intimate < 0.45 m,
   personal 0.45-1.2 m; fractions of the measured steps.
 - Freezing: time with v < 0.01 m/s and |w| < 0.01 rad/s before the end of the measurement.
-- SPL = success x l / max(l, L), l the shortest collision-free path (A* on the static map).
+- SPL = success x l / max(l, L), l the shortest collision-free path (A* on a 5 cm grid of the
+  static map, then line-of-sight smoothing; the grid overestimates l by ~2% around corners, so a
+  near-optimal path can score 1.0).
 - Cumulative heading change: sum |wrap(yaw_{t+1} - yaw_t)|. Path irregularity: mean over steps
   of |wrap(yaw - bearing to the goal)|. Jerk: mean |third finite difference of position| / dt^3.
 """
@@ -63,10 +67,14 @@ def path_length(xy: np.ndarray) -> float:
 
 
 def oscillations(w: np.ndarray, threshold: float = OSC_THRESHOLD_RAD_S) -> int:
+    """Sign changes between consecutive samples of ``w`` whose magnitude exceeds ``threshold``."""
     w = np.asarray(w, float)
-    big = np.abs(w) > threshold
-    flips = (np.sign(w[1:]) != np.sign(w[:-1])) & big[1:] & big[:-1]
-    return int(np.sum(flips))
+    sig = np.sign(w[np.abs(w) > threshold])
+    return int(np.sum(sig[1:] != sig[:-1]))
+
+
+def heading_rate(yaw: np.ndarray, dt: float) -> np.ndarray:
+    return np.asarray(wrap_angle(np.diff(np.asarray(yaw, float))), float) / dt
 
 
 def cumulative_heading_change(yaw: np.ndarray) -> float:
@@ -137,7 +145,7 @@ def episode_metrics(
         "path_length_m": length,
         "time_s": time_s,
         "avg_velocity_m_s": length / time_s if time_s > 0 else 0.0,
-        "oscillations": float(oscillations(s[:, 4])),
+        "oscillations": float(oscillations(heading_rate(s[:, 2], dt))),
         "min_ped_distance_m": float(np.min(ped)) if finite.any() else math.nan,
         "intimate_frac": float(np.mean(ped < INTIMATE_M)) if finite.any() else math.nan,
         "personal_frac": float(np.mean((ped >= INTIMATE_M) & (ped < PERSONAL_M)))

@@ -39,11 +39,17 @@ def occupancy_grid(
     bounds: tuple[float, float, float, float],
     inflate_m: float,
     resolution: float = 0.1,
+    cost_gain: float | None = None,
 ) -> Grid:
-    """Grid over ``bounds`` (x0, x1, y0, y1) with obstacles inflated by ``inflate_m``."""
+    """Grid over ``bounds`` (x0, x1, y0, y1) with obstacles inflated by ``inflate_m``.
+
+    ``cost_gain`` (default ``COST_GAIN``) weights the inflation cost; 0 gives geometric shortest
+    paths (as SPL needs).
+    """
     dist, xs, ys = clearance_grid(rects, circles, bounds, resolution)
+    gain = COST_GAIN if cost_gain is None else cost_gain
     # Costmap-style inflation cost: steps near walls cost more, so plans run down gap centres.
-    cost = 1.0 + COST_GAIN * np.clip((COST_RANGE_M - (dist - inflate_m)) / COST_RANGE_M, 0.0, 1.0)
+    cost = 1.0 + gain * np.clip((COST_RANGE_M - (dist - inflate_m)) / COST_RANGE_M, 0.0, 1.0)
     return Grid(dist <= inflate_m, xs, ys, resolution, cost)
 
 
@@ -251,14 +257,37 @@ def plan_route(grid: Grid, start: np.ndarray, targets: np.ndarray) -> np.ndarray
     return np.vstack(pts)
 
 
+def segment_free(grid: Grid, a: np.ndarray, b: np.ndarray) -> bool:
+    """True when no blocked cell lies on the segment a-b (sampled at half the resolution)."""
+    n = max(2, int(np.ceil(np.linalg.norm(b - a) / (grid.resolution / 2))) + 1)
+    for p in np.linspace(a, b, n)[1:-1]:
+        if grid.blocked[grid.index(p)]:
+            return False
+    return True
+
+
+def shortcut(grid: Grid, path: np.ndarray) -> np.ndarray:
+    """Greedy line-of-sight smoothing: 8-connected grid paths overestimate lengths by up to 8%."""
+    out, i = [path[0]], 0
+    while i < len(path) - 1:
+        j = len(path) - 1
+        while j > i + 1 and not segment_free(grid, path[i], path[j]):
+            j -= 1
+        out.append(path[j])
+        i = j
+    return np.array(out)
+
+
 def path_length_astar(grid: Grid, start: np.ndarray, targets: np.ndarray) -> float:
-    """Length (m) of the shortest grid path through ``targets``; inf if a leg has none."""
+    """Length (m) of the shortest path through ``targets`` (A*, then line-of-sight smoothing);
+    inf if a leg has none."""
     total, cur = 0.0, np.asarray(start, float)
     for t in np.asarray(targets, float).reshape(-1, 2):
         leg = astar(grid, cur, t)
         if leg is None:
             return float("inf")
         pts = np.vstack([cur[None], leg[1:-1], t[None]]) if len(leg) > 2 else np.array([cur, t])
+        pts = shortcut(grid, pts)
         total += float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
         cur = t
     return total

@@ -38,3 +38,10 @@ def test_dwa_reaches_the_goal(name):
     _, res = simulate(load_scenario(name), 0, "dwa")
     assert res.outcome == "goal", res.summary()
     assert res.min_clearance_m[0] > 0.0
+
+
+def test_shortest_path_is_smoothed_to_the_straight_line_in_the_open():
+    grid = occupancy_grid(np.zeros((0, 5)), np.zeros((0, 3)), (-1, 5, -1, 5), 0.2, 0.1, 0.0)
+    # The 8-connected grid path to (4, 1) is 3 + sqrt(2) = 4.41 m; the straight line is 4.12 m.
+    length = path_length_astar(grid, np.array([0.0, 0.0]), np.array([[4.0, 1.0]]))
+    assert length == pytest.approx(np.hypot(4.0, 1.0), abs=1e-6)

@@ -40,8 +40,19 @@ def test_straight_success_episode():
 
 def test_oscillation_count_needs_sign_flip_above_threshold():
     w = np.array([0.2, -0.2, 0.2, 0.05, -0.05, -0.3, 0.3])
-    # flips: 0.2->-0.2, -0.2->0.2, -0.3->0.3 (the 0.05 ones are below 0.1 rad/s)
-    assert oscillations(w) == 3
+    # significant samples 0.2, -0.2, 0.2, -0.3, 0.3 -> 4 reversals; the 0.05 jitter is ignored
+    assert oscillations(w) == 4
+    # An acceleration-limited reversal passes through small values and still counts once.
+    assert oscillations(np.array([0.3, 0.1, 0.0, -0.05, -0.2, -0.3])) == 1
+    assert oscillations(np.array([0.05, -0.05, 0.08, -0.09])) == 0
+
+
+def test_oscillations_from_heading_in_an_episode():
+    dt = 0.1
+    yaw = np.cumsum(np.r_[0.0, np.repeat([0.03, -0.03, 0.03], 5)])  # +-0.3 rad/s, 2 reversals
+    s = np.column_stack([np.zeros((16, 2)), yaw, np.zeros((16, 2))])
+    m = episode_metrics(s, np.zeros((16, 0, 5)), "goal", 1.5, dt, np.array([1.0, 0.0]))
+    assert m["oscillations"] == 2
 
 
 def test_heading_change_wraps():
