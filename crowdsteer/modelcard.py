@@ -70,6 +70,8 @@ def package(
             f"({c.get('pretrain_samples', pre.get('steps'))} expert samples, "
             f"{pre.get('epochs')} epochs, action noise {pre.get('action_noise')})"
             if pre.get("steps")
+            else "from the initial weights above (see the notes)"
+            if cfg.get("init_checkpoint")
             else "none (pure PPO, the paper's path)"
         ),
         f"- Reward: r_osc {'on' if cfg['reward'].get('use_osc', True) else 'OFF (ablation)'}",
