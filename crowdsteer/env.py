@@ -126,9 +126,8 @@ class CrowdCore:
         self.episode_seed = seed
         self.world.reset(self.ctx, episode)
         self.sim.Initialize()
-        for i, cmd in enumerate(self._cmd):
+        for cmd in self._cmd:
             cmd.FixValue(self.ctx, np.zeros(2))
-            del i
         self.goals = episode.goals.copy()
         self._builders = [
             ObservationBuilder(self.spec, lidar=self.cfg.lidar, depth=self.cfg.depth)
@@ -257,8 +256,7 @@ class CrowdSteerEnv(_EnvBase):
         self._next_seed = 0
 
     def _others(self) -> np.ndarray:
-        states = self.core.robot_states
-        targets = self.core._last[1]
+        states, targets, _ = self.core.raw_readings
         acts = np.zeros((self.core.num_robots, 2))
         for i in range(1, self.core.num_robots):
             acts[i] = go_to_goal(states[i], targets[i], self.core.limits)

@@ -18,7 +18,7 @@ import torch
 from crowdsteer.env import CrowdCore, EnvConfig
 from crowdsteer.networks import make_network
 from crowdsteer.observation import DEPTH_LEVELS
-from crowdsteer.ppo import gae
+from crowdsteer.ppo import gae, gaussian_log_prob
 from crowdsteer.reward import TERMS
 
 SEED_STRIDE = 1_000_003
@@ -116,7 +116,7 @@ class RolloutWorker:
                     mean, value = self.model.heads(x)
                     std = self.model.std()
                     act = mean + std * torch.randn(mean.shape, generator=gen)
-                    logp = _log_prob(mean, std, act)
+                    logp = gaussian_log_prob(mean, std, act)
                 actions = np.zeros((core.num_robots, 2))
                 actions[active] = act.numpy()
                 next_obs, rew, term, trunc, infos = core.step(actions)
@@ -157,12 +157,6 @@ class RolloutWorker:
     def _value(self, obs: dict[str, np.ndarray]) -> float:
         with torch.no_grad():
             return float(self.model.value(stack_obs([obs], self.keys))[0])
-
-
-def _log_prob(mean: torch.Tensor, std: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
-    from crowdsteer.ppo import gaussian_log_prob
-
-    return gaussian_log_prob(mean, std, act)
 
 
 def _compact(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
