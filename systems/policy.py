@@ -18,7 +18,13 @@ from __future__ import annotations
 import numpy as np
 import torch
 from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
+from pydrake.systems.framework import (
+    BasicVector,
+    Context,
+    DiscreteValues,
+    LeafSystem,
+    ValueProducer,
+)
 
 from crowdsteer.observation import (
     FRAMES,
@@ -67,6 +73,16 @@ class PolicyController(LeafSystem):
         )
         size = 1 + FRAMES * (beams + rows * cols)  # [filled flag, lidar stack, depth stack]
         self._stack = self.DeclareDiscreteState(size)
+        # The command and the periodic stack update both need this step's normalized frames:
+        # one evaluation per context (the depth image alone is 18,000 pixels).
+        self._frames = self.DeclareCacheEntry(
+            "frames",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make((None, None)),
+                calc=lambda ctx, v: v.set_value(self._compute_frames(ctx)),
+            ),
+            {self.all_sources_ticket()},
+        )
         self.DeclarePeriodicDiscreteUpdateEvent(dt, 0.0, self._update)
         self.DeclareVectorOutputPort("command", 2, self.CalcCommand)
 
@@ -75,7 +91,10 @@ class PolicyController(LeafSystem):
         context.get_mutable_discrete_state(self._stack).SetZero()
 
     def _frames_now(self, context: Context) -> tuple[np.ndarray | None, np.ndarray | None]:
-        """The stacks with the current readings as newest frame (oldest first)."""
+        """The stacks with the current readings as newest frame (oldest first), cached."""
+        return self._frames.Eval(context)
+
+    def _compute_frames(self, context: Context) -> tuple[np.ndarray | None, np.ndarray | None]:
         x = context.get_discrete_state(self._stack).value()
         filled = x[0] > 0.5
         b, px = self._beams, self._rows * self._cols
