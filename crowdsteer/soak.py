@@ -40,12 +40,13 @@ def soak(
     rss_warm = None
     t0 = time.perf_counter()
     core.reset(seed)
+    n_resets = 1  # the first episode start counts as a reset too
     since = 0
     for k in range(steps):
         try:
             if since >= every or core.all_done:
-                n_resets += 1
                 core.reset(seed + n_resets)
+                n_resets += 1
                 since = 0
             states, targets, _ = core.raw_readings
             acts = np.array([go_to_goal(states[i], targets[i], core.limits)
