@@ -36,7 +36,6 @@ def soak(
     every = max(1, steps // max(resets, 1))
     warm = max(1, steps // 20)
     failures: list[str] = []
-    n_resets = 0
     rss_warm = None
     t0 = time.perf_counter()
     core.reset(seed)
