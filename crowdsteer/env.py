@@ -20,7 +20,6 @@ import numpy as np
 
 from crowdsteer.events import Outcome
 from crowdsteer.observation import (
-    DEPTH_LEVELS,
     FRAMES,
     GOAL_CLIP,
     ObservationBuilder,
@@ -39,7 +38,7 @@ from crowdsteer.scenario import Scenario, load_scenario
 from crowdsteer.systems.controllers import go_to_goal
 from crowdsteer.world import build_world
 
-__all__ = ["DEPTH_LEVELS", "CrowdCore", "CrowdSteerEnv", "EnvConfig"]
+__all__ = ["CrowdCore", "CrowdSteerEnv", "EnvConfig"]
 
 
 @dataclass(frozen=True)

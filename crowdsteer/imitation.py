@@ -33,7 +33,7 @@ def demonstrate(cores: list, keys: tuple[str, ...], task) -> dict:
         paths = [
             plan_route(p[i].grid, ep.robot_poses[i][:2], ep.targets[i])
             for i in range(core.num_robots)
-        ]  # noqa: E501
+        ]
         while not core.all_done and collected < task.steps:
             states, targets, ranges = core.raw_readings
             active = np.flatnonzero(~core.done)

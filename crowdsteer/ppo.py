@@ -17,6 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from crowdsteer.observation import DEPTH_LEVELS
+
 
 @dataclass(frozen=True)
 class PPOConfig:
@@ -131,8 +133,6 @@ def obs_to_float(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     """Depth is stored as uint8 levels (see crowdsteer.observation); the networks take floats."""
     out = dict(obs)
     if "depth" in out and out["depth"].dtype == torch.uint8:
-        from crowdsteer.observation import DEPTH_LEVELS
-
         out["depth"] = out["depth"].float() / DEPTH_LEVELS
     return out
 
