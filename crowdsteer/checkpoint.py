@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 import pickle
+import shutil
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -54,6 +55,27 @@ def save_checkpoint(path: str | Path, payload: dict[str, Any]) -> Path:
     except OSError:
         pass
     return path
+
+
+def copy_atomic(src: str | Path, dst: str | Path) -> Path:
+    """Copy a checkpoint file to ``dst`` with the same all-or-nothing guarantee as saving."""
+    dst = Path(dst)
+    tmp = dst.parent / f".{dst.name}.copy.tmp"
+    shutil.copyfile(src, tmp)
+    os.replace(tmp, dst)
+    return dst
+
+
+def remove_stale_temps(folder: str | Path) -> list[Path]:
+    """Delete the temporary files a kill in the middle of a write leaves behind (``.*.tmp``).
+
+    They are never loaded (only the renamed file is), so removing them loses nothing; call it
+    where no other process writes into ``folder``.
+    """
+    stale = sorted(Path(folder).glob(".*.tmp")) if Path(folder).is_dir() else []
+    for p in stale:
+        p.unlink(missing_ok=True)
+    return stale
 
 
 def load_checkpoint(path: str | Path) -> dict[str, Any]:

@@ -138,9 +138,21 @@ def obs_to_float(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
 
 
 def ppo_update(
-    model, optimizer, batch: Batch, cfg: PPOConfig, beta: float, generator: torch.Generator
+    model,
+    optimizer,
+    batch: Batch,
+    cfg: PPOConfig,
+    beta: float,
+    generator: torch.Generator,
+    train_actor: bool = True,
 ) -> tuple[dict[str, float], float]:
-    """``cfg.epochs`` passes of minibatch SGD; returns (statistics, new beta)."""
+    """``cfg.epochs`` passes of minibatch SGD; returns (statistics, new beta).
+
+    ``train_actor=False`` fits only the value function (the policy terms are still reported but
+    carry no gradient and beta is left as it is): a critic warm-up after behaviour cloning, so
+    that the first policy steps follow advantages of a fitted baseline rather than of random
+    value weights.
+    """
     n = len(batch)
     adv = batch.advantages
     if cfg.normalize_advantages and n > 1:
@@ -165,7 +177,9 @@ def ppo_update(
                 pol = clipped_loss(ratio, adv[idx], cfg.clip)
             vloss = 0.5 * ((value - batch.returns[idx]) ** 2).mean()
             ent = gaussian_entropy(std)
-            loss = pol + cfg.value_coef * vloss - cfg.entropy_coef * ent
+            loss = cfg.value_coef * vloss
+            if train_actor:
+                loss = loss + pol - cfg.entropy_coef * ent
             optimizer.zero_grad(set_to_none=True)
             loss.backward()
             # Clipped separately: the value gradients must not shrink the policy's.
@@ -179,7 +193,7 @@ def ppo_update(
             stats["clip_frac"] += float(((ratio - 1).abs() > cfg.clip).float().mean())
             count += 1
     stats = {k: v / max(count, 1) for k, v in stats.items()}
-    if cfg.objective == "kl":
+    if cfg.objective == "kl" and train_actor:
         beta = adapt_beta(beta, stats["kl"], cfg.kl_target)
     stats["beta"] = beta
     return stats, beta

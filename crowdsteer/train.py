@@ -14,14 +14,20 @@ each stage's end; the next stage starts from them), ``tensorboard/``, ``metrics.
 from __future__ import annotations
 
 import csv
-import shutil
 import time
 from pathlib import Path
 
 import numpy as np
 import torch
 
-from crowdsteer.checkpoint import CheckpointError, load_checkpoint, load_policy, save_checkpoint
+from crowdsteer.checkpoint import (
+    CheckpointError,
+    copy_atomic,
+    load_checkpoint,
+    load_policy,
+    remove_stale_temps,
+    save_checkpoint,
+)
 from crowdsteer.env import EnvConfig
 from crowdsteer.networks import make_network
 from crowdsteer.ppo import Batch, ppo_update
@@ -160,8 +166,7 @@ class Trainer:
     def save(self, stage_end: str | None = None) -> None:
         save_checkpoint(self.latest, self.payload())
         if stage_end is not None:
-            shutil.copyfile(self.latest, self.ckpt_dir / f".{stage_end}.tmp")
-            (self.ckpt_dir / f".{stage_end}.tmp").replace(self.ckpt_dir / f"{stage_end}.pt")
+            copy_atomic(self.latest, self.ckpt_dir / f"{stage_end}.pt")
 
     # -- one iteration ------------------------------------------------------------------------
     def iteration(self, pool, stage_idx: int) -> dict:
@@ -178,8 +183,12 @@ class Trainer:
         t1 = time.perf_counter()
         batch = merge_results(results)
         gen = torch.Generator().manual_seed(cfg.seed * 1_000_003 + it)
+        pre = cfg.pretrain
+        critic_only = pre.steps > 0 and it < pre.value_iterations
         self.model.train()
-        stats, self.beta = ppo_update(self.model, self.optimizer, batch, cfg.ppo, self.beta, gen)
+        stats, self.beta = ppo_update(
+            self.model, self.optimizer, batch, cfg.ppo, self.beta, gen, train_actor=not critic_only
+        )
         self.model.eval()
         t2 = time.perf_counter()
         n = len(batch)
@@ -215,6 +224,9 @@ class Trainer:
 
         cfg = self.cfg
         self.out.mkdir(parents=True, exist_ok=True)
+        for p in remove_stale_temps(self.ckpt_dir):  # left by a kill in the middle of a write
+            if not self.quiet:
+                print(f"removed a partial checkpoint write: {p.name}")
         writer = SummaryWriter(str(self.out / "tensorboard"), purge_step=self.counters["iteration"])
         bar = tqdm(
             total=cfg.total_iterations,
@@ -297,6 +309,8 @@ class Trainer:
         )
         for e, loss in enumerate(losses):
             writer.add_scalar("pretrain/bc_loss", loss, e)
+        with torch.no_grad():
+            self.model.log_std.fill_(pre.log_std)
         episodes = [e for r in results for e in r["episodes"]]
         self.counters["pretrained"] = 1
         self.counters["pretrain_samples"] = len(batch)
@@ -307,7 +321,7 @@ class Trainer:
             "seconds": time.perf_counter() - t0,
         }
         self.save()
-        shutil.copyfile(self.latest, self.ckpt_dir / "pretrained.pt")
+        copy_atomic(self.latest, self.ckpt_dir / "pretrained.pt")
         if not self.quiet:
             print(f"pretrain: {self.pretrain_info}")
 

@@ -42,6 +42,10 @@ class PretrainConfig:
     minibatch: int = 256
     action_noise: float = 0.3
     scenarios: tuple[str, ...] = ()  # default: the first stage's
+    # After cloning: the policy's log-std (units of the action limits) at the start of PPO, and
+    # how many first PPO iterations fit only the critic (the cloned actor is left untouched).
+    log_std: float = -1.0
+    value_iterations: int = 0
 
 
 @dataclass(frozen=True)
@@ -82,6 +86,9 @@ def resolve_config(name_or_path: str | Path) -> Path:
     raise ConfigError(str(name_or_path), "", f"no such config file or shipped config ({names})")
 
 
+_ZERO_OK = {"value_iterations"}  # integer fields for which 0 (off) is valid
+
+
 def _flat(ld: _Loader, cls, v: Any, f: str):
     """A frozen dataclass of numbers, ints, bools and strings from a mapping (unknown keys fail)."""
     defaults = cls()
@@ -92,7 +99,7 @@ def _flat(ld: _Loader, cls, v: Any, f: str):
         if kind is bool:
             kw[k] = ld.boolean(val, f"{f}.{k}")
         elif kind is int:
-            kw[k] = ld.integer(val, f"{f}.{k}", 1, 10_000_000)
+            kw[k] = ld.integer(val, f"{f}.{k}", 0 if k in _ZERO_OK else 1, 10_000_000)
         elif kind is str:
             kw[k] = ld.string(val, f"{f}.{k}")
         else:

@@ -8,6 +8,8 @@ deterministic, so the rerun gives the same samples) and count the event in ``res
 from __future__ import annotations
 
 import multiprocessing as mp
+import os
+import signal
 import time
 import warnings
 from typing import Any
@@ -72,12 +74,14 @@ class ProcessPool:
         method: str,
         num_workers: int = 2,
         timeout_s: float = 900.0,
+        start_timeout_s: float = 300.0,
         **_: Any,
     ):
         self._ctx = mp.get_context("spawn")
         self._args = (env_cfgs, method)
         self.num_workers = num_workers
-        self.timeout_s = timeout_s
+        self.timeout_s = timeout_s  # per task: a worker silent for longer counts as hung
+        self.start_timeout_s = start_timeout_s
         self.restarts = 0
         self._procs: list = [None] * num_workers
         self._conns: list = [None] * num_workers
@@ -94,8 +98,11 @@ class ProcessPool:
         self._procs[w], self._conns[w] = p, parent
 
     def _wait_ready(self, w: int) -> None:
-        if not self._conns[w].poll(self.timeout_s):
-            raise WorkerFailure(f"rollout worker {w} did not start within {self.timeout_s:g} s")
+        if not self._conns[w].poll(self.start_timeout_s):
+            self._procs[w].kill()
+            raise WorkerFailure(
+                f"rollout worker {w} did not start within {self.start_timeout_s:g} s"
+            )
         try:
             self._conns[w].recv()
         except EOFError as exc:
@@ -148,6 +155,10 @@ class ProcessPool:
         self._procs[w].kill()
         self._procs[w].join(5)
 
+    def hang_worker(self, w: int) -> None:
+        """Fault injection for tests: freeze worker ``w`` (SIGSTOP): alive, but never answers."""
+        os.kill(self._procs[w].pid, signal.SIGSTOP)
+
     def close(self) -> None:
         for w, conn in enumerate(self._conns):
             try:
@@ -170,6 +181,7 @@ class RayPool:
         num_workers: int = 2,
         timeout_s: float = 900.0,
         address: str | None = None,
+        start_timeout_s: float = 300.0,
         **_: Any,
     ):
         try:
@@ -189,7 +201,18 @@ class RayPool:
         self.num_workers = num_workers
         self.timeout_s = timeout_s
         self.restarts = 0
+        self.start_timeout_s = start_timeout_s
         self.actors = [self._actor_cls.remote(*self._args) for _ in range(num_workers)]
+        for w in range(num_workers):
+            self._wait_ready(w)
+
+    def _wait_ready(self, w: int) -> None:
+        """Block until actor ``w`` is built, so that the task timeout covers only the work."""
+        ray = self._ray
+        try:
+            ray.get(self.actors[w].__ray_call__.remote(_noop), timeout=self.start_timeout_s)
+        except (ray.exceptions.RayActorError, ray.exceptions.GetTimeoutError) as exc:
+            raise WorkerFailure(f"ray rollout worker {w} did not start: {exc}") from exc
 
     def run(self, state_dict: dict, tasks: list[WorkerTask]) -> list[dict]:
         ray = self._ray
@@ -210,6 +233,7 @@ class RayPool:
                     )
                     ray.kill(self.actors[w])
                     self.actors[w] = self._actor_cls.remote(*self._args)
+                    self._wait_ready(w)
             return done
 
         return run_with_retries(len(tasks), self.num_workers, run_chunk)
@@ -217,9 +241,18 @@ class RayPool:
     def kill_worker(self, w: int) -> None:
         self._ray.kill(self.actors[w])
 
+    def hang_worker(self, w: int) -> None:
+        """Fault injection for tests: freeze actor ``w``'s process (SIGSTOP)."""
+        pid = self._ray.get(self.actors[w].__ray_call__.remote(lambda _self: os.getpid()))
+        os.kill(pid, signal.SIGSTOP)
+
     def close(self) -> None:
         for a in self.actors:
             self._ray.kill(a)
+
+
+def _noop(_actor) -> int:
+    return 0
 
 
 def make_pool(backend: str, env_cfgs: list[EnvConfig], method: str, num_workers: int, **kw):

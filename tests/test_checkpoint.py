@@ -86,3 +86,52 @@ def test_pickle_that_would_run_code_is_refused(tmp_path):
     with pytest.raises(CheckpointError):
         load_checkpoint(tmp_path / "evil2.pt")
     assert not (tmp_path / "pwned").exists()
+
+
+_WRITER = """
+import sys, torch
+from crowdsteer.checkpoint import save_checkpoint
+path = sys.argv[1]
+save_checkpoint(path, {"method": "lidar", "model": {}, "version": 0})
+k = 1
+while True:  # big payloads so that each write takes long enough to be caught in the middle
+    save_checkpoint(path, {"method": "lidar", "model": {"w": torch.full((12_500_000,), float(k))},
+                           "version": k})
+    k += 1
+"""
+
+
+def test_sigkill_in_the_middle_of_a_checkpoint_write(tmp_path):
+    """Kill -9 a process while its temporary file is being written: the checkpoint it replaces
+    still loads whole, and the partial file is recognized as stale and removed."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from crowdsteer.checkpoint import remove_stale_temps
+
+    path = tmp_path / "latest.pt"
+    proc = subprocess.Popen([sys.executable, "-c", _WRITER, str(path)], cwd=os.getcwd())
+    try:
+        deadline = time.monotonic() + 120
+        caught = []
+        while time.monotonic() < deadline and proc.poll() is None:
+            caught = list(tmp_path.glob(".latest.pt.*.tmp"))
+            if path.exists() and caught:
+                proc.send_signal(signal.SIGKILL)
+                break
+            time.sleep(0.001)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        proc.wait()
+    assert caught, "the writer never got to a temporary file"
+    assert proc.returncode == -signal.SIGKILL
+    data = load_checkpoint(path)
+    k = data["version"]
+    if k:  # a complete earlier write: every element of its tensor is intact
+        assert torch.equal(data["model"]["w"], torch.full((12_500_000,), float(k)))
+    assert len(remove_stale_temps(tmp_path)) == 1  # the write that was cut short
+    assert not list(tmp_path.glob(".*.tmp"))
+    assert load_checkpoint(path)["version"] == k

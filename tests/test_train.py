@@ -128,7 +128,7 @@ def test_dead_worker_is_replaced_and_gives_the_same_samples():
 
 
 @pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason="Ray not installed")
-def test_ray_backend_runs_and_replaces_a_dead_actor():
+def test_ray_backend_runs_and_replaces_a_dead_and_a_hung_actor():
     import ray
 
     from crowdsteer.networks import make_network
@@ -147,6 +147,13 @@ def test_ray_backend_runs_and_replaces_a_dead_actor():
             again = pool.run(state, [_task()])[0]
         assert pool.restarts == 1
         np.testing.assert_array_equal(again["actions"], ref["actions"])
+        pool.timeout_s = 30.0  # the actor is warm: a healthy task takes about a second
+        pool.hang_worker(0)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            after_hang = pool.run(state, [_task()])[0]
+        assert pool.restarts == 2
+        np.testing.assert_array_equal(after_hang["actions"], ref["actions"])
     finally:
         pool.close()
         ray.shutdown()
@@ -176,3 +183,23 @@ def test_learning_on_empty_reaches_goals(tmp_path):
     print(json.dumps({"untrained_success": before, "trained_success": after}))
     assert before < 0.5
     assert after >= 0.8
+
+
+def test_hung_worker_is_detected_replaced_and_gives_the_same_samples():
+    """A worker that stops answering (SIGSTOP) is caught by the per-task timeout."""
+    from crowdsteer.networks import make_network
+
+    cfgs = [EnvConfig("empty", depth=False)]
+    state = make_network("lidar").state_dict()
+    ref = SerialPool(cfgs, "lidar").run(state, [_task()])[0]
+    pool = ProcessPool(cfgs, "lidar", num_workers=1, timeout_s=15)
+    try:
+        pool.hang_worker(0)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            got = pool.run(state, [_task()])[0]
+        assert pool.restarts == 1
+        assert any("hung" in str(w.message) for w in caught)
+    finally:
+        pool.close()
+    np.testing.assert_array_equal(got["actions"], ref["actions"])
