@@ -17,6 +17,7 @@ BENCH_SCENARIO = {
     "crowdsteer": "train-obstacles",
     "crowdsteer-cpu": "train-obstacles",
     "depth": "train-obstacles",
+    "depth-cpu": "train-obstacles",
     "lidar": "train-fan",
 }
 TARGETS = {

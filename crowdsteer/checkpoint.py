@@ -81,6 +81,17 @@ def remove_stale_temps(folder: str | Path) -> list[Path]:
 def load_checkpoint(path: str | Path) -> dict[str, Any]:
     """Load a checkpoint dict (weights-only unpickling); any defect raises ``CheckpointError``."""
     path = Path(path)
+    data = load_tensors(path)
+    if not isinstance(data, dict) or "model" not in data or "method" not in data:
+        raise CheckpointError(path, "not a CrowdSteer checkpoint (no 'model'/'method' entries)")
+    if data.get("format") != FORMAT:
+        raise CheckpointError(path, f"checkpoint format {data.get('format')!r}, expected {FORMAT}")
+    return data
+
+
+def load_tensors(path: str | Path) -> Any:
+    """What ``save_checkpoint`` wrote (tensors and plain data only), else ``CheckpointError``."""
+    path = Path(path)
     if not path.is_file():
         raise CheckpointError(path, "no such checkpoint file")
     try:
@@ -93,10 +104,6 @@ def load_checkpoint(path: str | Path) -> dict[str, Any]:
         raise CheckpointError(
             path, f"not a readable checkpoint (truncated or corrupt?): {_short(exc)}"
         ) from exc
-    if not isinstance(data, dict) or "model" not in data or "method" not in data:
-        raise CheckpointError(path, "not a CrowdSteer checkpoint (no 'model'/'method' entries)")
-    if data.get("format") != FORMAT:
-        raise CheckpointError(path, f"checkpoint format {data.get('format')!r}, expected {FORMAT}")
     return data
 
 

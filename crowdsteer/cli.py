@@ -147,7 +147,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         methods = _parse_list(args.methods or "crowdsteer-cpu,crowdsteer-no-osc", "methods")
         scenarios = _parse_list(args.scenarios or "empty,static-obstacle", "scenarios")
     else:
-        methods = _parse_list(args.methods or "dwa,lidar,depth,crowdsteer-cpu", "methods")
+        methods = _parse_list(args.methods or "dwa,lidar,depth-cpu,crowdsteer-cpu", "methods")
         scenarios = _parse_list(
             args.scenarios or "narrow-static,narrow-ped,occluded-ped,dense-ped", "scenarios"
         )
@@ -299,7 +299,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--controller",
         default="goal",
-        help="goal, dwa, a learned method (crowdsteer-cpu, lidar, depth, ...) or policy:CHECKPOINT",
+        help="goal, dwa, a learned method (crowdsteer-cpu, depth-cpu, ...), policy:CHECKPOINT",
     )
     s.add_argument("--checkpoint", help="checkpoint for a learned --controller (default models/)")
     s.add_argument("--html", type=Path, help="write a self-contained Meshcat HTML replay")
@@ -337,7 +337,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_demo)
 
     s = sub.add_parser("evaluate", help="methods x scenarios, same seeds; tables and plots")
-    s.add_argument("--methods", help="comma-separated (default dwa,lidar,depth,crowdsteer-cpu)")
+    s.add_argument("--methods", help="comma-separated (default dwa,lidar,depth-cpu,crowdsteer-cpu)")
     s.add_argument("--scenarios", help="comma-separated (default the paper's four)")
     s.add_argument("--episodes", type=int, default=30)
     s.add_argument("--seed", type=int, default=1000)

@@ -238,7 +238,9 @@ def _fmt(cell: dict | None) -> str:
 def _paper_key(method: str) -> str | None:
     if method in ("crowdsteer", "crowdsteer-cpu"):
         return "crowdsteer"
-    return method if method in ("dwa", "depth", "lidar") else None
+    if method in ("depth", "depth-cpu"):
+        return "depth"
+    return method if method in ("dwa", "lidar") else None
 
 
 def table1(summary: dict, methods, scenarios) -> str:

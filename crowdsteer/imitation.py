@@ -62,11 +62,10 @@ def behaviour_cloning(
     minibatch: int, seed: int,
 ) -> list[float]:  # fmt: skip
     """Fit the policy mean to expert ``actions`` (MSE in units of the action limits)."""
-    from crowdsteer.ppo import obs_to_float
+    from crowdsteer.ppo import bc_loss
 
     gen = torch.Generator().manual_seed(seed)
     opt = torch.optim.Adam(model.actor_parameters(), lr=lr)
-    scale = model.action_scale
     n = actions.shape[0]
     losses = []
     model.train()
@@ -75,8 +74,7 @@ def behaviour_cloning(
         total = 0.0
         for s in range(0, n, minibatch):
             idx = perm[s : s + minibatch]
-            pred = model.mean(obs_to_float({k: v[idx] for k, v in obs.items()}))
-            loss = (((pred - actions[idx]) / scale) ** 2).mean()
+            loss = bc_loss(model, {k: v[idx] for k, v in obs.items()}, actions[idx])
             opt.zero_grad(set_to_none=True)
             loss.backward()
             opt.step()

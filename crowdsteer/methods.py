@@ -2,7 +2,8 @@
 
 Names: ``goal`` (naive go-to-goal floor), ``dwa`` (global planner + Dynamic Window Approach),
 the learned methods ``crowdsteer``, ``crowdsteer-cpu``, ``lidar`` (Fan et al.), ``depth``
-(depth-only ablation) and ``crowdsteer-no-osc`` (trained without r_osc), which load
+(depth-only ablation of the paper network), ``depth-cpu`` (the same ablation of crowdsteer-cpu)
+and ``crowdsteer-no-osc`` (trained without r_osc), which load
 ``models/<name>.pt`` unless a checkpoint is given, and ``policy:PATH`` for any checkpoint.
 """
 
@@ -15,7 +16,7 @@ from crowdsteer.robots import RobotLimits
 from crowdsteer.scenario import Scenario
 
 CLASSIC = ("goal", "dwa")
-LEARNED = ("crowdsteer", "crowdsteer-cpu", "lidar", "depth", "crowdsteer-no-osc")
+LEARNED = ("crowdsteer", "crowdsteer-cpu", "lidar", "depth", "depth-cpu", "crowdsteer-no-osc")
 METHOD_NAMES = CLASSIC + LEARNED
 # The architecture behind each learned method name.
 ARCHITECTURE = {
@@ -23,6 +24,7 @@ ARCHITECTURE = {
     "crowdsteer-cpu": "crowdsteer-cpu",
     "lidar": "lidar",
     "depth": "depth",
+    "depth-cpu": "depth-cpu",
     "crowdsteer-no-osc": "crowdsteer-cpu",
 }
 

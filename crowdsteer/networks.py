@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import torch
 from torch import nn
 
-METHODS = ("crowdsteer", "crowdsteer-cpu", "lidar", "depth")
+METHODS = ("crowdsteer", "crowdsteer-cpu", "lidar", "depth", "depth-cpu")
 
 
 @dataclass(frozen=True)
@@ -49,6 +49,11 @@ SPECS: dict[str, NetSpec] = {
     "lidar": NetSpec("lidar", True, False, lidar_channels=(32, 32), lidar_fc=256),
     # The paper's depth-only ablation: the depth branch of the fusion network alone.
     "depth": NetSpec("depth", False, True),
+    # The same ablation of crowdsteer-cpu: its depth branch alone (trainable on the CPU, and the
+    # like-for-like comparison for the shipped default policy).
+    "depth-cpu": NetSpec(
+        "depth-cpu", False, True, depth_convs=((8, 8, 4), (16, 4, 2), (16, 3, 2)), depth_fc=(128,)
+    ),
 }
 
 

@@ -36,6 +36,11 @@ class PPOConfig:
     entropy_coef: float = 1e-3
     max_grad_norm: float = 0.5
     normalize_advantages: bool = True
+    # With a behaviour-cloning warm start: weight of an auxiliary loss that keeps the policy mean
+    # near the demonstrations (DAPG, Rajeswaran et al. 2018), multiplied by bc_decay each
+    # iteration. 0 (default) is the paper's objective alone.
+    bc_coef: float = 0.0
+    bc_decay: float = 1.0
 
 
 def gae(
@@ -137,6 +142,13 @@ def obs_to_float(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     return out
 
 
+def bc_loss(model, obs: dict[str, torch.Tensor], actions: torch.Tensor) -> torch.Tensor:
+    """Mean squared error of the policy mean against expert ``actions``, in units of the action
+    limits (so v and w errors weigh alike)."""
+    pred = model.mean(obs_to_float(obs))
+    return (((pred - actions) / model.action_scale) ** 2).mean()
+
+
 def ppo_update(
     model,
     optimizer,
@@ -145,13 +157,16 @@ def ppo_update(
     beta: float,
     generator: torch.Generator,
     train_actor: bool = True,
+    demos: tuple[dict[str, torch.Tensor], torch.Tensor] | None = None,
+    bc_weight: float = 0.0,
 ) -> tuple[dict[str, float], float]:
     """``cfg.epochs`` passes of minibatch SGD; returns (statistics, new beta).
 
     ``train_actor=False`` fits only the value function (the policy terms are still reported but
     carry no gradient and beta is left as it is): a critic warm-up after behaviour cloning, so
     that the first policy steps follow advantages of a fitted baseline rather than of random
-    value weights.
+    value weights. ``demos`` (observations, expert actions) with ``bc_weight`` > 0 add
+    ``bc_weight`` x :func:`bc_loss` on a random demonstration minibatch to every actor step.
     """
     n = len(batch)
     adv = batch.advantages
@@ -159,7 +174,9 @@ def ppo_update(
         adv = (adv - adv.mean()) / (adv.std() + 1e-8)
     with torch.no_grad():
         std_old = model.std().detach()
-    stats = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "kl": 0.0, "clip_frac": 0.0}
+    stats = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "kl": 0.0, "clip_frac": 0.0,
+             "bc_loss": 0.0}  # fmt: skip
+    use_bc = train_actor and demos is not None and bc_weight > 0.0
     count = 0
     for _ in range(cfg.epochs):
         perm = torch.randperm(n, generator=generator)
@@ -180,6 +197,12 @@ def ppo_update(
             loss = cfg.value_coef * vloss
             if train_actor:
                 loss = loss + pol - cfg.entropy_coef * ent
+            if use_bc:
+                d_obs, d_act = demos
+                j = torch.randint(len(d_act), (len(idx),), generator=generator)
+                bc = bc_loss(model, {k: v[j] for k, v in d_obs.items()}, d_act[j])
+                loss = loss + bc_weight * bc
+                stats["bc_loss"] += bc.item()
             optimizer.zero_grad(set_to_none=True)
             loss.backward()
             # Clipped separately: the value gradients must not shrink the policy's.

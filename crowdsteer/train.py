@@ -25,6 +25,7 @@ from crowdsteer.checkpoint import (
     copy_atomic,
     load_checkpoint,
     load_policy,
+    load_tensors,
     remove_stale_temps,
     save_checkpoint,
 )
@@ -121,6 +122,8 @@ class Trainer:
         self.history: list[dict] = []
         self.worker_restarts = 0
         self._restarts_before = 0
+        self.demos: tuple[dict, torch.Tensor] | None = None  # kept for ppo.bc_coef > 0
+        self.demos_path = self.ckpt_dir / "demos.pt"
         if resume:
             self._resume()
         elif cfg.init_checkpoint:
@@ -162,6 +165,9 @@ class Trainer:
         self.history = list(data["history"])
         self.worker_restarts = int(data.get("worker_restarts", 0))
         torch.set_rng_state(data["torch_rng"])
+        if self.cfg.ppo.bc_coef > 0 and self.counters.get("pretrained"):
+            d = load_tensors(self.demos_path)
+            self.demos = (d["obs"], d["actions"])
 
     def save(self, stage_end: str | None = None) -> None:
         save_checkpoint(self.latest, self.payload())
@@ -185,10 +191,13 @@ class Trainer:
         gen = torch.Generator().manual_seed(cfg.seed * 1_000_003 + it)
         pre = cfg.pretrain
         critic_only = pre.steps > 0 and it < pre.value_iterations
+        bc_weight = cfg.ppo.bc_coef * cfg.ppo.bc_decay**it if self.demos is not None else 0.0
         self.model.train()
         stats, self.beta = ppo_update(
-            self.model, self.optimizer, batch, cfg.ppo, self.beta, gen, train_actor=not critic_only
-        )
+            self.model, self.optimizer, batch, cfg.ppo, self.beta, gen,
+            train_actor=not critic_only, demos=self.demos, bc_weight=bc_weight,
+        )  # fmt: skip
+        stats["bc_weight"] = bc_weight
         self.model.eval()
         t2 = time.perf_counter()
         n = len(batch)
@@ -311,6 +320,9 @@ class Trainer:
             writer.add_scalar("pretrain/bc_loss", loss, e)
         with torch.no_grad():
             self.model.log_std.fill_(pre.log_std)
+        if cfg.ppo.bc_coef > 0:  # the demonstrations stay in use during PPO; kept for --resume
+            self.demos = (batch.obs, batch.actions)
+            save_checkpoint(self.demos_path, {"obs": batch.obs, "actions": batch.actions})
         episodes = [e for r in results for e in r["episodes"]]
         self.counters["pretrained"] = 1
         self.counters["pretrain_samples"] = len(batch)
@@ -348,12 +360,15 @@ class Trainer:
         write_reward_curve(self.history, self.out / "reward_curve.png", f"{self.cfg.method} PPO")
 
 
+PPO_STATS = ("policy_loss", "value_loss", "entropy", "kl", "beta", "clip_frac", "bc_loss",
+             "bc_weight", "log_std_v", "log_std_w")  # fmt: skip
+
+
 def _tb_name(key: str) -> str:
     if key.startswith("ep_r_"):
         return f"reward_terms/{key[3:]}"
     if key.startswith("ep_") or key.endswith("_rate") or key == "episodes":
         return f"episode/{key}"
-    if key in ("policy_loss", "value_loss", "entropy", "kl", "beta", "clip_frac", "log_std_v",
-               "log_std_w"):  # fmt: skip
+    if key in PPO_STATS:
         return f"ppo/{key}"
     return f"speed/{key}"

@@ -85,3 +85,65 @@ def test_adaptive_beta_rule():
     assert adapt_beta(1.0, 0.01, 0.01) == 1.0
     assert adapt_beta(1e-4, 0.0, 0.01) == 1e-4  # bounded
     assert math.isfinite(adapt_beta(1e3, 1.0, 0.01))
+
+
+def _toy_batch(model, n=64, seed=0):
+    from crowdsteer.networks import example_observation
+    from crowdsteer.ppo import Batch
+
+    g = torch.Generator().manual_seed(seed)
+    obs = example_observation(model, n)
+    obs["goal"] = torch.rand((n, 2), generator=g) * 2 - 1
+    with torch.no_grad():
+        means = model.mean(obs)
+    actions = means + 0.1 * torch.randn(means.shape, generator=g)
+    logp = gaussian_log_prob(means, model.std().detach(), actions)
+    adv = torch.randn(n, generator=g)
+    return Batch(obs, actions, logp, means, adv, torch.randn(n, generator=g))
+
+
+def test_critic_only_update_leaves_the_actor_and_beta_untouched():
+    from crowdsteer.networks import make_network
+    from crowdsteer.ppo import PPOConfig, ppo_update
+
+    torch.manual_seed(0)
+    model = make_network("lidar")
+    batch = _toy_batch(model)
+    actor0 = [p.detach().clone() for p in model.actor_parameters()]
+    critic0 = [p.detach().clone() for p in model.critic_parameters()]
+    opt = torch.optim.Adam(model.parameters(), lr=1e-3)
+    cfg = PPOConfig(epochs=2, minibatch=32)
+    _, beta = ppo_update(model, opt, batch, cfg, 0.7, torch.Generator(), train_actor=False)
+    assert beta == 0.7
+    assert all(torch.equal(a, b) for a, b in zip(actor0, model.actor_parameters(), strict=True))
+    assert any(
+        not torch.equal(a, b) for a, b in zip(critic0, model.critic_parameters(), strict=True)
+    )
+
+
+def test_bc_term_pulls_the_mean_toward_the_demonstrations():
+    """With only the BC term acting (zero advantages, clipped objective: no KL pull back), the
+    policy mean approaches the expert."""
+    from crowdsteer.networks import make_network
+    from crowdsteer.ppo import PPOConfig, bc_loss, ppo_update
+
+    torch.manual_seed(0)
+    model = make_network("lidar")
+    batch = _toy_batch(model)
+    batch.advantages.zero_()
+    expert = torch.stack(
+        [0.2 + 0.3 * batch.obs["goal"][:, 0].abs(), 0.3 * batch.obs["goal"][:, 1]], 1
+    )
+    demos = ({k: v.clone() for k, v in batch.obs.items()}, expert)
+    before = bc_loss(model, *demos).item()
+    opt = torch.optim.Adam(model.parameters(), lr=3e-3)
+    cfg = PPOConfig(objective="clip", epochs=20, minibatch=32, bc_coef=1.0)
+    stats, _ = ppo_update(
+        model, opt, batch, cfg, 1.0, torch.Generator(), demos=demos, bc_weight=1.0
+    )
+    after = bc_loss(model, *demos).item()
+    assert stats["bc_loss"] > 0
+    assert after < 0.5 * before
+    # bc_weight 0 (and no demos): the statistic stays zero, the objective is the paper's alone
+    stats0, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator())
+    assert stats0["bc_loss"] == 0.0
