@@ -35,17 +35,29 @@ def bench_train(
     scenario: str | None = None,
     backend: str = "local",
 ) -> dict:
-    """Median throughput over ``iterations`` PPO iterations after one warm-up iteration."""
+    """Median throughput over ``iterations`` PPO iterations after one warm-up iteration, with the
+    PPO settings of the method's shipped config (``crowdsteer/configs/<method>.yaml``)."""
     from crowdsteer.train import Trainer
-    from crowdsteer.train_config import StageConfig, TrainConfig
+    from crowdsteer.train_config import (
+        ConfigError,
+        PPOConfig,
+        StageConfig,
+        TrainConfig,
+        load_train_config,
+    )
 
     scen = scenario or BENCH_SCENARIO.get(method, "train-obstacles")
+    try:  # the method's own recipe sets the update's cost (epochs, minibatch)
+        ppo = load_train_config(method).ppo
+    except ConfigError:
+        ppo = PPOConfig()
     cfg = TrainConfig(
         method=method,
         stages=(StageConfig("bench", (scen,), iterations + 1, steps_per_iteration),),
         workers=workers,
         backend=backend,
         checkpoint_every=10**6,
+        ppo=ppo,
     )
     with tempfile.TemporaryDirectory() as tmp:
         trainer = Trainer(cfg, Path(tmp), quiet=True)
@@ -61,6 +73,7 @@ def bench_train(
         "workers": workers,
         "backend": backend,
         "steps_per_iteration": steps_per_iteration,
+        "ppo": {"objective": ppo.objective, "epochs": ppo.epochs, "minibatch": ppo.minibatch},
         "iterations_measured": len(rows),
         "rollout_steps_per_s": med("rollout_steps_per_s"),
         "env_steps_per_s": med("env_steps_per_s"),

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from crowdsteer.metrics import aggregate, episode_metrics
+from crowdsteer.procs import exit_with_parent
 
 PAPER_TABLE1 = {  # Table 1 of the paper: metric -> method -> scenario
     "success_rate": {
@@ -176,7 +177,9 @@ def evaluate(
         for j in jobs:
             save(run_job(j))
     else:
-        with mp.get_context("spawn").Pool(workers) as pool:
+        with mp.get_context("spawn").Pool(
+            workers, initializer=exit_with_parent, initargs=(os.getpid(),)
+        ) as pool:
             for rows in pool.imap_unordered(run_job, jobs):
                 save(rows)
     bar.close()

@@ -191,7 +191,8 @@ class Trainer:
         gen = torch.Generator().manual_seed(cfg.seed * 1_000_003 + it)
         pre = cfg.pretrain
         critic_only = pre.steps > 0 and it < pre.value_iterations
-        bc_weight = cfg.ppo.bc_coef * cfg.ppo.bc_decay**it if self.demos is not None else 0.0
+        use_bc = self.demos is not None and not critic_only
+        bc_weight = cfg.ppo.bc_coef * cfg.ppo.bc_decay**it if use_bc else 0.0
         self.model.train()
         stats, self.beta = ppo_update(
             self.model, self.optimizer, batch, cfg.ppo, self.beta, gen,

@@ -15,6 +15,7 @@ import warnings
 from typing import Any
 
 from crowdsteer.env import EnvConfig
+from crowdsteer.procs import exit_with_parent
 from crowdsteer.rollout import RolloutWorker, WorkerTask
 
 MAX_RETRIES = 3
@@ -54,7 +55,8 @@ class SerialPool:
         pass
 
 
-def _worker_main(conn, env_cfgs, method) -> None:
+def _worker_main(conn, parent_pid, env_cfgs, method) -> None:
+    exit_with_parent(parent_pid)
     worker = RolloutWorker(env_cfgs, method, torch_threads=1)
     conn.send(("ready", None))
     while True:
@@ -92,7 +94,9 @@ class ProcessPool:
 
     def _start(self, w: int) -> None:
         parent, child = self._ctx.Pipe()
-        p = self._ctx.Process(target=_worker_main, args=(child, *self._args), daemon=True)
+        p = self._ctx.Process(
+            target=_worker_main, args=(child, os.getpid(), *self._args), daemon=True
+        )
         p.start()
         child.close()
         self._procs[w], self._conns[w] = p, parent

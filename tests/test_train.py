@@ -45,14 +45,31 @@ def test_smoke_config_through_the_cli(tmp_path, capsys):
     assert main(["train", "--config", "smoke", "--out", str(run)]) == 2
 
 
-def test_resume_continues_exactly(tmp_path):
-    straight = Trainer(tiny(3), tmp_path / "a", quiet=True)
+def _warm_started() -> dict:
+    """A behaviour-cloning warm start with every PPO-phase option on (critic warm-up, log-std
+    reset, BC term on the retained demonstrations)."""
+    from crowdsteer.ppo import PPOConfig
+    from crowdsteer.train_config import PretrainConfig
+
+    pre = PretrainConfig(steps=64, epochs=2, log_std=-1.5, value_iterations=1)
+    return {"pretrain": pre, "ppo": PPOConfig(bc_coef=1.0, bc_decay=0.5, epochs=2, minibatch=48)}
+
+
+@pytest.mark.parametrize("warm", [False, True], ids=["ppo", "bc-warm-start"])
+def test_resume_continues_exactly(tmp_path, warm):
+    kw = _warm_started() if warm else {}
+    straight = Trainer(tiny(3, **kw), tmp_path / "a", quiet=True)
     straight.run()
-    first = Trainer(tiny(3), tmp_path / "b", quiet=True)
+    first = Trainer(tiny(3, **kw), tmp_path / "b", quiet=True)
     first.run(stop_after=2)
     assert first.counters["iteration"] == 2
     # Same run, stopped after iteration 2 and resumed in a new process-like Trainer.
-    resumed = Trainer(tiny(3), tmp_path / "b", resume=True, quiet=True)
+    resumed = Trainer(tiny(3, **kw), tmp_path / "b", resume=True, quiet=True)
+    if warm:
+        assert resumed.demos is not None and len(resumed.demos[1]) == 64
+        rows = straight.history
+        assert rows[0]["kl"] == 0.0 and rows[0]["bc_weight"] == 0.0  # critic-only iteration
+        assert rows[2]["bc_weight"] == 0.25 and rows[2]["bc_loss"] > 0
     resumed.run()
     assert resumed.counters["iteration"] == 3
     for k, v in straight.model.state_dict().items():
@@ -159,30 +176,50 @@ def test_ray_backend_runs_and_replaces_a_dead_and_a_hung_actor():
         ray.shutdown()
 
 
-@pytest.mark.slow
-def test_learning_on_empty_reaches_goals(tmp_path):
-    """Untrained vs trained mean policy on held-out seeds (DWA warm start + PPO, a few minutes)."""
+def _outcomes_before_after(tmp_path, config: str) -> tuple[list[str], list[str]]:
+    """Train ``config`` through the CLI; the untrained and the trained mean policy's outcomes on
+    held-out seeds of ``empty`` (training draws its episode seeds from another stream)."""
+    from crowdsteer.checkpoint import save_checkpoint
     from crowdsteer.episode import simulate
     from crowdsteer.scenario import load_scenario
 
-    assert main(["train", "--config", "empty-lidar-bc", "--out", str(tmp_path / "run")]) == 0
-    sc = load_scenario("empty")
-    seeds = range(5000, 5020)
-
-    def success(ckpt) -> float:
-        return float(
-            np.mean([simulate(sc, s, f"policy:{ckpt}")[1].outcome == "goal" for s in seeds])
-        )
-
+    assert main(["train", "--config", config, "--out", str(tmp_path / "run")]) == 0
     untrained = tmp_path / "untrained.pt"
-    t = Trainer(load_train_config("empty-lidar-bc"), tmp_path / "u", quiet=True)
-    from crowdsteer.checkpoint import save_checkpoint
+    save_checkpoint(untrained, Trainer(load_train_config(config), tmp_path / "u").payload())
+    sc = load_scenario("empty")
 
-    save_checkpoint(untrained, t.payload())
-    before, after = success(untrained), success(tmp_path / "run" / "checkpoints" / "latest.pt")
-    print(json.dumps({"untrained_success": before, "trained_success": after}))
-    assert before < 0.5
-    assert after >= 0.8
+    def outcomes(ckpt) -> list[str]:
+        return [simulate(sc, s, f"policy:{ckpt}")[1].outcome for s in range(5000, 5020)]
+
+    return outcomes(untrained), outcomes(tmp_path / "run" / "checkpoints" / "latest.pt")
+
+
+def _rate(outcomes: list[str], which: str) -> float:
+    return float(np.mean([o == which for o in outcomes]))
+
+
+@pytest.mark.slow
+def test_learning_on_empty_reaches_goals(tmp_path):
+    """The warm-start path (a few minutes): DWA demonstrations, behaviour cloning and critic-only
+    PPO iterations through `crowdsteer train`; the mean policy reaches the goal in >= 80% of
+    held-out episodes, from an untrained rate below 50%. (PPO actor iterations after cloning
+    currently lower this rate; see configs/empty-lidar-bc.yaml.)"""
+    before, after = _outcomes_before_after(tmp_path, "empty-lidar-bc")
+    rate = {"before": _rate(before, "goal"), "after": _rate(after, "goal")}
+    print(json.dumps(rate))
+    assert rate["before"] < 0.5
+    assert rate["after"] >= 0.8
+
+
+@pytest.mark.slow
+def test_pure_ppo_on_empty_learns_to_stop_colliding(tmp_path):
+    """The paper's path, pure PPO from random weights (~4 minutes): the untrained mean policy
+    drives into a wall in most held-out episodes; the trained one does not."""
+    before, after = _outcomes_before_after(tmp_path, "empty-lidar")
+    rate = {"before": _rate(before, "collision"), "after": _rate(after, "collision")}
+    print(json.dumps(rate))
+    assert rate["before"] >= 0.5
+    assert rate["after"] <= 0.2
 
 
 def test_hung_worker_is_detected_replaced_and_gives_the_same_samples():
