@@ -235,7 +235,13 @@ def _fmt(cell: dict | None) -> str:
     if not cell or cell.get("mean") is None:
         return "-"
     lo, hi = cell["ci95"]
-    return f"{cell['mean']:.2f} [{lo:.2f}, {hi:.2f}]" if lo is not None else f"{cell['mean']:.2f}"
+    m = _2f(cell["mean"])
+    return f"{m} [{_2f(lo)}, {_2f(hi)}]" if lo is not None else m
+
+
+def _2f(x: float) -> str:
+    """Two decimals without a "-0.00" (an interval bound of -1e-17 is zero)."""
+    return f"{round(x, 2) + 0.0:.2f}"
 
 
 def _paper_key(method: str) -> str | None:

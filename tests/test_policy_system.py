@@ -47,7 +47,7 @@ def test_observation_in_diagram_matches_environment_builder():
     assert state[0] != 0.0  # the policy drove the robot
 
 
-@pytest.mark.parametrize("method", ["crowdsteer-cpu", "lidar", "depth"])
+@pytest.mark.parametrize("method", ["crowdsteer-cpu", "lidar", "depth", "depth-cpu"])
 def test_faulty_sensors_give_finite_commands_in_limits(method):
     torch.manual_seed(1)
     ctrl = PolicyController(make_network(method), LIMITS)
