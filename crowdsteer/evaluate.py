@@ -231,7 +231,8 @@ def write_outputs(
     return summary
 
 
-def _fmt(cell: dict | None) -> str:
+def format_cell(cell: dict | None) -> str:
+    """A summary cell as "mean [lo, hi]" with two decimals ("-" when there is no value)."""
     if not cell or cell.get("mean") is None:
         return "-"
     lo, hi = cell["ci95"]
@@ -262,7 +263,7 @@ def table1(summary: dict, methods, scenarios) -> str:
         for m in methods:
             cells = []
             for s in scenarios:
-                c = _fmt(summary[m][s].get(key))
+                c = format_cell(summary[m][s].get(key))
                 pk = _paper_key(m)
                 if pk and s in PAPER_SCENARIOS:
                     c += f" ({PAPER_TABLE1[key][pk][PAPER_SCENARIOS.index(s)]})"
@@ -279,7 +280,7 @@ def table2(summary: dict, methods, scenarios) -> str:
              "|---|" + "---|" * (len(methods) + 1)]  # fmt: skip
     for s in scenarios:
         paper = PAPER_TABLE2.get(s)
-        cells = [_fmt(summary[m][s].get("oscillations")) for m in methods]
+        cells = [format_cell(summary[m][s].get("oscillations")) for m in methods]
         ref = f"{paper[0]} / {paper[1]}" if paper else "-"
         lines.append(f"| {s} | " + " | ".join(cells) + f" | {ref} |")
     return "\n".join(lines) + "\n"

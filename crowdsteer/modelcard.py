@@ -17,7 +17,7 @@ import platform
 from pathlib import Path
 
 from crowdsteer.checkpoint import load_checkpoint, save_checkpoint
-from crowdsteer.evaluate import _fmt
+from crowdsteer.evaluate import format_cell
 from crowdsteer.methods import models_dir
 
 KEYS = ("success_rate", "collision_rate", "timeout_rate", "path_length_m", "time_s",
@@ -31,7 +31,7 @@ def _eval_table(summary: dict, method: str) -> list[str]:
         for k in KEYS:
             c = cells.get(k, {})
             m = c.get("mean")
-            vals.append("-" if m is None else _fmt(c))
+            vals.append("-" if m is None else format_cell(c))
         n = cells.get("success_rate", {}).get("n", 0)
         rows.append(f"| {scen} (n={n}) | " + " | ".join(vals) + " |")
     return rows
