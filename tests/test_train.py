@@ -200,10 +200,10 @@ def _rate(outcomes: list[str], which: str) -> float:
 
 @pytest.mark.slow
 def test_learning_on_empty_reaches_goals(tmp_path):
-    """The warm-start path (a few minutes): DWA demonstrations, behaviour cloning and critic-only
-    PPO iterations through `crowdsteer train`; the mean policy reaches the goal in >= 80% of
-    held-out episodes, from an untrained rate below 50%. (PPO actor iterations after cloning
-    currently lower this rate; see configs/empty-lidar-bc.yaml.)"""
+    """The warm-start path (~3 minutes): DWA demonstrations, behaviour cloning, critic-only and
+    then six PPO actor iterations through `crowdsteer train`; the mean policy reaches the goal in
+    >= 80% of held-out episodes, from an untrained rate below 50% (measured 0.2 -> 0.9; other
+    seeds of the same config in configs/empty-lidar-bc.yaml)."""
     before, after = _outcomes_before_after(tmp_path, "empty-lidar-bc")
     rate = {"before": _rate(before, "goal"), "after": _rate(after, "goal")}
     print(json.dumps(rate))
