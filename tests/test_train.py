@@ -124,20 +124,23 @@ def _task(it=0):
     return WorkerTask(it, 0, 48, 0, 0.99, 0.95)
 
 
-def test_dead_worker_is_replaced_and_gives_the_same_samples():
+@pytest.mark.parametrize("fault", ["died", "hung"])
+def test_faulty_worker_is_replaced_and_gives_the_same_samples(fault):
+    """A killed worker (pipe closes) or a frozen one (SIGSTOP: alive, silent until the per-task
+    timeout) is replaced, counted and warned about; its task is rerun with the same samples."""
     from crowdsteer.networks import make_network
 
     cfgs = [EnvConfig("empty", depth=False)]
     state = make_network("lidar").state_dict()
     ref = SerialPool(cfgs, "lidar").run(state, [_task()])[0]
-    pool = ProcessPool(cfgs, "lidar", num_workers=1, timeout_s=120)
+    pool = ProcessPool(cfgs, "lidar", num_workers=1, timeout_s=15)
     try:
-        pool.kill_worker(0)
+        (pool.kill_worker if fault == "died" else pool.hang_worker)(0)
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             got = pool.run(state, [_task()])[0]
         assert pool.restarts == 1
-        assert any("replacing" in str(w.message) for w in caught)
+        assert any(f"{fault}; replacing" in str(w.message) for w in caught)
     finally:
         pool.close()
     np.testing.assert_array_equal(got["actions"], ref["actions"])
@@ -220,23 +223,3 @@ def test_pure_ppo_on_empty_learns_to_stop_colliding(tmp_path):
     print(json.dumps(rate))
     assert rate["before"] >= 0.5
     assert rate["after"] <= 0.2
-
-
-def test_hung_worker_is_detected_replaced_and_gives_the_same_samples():
-    """A worker that stops answering (SIGSTOP) is caught by the per-task timeout."""
-    from crowdsteer.networks import make_network
-
-    cfgs = [EnvConfig("empty", depth=False)]
-    state = make_network("lidar").state_dict()
-    ref = SerialPool(cfgs, "lidar").run(state, [_task()])[0]
-    pool = ProcessPool(cfgs, "lidar", num_workers=1, timeout_s=15)
-    try:
-        pool.hang_worker(0)
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            got = pool.run(state, [_task()])[0]
-        assert pool.restarts == 1
-        assert any("hung" in str(w.message) for w in caught)
-    finally:
-        pool.close()
-    np.testing.assert_array_equal(got["actions"], ref["actions"])
