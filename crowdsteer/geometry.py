@@ -11,6 +11,8 @@ Rectangles are ``(cx, cy, yaw, half_x, half_y)`` rows, circles ``(cx, cy, radius
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 _EPS = 1e-12
@@ -21,8 +23,18 @@ def beam_directions(yaw: float, fov_rad: float, num_beams: int) -> np.ndarray:
 
     Beam 0 is the rightmost (most clockwise) beam, the last the leftmost, as for a Hokuyo scan.
     """
-    angles = yaw + np.linspace(-fov_rad / 2.0, fov_rad / 2.0, num_beams)
-    return np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    local = _local_beam_directions(float(fov_rad), int(num_beams))
+    c, s = np.cos(yaw), np.sin(yaw)
+    # Rotating the cached body-frame fan by yaw: 4 products per beam instead of 2 trig calls.
+    return np.stack([c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1]], axis=1)
+
+
+@functools.lru_cache(maxsize=16)
+def _local_beam_directions(fov_rad: float, num_beams: int) -> np.ndarray:
+    angles = np.linspace(-fov_rad / 2.0, fov_rad / 2.0, num_beams)
+    out = np.stack([np.cos(angles), np.sin(angles)], axis=1)
+    out.flags.writeable = False
+    return out
 
 
 def raycast_rectangles(

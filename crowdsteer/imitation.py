@@ -62,19 +62,20 @@ def behaviour_cloning(
     minibatch: int, seed: int,
 ) -> list[float]:  # fmt: skip
     """Fit the policy mean to expert ``actions`` (MSE in units of the action limits)."""
-    from crowdsteer.ppo import bc_loss
+    from crowdsteer.ppo import bc_loss, channels_last_obs, take_obs
 
     gen = torch.Generator().manual_seed(seed)
     opt = torch.optim.Adam(model.actor_parameters(), lr=lr)
     n = actions.shape[0]
     losses = []
+    obs = channels_last_obs(obs)
     model.train()
     for _ in range(epochs):
         perm = torch.randperm(n, generator=gen)
         total = 0.0
         for s in range(0, n, minibatch):
             idx = perm[s : s + minibatch]
-            loss = bc_loss(model, {k: v[idx] for k, v in obs.items()}, actions[idx])
+            loss = bc_loss(model, take_obs(obs, idx), actions[idx])
             opt.zero_grad(set_to_none=True)
             loss.backward()
             opt.step()

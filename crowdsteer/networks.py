@@ -9,6 +9,7 @@ Inputs are the normalized observations of ``crowdsteer.observation`` with a batc
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import torch
@@ -176,6 +177,42 @@ def make_network(method: str, **kwargs) -> ActorCritic:
     if method not in SPECS:
         raise ValueError(f"unknown method '{method}'; available: {', '.join(METHODS)}")
     return ActorCritic(SPECS[method], **kwargs)
+
+
+class _MeanByPosition(nn.Module):
+    def __init__(self, model: ActorCritic):
+        super().__init__()
+        self.model = model
+        self.keys = model.input_keys
+
+    def forward(self, *xs: torch.Tensor) -> torch.Tensor:
+        return self.model.mean(dict(zip(self.keys, xs, strict=True)))
+
+
+def traced_mean(model: ActorCritic):
+    """``model.mean`` as a TorchScript trace: the same ATen ops without the Python module
+    overhead (~0.3 ms of ~1.1 ms per batch-1 call of crowdsteer-cpu here). The trace shares
+    ``model``'s parameter tensors, so ``load_state_dict`` on ``model`` updates it too. Returns a
+    function of an observation dict (any batch size), for inference under ``torch.no_grad``.
+
+    ``torch.jit.trace`` is deprecated from torch 2.10 on but works in the pinned 2.13; where it
+    fails or is gone, this falls back to ``model.mean`` (same results, slower).
+    """
+    example = example_observation(model, 1, model.num_beams, model.depth_shape)
+    keys = model.input_keys
+    try:
+        with torch.no_grad(), warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)
+            traced = torch.jit.trace(
+                _MeanByPosition(model).eval(), tuple(example[k] for k in keys), check_trace=False
+            )
+    except Exception:  # noqa: BLE001 - any tracing failure: the eager path is always correct
+        return model.mean
+
+    def mean(obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        return traced(*(obs[k] for k in keys))
+
+    return mean
 
 
 def count_parameters(model: nn.Module) -> int:

@@ -135,10 +135,42 @@ class Batch:
 
 
 def obs_to_float(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-    """Depth is stored as uint8 levels (see crowdsteer.observation); the networks take floats."""
+    """Depth is stored as uint8 levels (see crowdsteer.observation); the networks take floats.
+
+    Batches of images come out channels-last (NHWC in memory; same shape and values): oneDNN's
+    convolutions run about 12% faster that way in the PPO update on the 2-core CPU.
+    """
     out = dict(obs)
     if "depth" in out and out["depth"].dtype == torch.uint8:
-        out["depth"] = out["depth"].float() / DEPTH_LEVELS
+        d = out["depth"]
+        if d.dim() == 4:
+            d = d.contiguous(memory_format=torch.channels_last)
+        out["depth"] = d.float().div_(DEPTH_LEVELS)
+    return out
+
+
+def channels_last_obs(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """The same observations with image batches stored channels-last, once per update, so that
+    :func:`take_obs` gathers whole contiguous samples."""
+    return {
+        k: v.contiguous(memory_format=torch.channels_last) if v.dim() == 4 else v
+        for k, v in obs.items()
+    }
+
+
+def take_obs(obs: dict[str, torch.Tensor], idx: torch.Tensor) -> dict[str, torch.Tensor]:
+    """Rows ``idx`` of every observation. ``index_select`` (not ``v[idx]``: ~15x slower on a
+    uint8 image batch here), along contiguous NHWC rows for channels-last images."""
+    out = {}
+    for k, v in obs.items():
+        if (
+            v.dim() == 4
+            and not v.is_contiguous()
+            and v.is_contiguous(memory_format=torch.channels_last)
+        ):
+            out[k] = v.permute(0, 2, 3, 1).index_select(0, idx).permute(0, 3, 1, 2)
+        else:
+            out[k] = v.index_select(0, idx)
     return out
 
 
@@ -177,12 +209,15 @@ def ppo_update(
     stats = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "kl": 0.0, "clip_frac": 0.0,
              "bc_loss": 0.0}  # fmt: skip
     use_bc = train_actor and demos is not None and bc_weight > 0.0
+    all_obs = channels_last_obs(batch.obs)
+    if use_bc:
+        demos = (channels_last_obs(demos[0]), demos[1])
     count = 0
     for _ in range(cfg.epochs):
         perm = torch.randperm(n, generator=generator)
         for start in range(0, n, cfg.minibatch):
             idx = perm[start : start + cfg.minibatch]
-            obs = obs_to_float({k: v[idx] for k, v in batch.obs.items()})
+            obs = obs_to_float(take_obs(all_obs, idx))
             mean, value = model.heads(obs)
             std = model.std()
             logp = gaussian_log_prob(mean, std, batch.actions[idx])
@@ -200,7 +235,7 @@ def ppo_update(
             if use_bc:
                 d_obs, d_act = demos
                 j = torch.randint(len(d_act), (len(idx),), generator=generator)
-                bc = bc_loss(model, {k: v[j] for k, v in d_obs.items()}, d_act[j])
+                bc = bc_loss(model, take_obs(d_obs, j), d_act[j])
                 loss = loss + bc_weight * bc
                 stats["bc_loss"] += bc.item()
             optimizer.zero_grad(set_to_none=True)

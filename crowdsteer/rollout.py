@@ -6,6 +6,12 @@ w): episodes start fresh at every iteration with seeds drawn from those numbers,
 noise comes from a generator seeded the same way. That is what lets ``--resume`` continue a run
 exactly. Streams still running when the worker has its samples are cut and bootstrapped with
 V(s_T); only episodes that end inside the iteration count toward success statistics.
+
+Speed: only the actor runs at every control step (its action is needed at once; it runs as a
+TorchScript trace of the same ops, ``networks.traced_mean``). The critic's values of a
+trajectory, bootstrap state included, are computed in one batch when the trajectory is flushed,
+from the stored (compact) observations the PPO update also sees: batched, the critic costs a
+fraction of what batch-1 calls at every step did.
 """
 
 from __future__ import annotations
@@ -16,12 +22,13 @@ import numpy as np
 import torch
 
 from crowdsteer.env import CrowdCore, EnvConfig
-from crowdsteer.networks import make_network
+from crowdsteer.networks import make_network, traced_mean
 from crowdsteer.observation import DEPTH_LEVELS
-from crowdsteer.ppo import gae, gaussian_log_prob
+from crowdsteer.ppo import gae, gaussian_log_prob, obs_to_float
 from crowdsteer.reward import TERMS
 
 SEED_STRIDE = 1_000_003
+VALUE_BATCH = 512  # critic minibatch when a trajectory is flushed
 
 
 @dataclass(frozen=True)
@@ -51,7 +58,7 @@ class _Stream:
 
     def __init__(self):
         self.obs: list[dict[str, np.ndarray]] = []
-        self.actions, self.logp, self.means, self.values, self.rewards = [], [], [], [], []
+        self.actions, self.logp, self.means, self.rewards = [], [], [], []
         self.terms = {k: 0.0 for k in TERMS}
         self.terminated = False
 
@@ -73,15 +80,23 @@ class RolloutWorker:
         )
         self.model.eval()
         self.keys = self.model.input_keys
+        self._mean = traced_mean(self.model)  # per-step actor calls; shares the weights
 
-    def _flush(self, s: _Stream, last_value: float, task: WorkerTask, out: dict) -> None:
+    def _flush(
+        self, s: _Stream, last_obs: dict[str, np.ndarray] | None, task: WorkerTask, out: dict
+    ) -> None:
+        """GAE over stream ``s``; ``last_obs`` is the state to bootstrap from (None: terminal)."""
         if not s.rewards:
             return
         term = np.zeros(len(s.rewards), bool)
         term[-1] = s.terminated
+        states = s.obs + ([_compact(last_obs)] if last_obs is not None else [])
+        values = self._values(states)
+        last_value = float(values[-1]) if last_obs is not None else 0.0
         adv, ret = gae(
-            np.array(s.rewards), np.array(s.values), term, last_value, task.gamma, task.gae_lambda
-        )
+            np.array(s.rewards), values[: len(s.rewards)], term, last_value, task.gamma,
+            task.gae_lambda,
+        )  # fmt: skip
         out["obs"].extend(s.obs)
         out["actions"].extend(s.actions)
         out["log_probs"].extend(s.logp)
@@ -113,7 +128,7 @@ class RolloutWorker:
                 active = np.flatnonzero(~core.done)
                 with torch.no_grad():
                     x = stack_obs([obs[i] for i in active], self.keys)
-                    mean, value = self.model.heads(x)
+                    mean = self._mean(x)
                     std = self.model.std()
                     act = mean + std * torch.randn(mean.shape, generator=gen)
                     logp = gaussian_log_prob(mean, std, act)
@@ -127,15 +142,13 @@ class RolloutWorker:
                     s.actions.append(act[j].numpy())
                     s.logp.append(float(logp[j]))
                     s.means.append(mean[j].numpy())
-                    s.values.append(float(value[j]))
                     s.rewards.append(float(rew[i]))
                     for k, v in infos[i]["reward_terms"].items():
                         s.terms[k] += v
                     collected += 1
                     if term[i] or trunc[i]:
                         s.terminated = bool(term[i])
-                        last_v = 0.0 if term[i] else self._value(next_obs[i])
-                        self._flush(s, last_v, task, out)
+                        self._flush(s, None if term[i] else next_obs[i], task, out)
                         episodes.append(
                             {
                                 "scenario": core.scenario.name,
@@ -151,12 +164,17 @@ class RolloutWorker:
             # The iteration's budget is spent: cut open streams and bootstrap them.
             for i, s in enumerate(streams):
                 if s.rewards:
-                    self._flush(s, self._value(obs[i]), task, out)
+                    self._flush(s, obs[i], task, out)
         return _pack(out, self.keys) | {"episodes": episodes, "sim_steps": sim_steps}
 
-    def _value(self, obs: dict[str, np.ndarray]) -> float:
+    def _values(self, obs: list[dict[str, np.ndarray]]) -> np.ndarray:
+        """Critic values (float64) of compact observations, in batches of VALUE_BATCH."""
+        out = []
         with torch.no_grad():
-            return float(self.model.value(stack_obs([obs], self.keys))[0])
+            for a in range(0, len(obs), VALUE_BATCH):
+                x = obs_to_float(stack_obs(obs[a : a + VALUE_BATCH], self.keys))
+                out.append(self.model.value(x).double().numpy())
+        return np.concatenate(out)
 
 
 def _compact(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:

@@ -10,13 +10,14 @@ SceneGraph, the depth camera and Meshcat see the SDF geometry where the base say
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex, PlanarJoint, RigidBody
 from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
 
-from crowdsteer.geometry import wrap_angle
 from crowdsteer.paths import sdf_dir
 from crowdsteer.robots import RobotLimits, RobotProfile
 
@@ -38,23 +39,26 @@ def diff_drive_step(
     ``max_alpha`` rad/s^2; each substep integrates the exact circular arc, so there is no lateral
     slip. Non-finite commands are treated as zero (stop).
     """
+    # Scalar maths on Python floats: np.clip on scalars cost ~3x this whole loop.
     x, y, th, v, w = (float(s) for s in state)
-    cmd = np.where(np.isfinite(command), command, 0.0)
-    v_cmd = float(np.clip(cmd[0], limits.v_min, limits.v_max))
-    w_cmd = float(np.clip(cmd[1], -limits.w_max, limits.w_max))
+    c0, c1 = (float(c) if math.isfinite(c) else 0.0 for c in command[:2])
+    v_cmd = min(max(c0, limits.v_min), limits.v_max)
+    w_cmd = min(max(c1, -limits.w_max), limits.w_max)
     h = dt / substeps
+    dv, dw = max_accel * h, max_alpha * h
     for _ in range(substeps):
-        v += float(np.clip(v_cmd - v, -max_accel * h, max_accel * h))
-        w += float(np.clip(w_cmd - w, -max_alpha * h, max_alpha * h))
+        v += min(max(v_cmd - v, -dv), dv)
+        w += min(max(w_cmd - w, -dw), dw)
         if abs(w) < 1e-9:
-            x += v * h * np.cos(th)
-            y += v * h * np.sin(th)
+            x += v * h * math.cos(th)
+            y += v * h * math.sin(th)
         else:
             th_new = th + w * h
-            x += v / w * (np.sin(th_new) - np.sin(th))
-            y += -v / w * (np.cos(th_new) - np.cos(th))
+            x += v / w * (math.sin(th_new) - math.sin(th))
+            y += -v / w * (math.cos(th_new) - math.cos(th))
         th += w * h
-    return np.array([x, y, float(wrap_angle(th)), v, w])
+    th = (th + math.pi) % (2.0 * math.pi) - math.pi  # wrap_angle, on a float
+    return np.array([x, y, th, v, w])
 
 
 class DiffDriveBase(LeafSystem):
