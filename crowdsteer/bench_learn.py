@@ -67,6 +67,14 @@ def bench_train(
     def med(k: str) -> float:
         return round(float(np.median([r[k] for r in rows])), 3)
 
+    update_s = med("update_s")
+    target = TARGETS.get(method, {}).get("env_steps_per_s")
+    # What the update alone allows: the end-to-end rate with instantaneous rollouts, and the
+    # rollout rate a target would need given this update time (None: unreachable).
+    ceiling = steps_per_iteration / max(update_s, 1e-9)
+    needed = None
+    if target is not None and target < ceiling:
+        needed = round(1.0 / (1.0 / target - 1.0 / ceiling), 1)
     return {
         "method": method,
         "scenario": scen,
@@ -77,9 +85,11 @@ def bench_train(
         "iterations_measured": len(rows),
         "rollout_steps_per_s": med("rollout_steps_per_s"),
         "env_steps_per_s": med("env_steps_per_s"),
-        "update_s": med("update_s"),
+        "update_s": update_s,
         "rollout_s": med("rollout_s"),
         "targets": TARGETS.get(method, {}),
+        "update_only_ceiling_steps_per_s": round(ceiling, 1),
+        "rollout_steps_per_s_needed_for_target": needed,
         "torch_threads": torch.get_num_threads(),
         "machine": platform.machine(),
     }
@@ -96,10 +106,30 @@ def _latencies(fn, calls: int) -> np.ndarray:
     return out * 1e3
 
 
+def sgemm_gflops(threads: int, n: int = 2048, repeats: int = 5) -> float:
+    """Best float32 matrix-multiply rate (GFLOP/s) of this machine with ``threads`` threads:
+    a practical compute ceiling for the network's arithmetic."""
+    torch.set_num_threads(threads)
+    gen = torch.Generator().manual_seed(0)
+    a, b = torch.randn(n, n, generator=gen), torch.randn(n, n, generator=gen)
+    times = []
+    for i in range(repeats + 2):  # two warm-up products
+        t0 = time.perf_counter()
+        a @ b
+        if i >= 2:
+            times.append(time.perf_counter() - t0)
+    return 2.0 * n**3 / min(times) / 1e9
+
+
 def bench_policy(
     method: str, calls: int = 300, threads: int = 2, onnx: str | Path | None = None
 ) -> dict:
-    """Single-observation mean-action latency (ms) in PyTorch, or onnxruntime with ``onnx``."""
+    """Single-observation mean-action latency (ms) in PyTorch, or onnxruntime with ``onnx``.
+
+    Also reports ``compute_bound_ms``: the forward pass's float32 arithmetic (2 x MACs) at the
+    machine's measured best matrix-multiply rate, a lower bound no float32 runtime beats on it.
+    """
+    peak = sgemm_gflops(threads)
     torch.set_num_threads(threads)
     model = make_network(method).eval()
     obs = example_observation(model, 1)
@@ -111,7 +141,9 @@ def bench_policy(
         "threads": threads,
         "calls": calls,
         "targets": TARGETS.get(method, {}),
+        "sgemm_gflops": round(peak, 1),
     }
+    result["compute_bound_ms"] = round(2.0 * result["macs"] / (peak * 1e9) * 1e3, 3)
     if onnx is not None:
         import onnxruntime as ort
 

@@ -42,9 +42,31 @@ def test_bench_policy_json(capsys):
     assert main(["bench", "policy", "--method", "lidar", "--calls", "5", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["p50_ms"] > 0 and out["p99_ms"] >= out["p50_ms"] and out["parameters"] > 0
+    # The float32 lower bound is arithmetic at the measured matrix-multiply peak: never above
+    # the measured latency.
+    assert out["sgemm_gflops"] > 0
+    assert out["compute_bound_ms"] == pytest.approx(
+        2 * out["macs"] / out["sgemm_gflops"] / 1e6, rel=1e-2
+    )
+    assert 0 < out["compute_bound_ms"] <= out["p50_ms"]
 
 
 def test_export_cli_errors(tmp_path, capsys):
     assert main(["export", "--method", "lidar", "--checkpoint", str(tmp_path / "x.pt"),
                  "--onnx", str(tmp_path / "x.onnx")]) == 2  # fmt: skip
     assert "no such checkpoint" in capsys.readouterr().err
+
+
+def test_bench_train_json_reports_rates_and_the_update_ceiling(capsys):
+    args = ["bench", "train", "--method", "lidar", "--iterations", "2", "--steps", "64"]
+    assert main([*args, "--workers", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["iterations_measured"] == 2 and out["steps_per_iteration"] == 64
+    assert out["rollout_steps_per_s"] > out["env_steps_per_s"] > 0
+    assert out["update_only_ceiling_steps_per_s"] == pytest.approx(64 / out["update_s"], rel=1e-2)
+    need = out["rollout_steps_per_s_needed_for_target"]
+    target = out["targets"]["env_steps_per_s"]
+    if need is None:
+        assert out["update_only_ceiling_steps_per_s"] <= target
+    else:  # rollouts at exactly that rate plus the measured update give the target
+        assert 64 / (64 / need + out["update_s"]) == pytest.approx(target, rel=1e-2)
