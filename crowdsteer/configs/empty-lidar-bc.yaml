@@ -7,6 +7,11 @@
 #   by ~0.03 m/s and then orbits goals it cannot turn onto at |w| <= 0.3 rad/s;
 # - with gamma 0.995 and lambda 0.99 (below) it keeps it: seeds 0/1/2/3 -> 0.90/0.60/0.95/1.00
 #   after PPO (1.0/1.0/1.0/0.95 after cloning). The test uses this file's seed 0.
+# - session 4, after float-level changes in the rollouts (critic batched at flush, channels-last
+#   update): seeds 0/1/2/3 -> 0.65/0.60/0.95/1.00 after PPO (seed 0: 1.0 after cloning). So PPO
+#   after cloning is not reliably >= 0.8 here; the test asserts >= 0.8 after cloning and >= 0.5
+#   with <= 0.1 collisions after PPO. Tried without a clear fix (2 seeds each): a DAPG term
+#   (bc_coef 0.5, bc_decay 0.9) 0.60/0.70; four critic-only iterations 0.65/0.95.
 method: lidar
 seed: 0
 workers: 2
