@@ -15,8 +15,8 @@
 #   Why (seed 1, measured on the 20 held-out episodes): cloning drives slowly (mean v 0.21-0.39
 #   m/s, 12-16 s per goal, all 20 reached); PPO speeds the mean policy up to 0.62-0.77 m/s
 #   (goals in 4-7 s) but keeps |w| <= 0.26 rad/s, just under r_osc's 0.3 threshold. In the 8
-#   failures it passes 0.3-1.1 m from the goal at ~5 s, then circles it on a ~2.5 m radius
-#   (v 0.65 / w 0.25; heading error 1.7-2.0 rad for the rest of the episode) until the timeout.
+#   failures it passes 0.3-1.1 m from the goal at ~5 s, then circles on a 1.3-3 m radius (last
+#   5 s: v 0.24-0.74 m/s, |w| 0.16-0.26 rad/s, heading error 1.7-2.0 rad) until the timeout.
 #   Six iterations teach "faster", not yet "slow down to turn when the goal is beside you".
 method: lidar
 seed: 0
