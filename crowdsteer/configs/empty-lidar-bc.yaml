@@ -11,7 +11,8 @@
 #   update): seeds 0/1/2/3 -> 0.65/0.60/0.95/1.00 after PPO (seed 0: 1.0 after cloning). So PPO
 #   after cloning is not reliably >= 0.8 here; the test asserts >= 0.8 after cloning and >= 0.5
 #   with <= 0.1 collisions after PPO. Tried without a clear fix (2 seeds each): a DAPG term
-#   (bc_coef 0.5, bc_decay 0.9) 0.60/0.70; four critic-only iterations 0.65/0.95.
+#   (bc_coef 0.5, bc_decay 0.9) 0.60/0.70; four critic-only iterations 0.65/0.95; 14 instead
+#   of 6 PPO actor iterations 0.65/0.90.
 #   Why (seed 1, measured on the 20 held-out episodes): cloning drives slowly (mean v 0.21-0.39
 #   m/s, 12-16 s per goal, all 20 reached); PPO speeds the mean policy up to 0.62-0.77 m/s
 #   (goals in 4-7 s) but keeps |w| <= 0.26 rad/s, just under r_osc's 0.3 threshold. In the 8
