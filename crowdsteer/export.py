@@ -7,25 +7,13 @@ from pathlib import Path
 import torch
 
 from crowdsteer.checkpoint import load_policy
-from crowdsteer.networks import ActorCritic, example_observation
-
-
-class _MeanAction(torch.nn.Module):
-    """Positional-argument wrapper: ONNX graphs take tensors, not a dict."""
-
-    def __init__(self, model: ActorCritic):
-        super().__init__()
-        self.model = model
-        self.keys = model.input_keys
-
-    def forward(self, *tensors: torch.Tensor) -> torch.Tensor:
-        return self.model.mean(dict(zip(self.keys, tensors, strict=True)))
+from crowdsteer.networks import MeanAction, example_observation
 
 
 def export_onnx(checkpoint: str | Path, path: str | Path, method: str | None = None) -> Path:
     """Write the mean-action network of ``checkpoint`` to ``path``; batch size is dynamic."""
     model = load_policy(checkpoint, method)
-    wrapper = _MeanAction(model).eval()
+    wrapper = MeanAction(model).eval()
     obs = example_observation(model, 1, model.num_beams, model.depth_shape)
     args = tuple(obs[k] for k in wrapper.keys)
     path = Path(path)

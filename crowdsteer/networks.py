@@ -179,7 +179,10 @@ def make_network(method: str, **kwargs) -> ActorCritic:
     return ActorCritic(SPECS[method], **kwargs)
 
 
-class _MeanByPosition(nn.Module):
+class MeanAction(nn.Module):
+    """``model.mean`` taking the observation tensors positionally, in ``model.input_keys``
+    order: ONNX export and TorchScript tracing take tensors, not a dict."""
+
     def __init__(self, model: ActorCritic):
         super().__init__()
         self.model = model
@@ -204,7 +207,7 @@ def traced_mean(model: ActorCritic):
         with torch.no_grad(), warnings.catch_warnings():
             warnings.simplefilter("ignore", DeprecationWarning)
             traced = torch.jit.trace(
-                _MeanByPosition(model).eval(), tuple(example[k] for k in keys), check_trace=False
+                MeanAction(model).eval(), tuple(example[k] for k in keys), check_trace=False
             )
     except Exception:  # noqa: BLE001 - any tracing failure: the eager path is always correct
         return model.mean

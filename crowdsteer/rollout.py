@@ -93,10 +93,10 @@ class RolloutWorker:
         states = s.obs + ([_compact(last_obs)] if last_obs is not None else [])
         values = self._values(states)
         last_value = float(values[-1]) if last_obs is not None else 0.0
+        rewards = np.array(s.rewards)
         adv, ret = gae(
-            np.array(s.rewards), values[: len(s.rewards)], term, last_value, task.gamma,
-            task.gae_lambda,
-        )  # fmt: skip
+            rewards, values[: len(rewards)], term, last_value, task.gamma, task.gae_lambda
+        )
         out["obs"].extend(s.obs)
         out["actions"].extend(s.actions)
         out["log_probs"].extend(s.logp)

@@ -43,10 +43,10 @@ def test_bench_policy_json(capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["p50_ms"] > 0 and out["p99_ms"] >= out["p50_ms"] and out["parameters"] > 0
     # The float32 lower bound is arithmetic at the measured matrix-multiply peak: never above
-    # the measured latency.
+    # the measured latency (the JSON rounds it to 3 decimals, hence the absolute tolerance).
     assert out["sgemm_gflops"] > 0
     assert out["compute_bound_ms"] == pytest.approx(
-        2 * out["macs"] / out["sgemm_gflops"] / 1e6, rel=1e-2
+        2 * out["macs"] / out["sgemm_gflops"] / 1e6, rel=1e-2, abs=6e-4
     )
     assert 0 < out["compute_bound_ms"] <= out["p50_ms"]
 
