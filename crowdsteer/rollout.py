@@ -7,8 +7,9 @@ noise comes from a generator seeded the same way. That is what lets ``--resume``
 exactly. Streams still running when the worker has its samples are cut and bootstrapped with
 V(s_T); only episodes that end inside the iteration count toward success statistics.
 
-Speed: only the actor runs at every control step (its action is needed at once; it runs as a
-TorchScript trace of the same ops, ``networks.traced_mean``). The critic's values of a
+Speed: only the actor runs at every control step (its action is needed at once; it runs under
+onnxruntime, ``export.OnnxActor``, or as a TorchScript trace, ``networks.traced_mean``, where
+onnxruntime is missing: per-op overhead dominates these batch-1 calls). The critic's values of a
 trajectory, bootstrap state included, are computed in one batch when the trajectory is flushed,
 from the stored (compact) observations the PPO update also sees: batched, the critic costs a
 fraction of what batch-1 calls at every step did.
@@ -53,6 +54,18 @@ def stack_obs(obs_list: list[dict[str, np.ndarray]], keys) -> dict[str, torch.Te
     return {k: torch.from_numpy(np.stack([o[k] for o in obs_list])) for k in keys}
 
 
+def per_step_actor(model, threads: int = 1):
+    """The fastest available ``model.mean`` for batch-1 calls: onnxruntime (``OnnxActor``,
+    ~3x faster than the trace here; call ``sync()`` after loading weights), else the TorchScript
+    trace, which shares the weights."""
+    try:
+        from crowdsteer.export import OnnxActor
+
+        return OnnxActor(model, threads)
+    except Exception:  # noqa: BLE001 - no onnxruntime or an export failure: torch stays correct
+        return traced_mean(model)
+
+
 class _Stream:
     """One robot's trajectory inside the current episode."""
 
@@ -80,7 +93,7 @@ class RolloutWorker:
         )
         self.model.eval()
         self.keys = self.model.input_keys
-        self._mean = traced_mean(self.model)  # per-step actor calls; shares the weights
+        self._mean = per_step_actor(self.model, torch_threads)
 
     def _flush(
         self, s: _Stream, last_obs: dict[str, np.ndarray] | None, task: WorkerTask, out: dict
@@ -111,6 +124,8 @@ class RolloutWorker:
 
             return demonstrate(self.cores, self.keys, task)
         self.model.load_state_dict(state_dict)
+        if hasattr(self._mean, "sync"):
+            self._mean.sync()
         gen = torch.Generator().manual_seed(task_seed(task))
         rng = np.random.default_rng(task_seed(task))
         out: dict = {

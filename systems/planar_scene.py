@@ -136,13 +136,12 @@ class PlanarScene:
 
     def frame_poses(self, query: QueryObject) -> np.ndarray:
         """(F, 3) planar poses (x, y, yaw) in W of the dynamic frames, from a QueryObject."""
-        out = np.empty((len(self.dynamic_frames), 3))
-        for i, fid in enumerate(self.dynamic_frames):
-            X = query.GetPoseInWorld(fid)
-            p = X.translation()
-            R = X.rotation().matrix()
-            out[i] = (p[0], p[1], np.arctan2(R[1, 0], R[0, 0]))
-        return out
+        # One 3x4 matrix per frame: the translation()/rotation() accessors cost a pybind object
+        # each, about half of this function's time at a dozen frames per lidar scan.
+        m = np.array([query.GetPoseInWorld(fid).GetAsMatrix34() for fid in self.dynamic_frames])
+        if m.size == 0:
+            return np.empty((0, 3))
+        return np.column_stack((m[:, 0, 3], m[:, 1, 3], np.arctan2(m[:, 1, 0], m[:, 0, 0])))
 
 
 def _is_upright(X: RigidTransform, tol: float = 1e-6) -> bool:

@@ -1,5 +1,5 @@
-"""Rollout fast paths against the plain computations they replace: the traced actor, the critic
-batched at flush time, and the minibatch gather of the PPO update."""
+"""Rollout fast paths against the plain computations they replace: the onnxruntime and traced
+actors, the critic batched at flush time, and the minibatch gather of the PPO update."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ import torch
 from test_ppo import reference_gae
 
 from crowdsteer.env import EnvConfig
+from crowdsteer.export import OnnxActor
 from crowdsteer.networks import make_network, traced_mean
 from crowdsteer.ppo import channels_last_obs, obs_to_float, take_obs
 from crowdsteer.rollout import RolloutWorker, WorkerTask, _compact, _Stream, stack_obs
@@ -43,6 +44,44 @@ def test_traced_actor_equals_eager_and_follows_loaded_weights(method):
         after = mean(obs)
     assert torch.equal(after, model.mean(obs))
     assert not torch.allclose(before, after)
+
+
+@pytest.mark.parametrize("method", ["crowdsteer-cpu", "lidar"])
+def test_onnx_actor_matches_eager_and_takes_new_weights_on_sync(method):
+    gen = torch.Generator().manual_seed(0)
+    torch.manual_seed(0)
+    model = make_network(method).eval()
+    actor = OnnxActor(model)
+    obs = _random_obs(model, 3, gen)
+    with torch.no_grad():
+        before = actor(obs)
+        torch.testing.assert_close(before, model.mean(obs), rtol=1e-5, atol=1e-6)
+        one = {k: v[:1] for k, v in obs.items()}
+        torch.testing.assert_close(actor(one), model.mean(one), rtol=1e-5, atol=1e-6)
+        torch.manual_seed(1)
+        model.load_state_dict(make_network(method).state_dict())
+        assert torch.equal(actor(obs), before)  # the session holds copies until sync
+        actor.sync()
+        after = actor(obs)
+        torch.testing.assert_close(after, model.mean(obs), rtol=1e-5, atol=1e-6)
+    assert not torch.allclose(before, after)
+
+
+def test_collect_records_the_means_of_the_weights_it_was_given():
+    """The worker's per-step actor is synced to each task's weights: the recorded means are the
+    eager policy means of the recorded observations under those weights."""
+    torch.manual_seed(0)
+    worker = RolloutWorker([EnvConfig(scenario="empty", depth=True)], "crowdsteer-cpu")
+    for seed in (1, 2):
+        torch.manual_seed(seed)
+        weights = make_network("crowdsteer-cpu").state_dict()
+        out = worker.collect(weights, WorkerTask(0, 0, 24, seed, 0.99, 0.95))
+        ref = make_network("crowdsteer-cpu").eval()
+        ref.load_state_dict(weights)
+        obs = obs_to_float({k: torch.from_numpy(v) for k, v in out["obs"].items()})
+        with torch.no_grad():
+            expected = ref.mean(obs).numpy()
+        np.testing.assert_allclose(out["means"], expected, rtol=1e-4, atol=1e-5)
 
 
 @pytest.mark.parametrize("terminated", [True, False])
