@@ -209,17 +209,17 @@ def _rate(outcomes: list[str], which: str) -> float:
 @pytest.mark.slow
 def test_learning_on_empty_reaches_goals(tmp_path):
     """The warm-start path (~3 minutes): DWA demonstrations, behaviour cloning, critic-only and
-    then six PPO actor iterations through `crowdsteer train`. Cloning takes the mean policy from
-    below 50% to >= 80% goals on held-out episodes; the PPO iterations after it must keep it
-    reaching goals (>= 50%) without collisions (<= 10%). They do not reliably keep 80%: measured
-    (session 4) untrained 0.2, cloned 1.0, after PPO 0.65 with this config's seed 0 and
-    0.60/0.95/1.00 with seeds 1/2/3 (see configs/empty-lidar-bc.yaml)."""
+    then six PPO actor iterations through `crowdsteer train`. The trained mean policy reaches
+    >= 80% of goals on held-out episodes from below 50% untrained, and cloning alone already
+    reached 80% (so PPO kept it). Measured (session 5): untrained 0.2, cloned 1.0, after PPO 1.0
+    with this config's seed 0; after PPO 1.0/1.0/0.9 with seeds 1/2/3 (see
+    configs/empty-lidar-bc.yaml: with gamma 0.995 instead of 0.999, 0.65/0.60/0.95/1.00)."""
     out = _outcomes_before_after(tmp_path, "empty-lidar-bc")
     rate = {k: _rate(v, "goal") for k, v in out.items()}
     print(json.dumps(rate))
     assert rate["before"] < 0.5
     assert rate["cloned"] >= 0.8
-    assert rate["after"] >= 0.5
+    assert rate["after"] >= 0.8
     assert _rate(out["after"], "collision") <= 0.1
 
 
