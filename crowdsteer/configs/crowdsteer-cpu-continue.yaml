@@ -1,20 +1,25 @@
 # More PPO for the shipped default policy: starts from models/crowdsteer-cpu.pt (behaviour cloning
-# of DWA + 32 PPO iterations, see its model card) instead of redoing the warm start, with the
-# longer discount that kept the cloned behaviour in the `empty` learning check (gamma 0.995,
-# GAE lambda 0.99; with 0.99 PPO after cloning lowered success there) and a smaller step size for
-# fine-tuning. Stages: the two training scenes with pedestrians and obstacles.
-# Measured (session 4; 120 iterations, 245,794 env steps, 30.1 min of rollouts + updates at
-# 131-142 env steps/s): on held-out seeds of the training scenes (16 episodes each, seed 7000,
-# mean action) success went 0.00 -> 0.19 on train-obstacles but 0.06 -> 0.00 on train-corridor;
-# no clear gain, so the shipped checkpoint was NOT replaced. Stochastic training success stayed
-# at 0.0-0.15 (obstacles) and 0.0-0.5 (corridor, 4-11 episodes per iteration).
+# of DWA + 32 PPO iterations, see its model card) instead of redoing the warm start, with a long
+# discount and a smaller step size for fine-tuning. Stages: the two training scenes with
+# pedestrians and obstacles. Validation: held-out seeds of those scenes, 16 episodes each,
+# `crowdsteer evaluate --methods policy:RUN/checkpoints/latest.pt --scenarios
+# train-obstacles,train-corridor --episodes 16 --seed 7000`; the shipped checkpoint scores
+# 0.00 (obstacles) / 0.06 (corridor) success there, collisions 0.88 / 0.94.
+# - session 4: gamma 0.995, 60 + 60 iterations (245,794 env steps, 30 min): 0.19 / 0.00 (no clear
+#   gain; not shipped).
+# - session 5 (this file): gamma 0.999, the discount that fixed PPO-after-cloning in the `empty`
+#   learning check, 30 + 30 iterations (122,904 env steps, 11.5 min at ~158 env steps/s):
+#   0.19 / 0.06 success, collisions 0.75 / 0.94. Table 1 of this checkpoint (README's command,
+#   30 episodes, seed 1000): success 0.00 / 0.00 / 0.00 / 0.10 (narrow-static / narrow-ped /
+#   occluded-ped / dense-ped), the same as the shipped one; collisions 0.00 / 1.00 / 1.00 / 0.87;
+#   on narrow-static it now stops after ~1.1 m and is declared stuck. Not shipped.
 method: crowdsteer-cpu
 seed: 1
 workers: 2
 backend: local
 checkpoint_every: 2
 init_checkpoint: models/crowdsteer-cpu.pt
-ppo: {objective: kl, epochs: 4, minibatch: 256, lr: 0.0001, entropy_coef: 0.0, kl_target: 0.005, gae_lambda: 0.99, gamma: 0.995}
+ppo: {objective: kl, epochs: 4, minibatch: 256, lr: 0.0001, entropy_coef: 0.0, kl_target: 0.005, gae_lambda: 0.99, gamma: 0.999}
 stages:
-  - {name: obstacles, scenarios: [train-obstacles], iterations: 60, steps_per_iteration: 2048}
-  - {name: corridor, scenarios: [train-corridor, train-static-random], iterations: 60, steps_per_iteration: 2048}
+  - {name: obstacles, scenarios: [train-obstacles], iterations: 30, steps_per_iteration: 2048}
+  - {name: corridor, scenarios: [train-corridor, train-static-random], iterations: 30, steps_per_iteration: 2048}
