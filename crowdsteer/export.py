@@ -49,7 +49,7 @@ class OnnxActor:
     ~0.8 ms for the TorchScript trace (``networks.traced_mean``): the convolutions are tiny and
     the cost is per-op overhead. The graph is exported once, without constant folding, so that
     every weight stays an initializer named after its parameter; :meth:`sync` writes ``model``'s
-    current weights into those initializers and rebuilds the session (~15 ms); it must follow
+    current weights into those initializers and rebuilds the session (~6 ms); it must follow
     each ``load_state_dict``. (Overriding them through ``SessionOptions.add_initializer`` was
     tried: outputs then drifted ~1e-5 from PyTorch's, as if some weights stayed stale.) Means
     agree with PyTorch's to float32 rounding (~3e-8 here).
