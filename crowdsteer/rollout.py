@@ -17,6 +17,7 @@ fraction of what batch-1 calls at every step did.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -62,7 +63,11 @@ def per_step_actor(model, threads: int = 1):
         from crowdsteer.export import OnnxActor
 
         return OnnxActor(model, threads)
-    except Exception:  # noqa: BLE001 - no onnxruntime or an export failure: torch stays correct
+    except Exception as err:  # noqa: BLE001 - no onnxruntime or a failed export
+        # Say so: the fallback is correct but ~3x slower per step, which a benchmark would show.
+        warnings.warn(
+            f"onnxruntime actor unavailable ({err!r}); using the TorchScript trace", stacklevel=2
+        )
         return traced_mean(model)
 
 
