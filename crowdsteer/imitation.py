@@ -3,7 +3,11 @@
 The issue allows it to fit the 2-core CPU budget; the pure-PPO path stays the default of the
 paper's configs, and a model card says which was used. Demonstrations follow DART (Laskey et al.
 2017): the executed action is the expert's plus Gaussian noise, so the data covers the states a
-slightly wrong policy visits, while the label stays the expert's clean action.
+slightly wrong policy visits, while the label stays the expert's clean action. DAgger rounds
+(Ross et al. 2011) then drive the robots with the cloned policy itself (``learner``), mixed with
+the expert step by step, and label the states it reaches with the expert's action: the data then
+covers the states the learner's own mistakes lead to, which DART's noise around the expert's
+path does not (the learner gets stuck where the expert never goes).
 """
 
 from __future__ import annotations
@@ -15,9 +19,15 @@ from crowdsteer.planning import dwa_control, plan_route
 from crowdsteer.systems.dwa import dwa_params
 
 
-def demonstrate(cores: list, keys: tuple[str, ...], task) -> dict:
-    """Expert samples (obs, action) from ``cores``' scenes; same output layout as ``collect``."""
-    from crowdsteer.rollout import _compact, _pack, task_seed
+def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
+    """Expert-labelled samples (obs, expert action) from ``cores``' scenes, in ``collect``'s
+    layout. Each robot-step executes the expert's action with probability ``task.expert_prob``,
+    else ``learner``'s (a batched mean-action callable; required when expert_prob < 1), plus
+    Gaussian noise of ``task.action_noise`` times the action limits."""
+    from crowdsteer.rollout import _compact, _pack, stack_obs, task_seed
+
+    if task.expert_prob < 1.0 and learner is None:
+        raise ValueError("a DAgger task (expert_prob < 1) needs the learner's policy")
 
     rng = np.random.default_rng(task_seed(task))
     params = {id(c): [dwa_params(c.scenario, i, c.world.static_map) for i in range(c.num_robots)]
@@ -44,7 +54,18 @@ def demonstrate(cores: list, keys: tuple[str, ...], task) -> dict:
                 out["actions"].append(expert[i].copy())
                 collected += 1
             scale = np.array([core.limits.v_max, core.limits.w_max])
-            executed = expert + rng.normal(0.0, task.action_noise, expert.shape) * scale
+            executed = expert.copy()
+            if task.expert_prob < 1.0:
+                # Drawn for every robot (active or not): the random stream then depends only on
+                # the task, so the same task and weights give the same episodes.
+                use_learner = rng.random(core.num_robots) >= task.expert_prob
+                mine = active[use_learner[active]]
+            else:  # pure demonstrations: no draw, the stream of earlier versions is kept
+                mine = active[:0]
+            if len(mine):
+                with torch.no_grad():
+                    executed[mine] = learner(stack_obs([obs[i] for i in mine], keys)).numpy()
+            executed += rng.normal(0.0, task.action_noise, expert.shape) * scale
             obs, _, term, trunc, infos = core.step(executed)
             for i in active:
                 if term[i] or trunc[i]:

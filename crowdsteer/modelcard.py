@@ -24,6 +24,22 @@ KEYS = ("success_rate", "collision_rate", "timeout_rate", "path_length_m", "time
         "avg_velocity_m_s", "oscillations", "min_ped_distance_m")  # fmt: skip
 
 
+def _dagger_text(pre: dict, info: dict) -> str:
+    """The DAgger rounds of a warm start, with the mixed policy's goal rate in each."""
+    n = int(pre.get("dagger_rounds", 0))
+    if not n:
+        return ""
+    rates = ", ".join(
+        f"{info[f'dagger{r}']['goal_rate']:.2f}" for r in range(1, n + 1) if f"dagger{r}" in info
+    )
+    return (
+        f", then {n} DAgger rounds of {pre.get('dagger_steps')} samples (expert share "
+        f"{pre.get('dagger_beta')}^round, {pre.get('dagger_epochs')} epochs each"
+        + (f"; goal rate of the executed mix per round: {rates}" if rates else "")
+        + ")"
+    )
+
+
 def _eval_table(summary: dict, method: str) -> list[str]:
     rows = ["| scenario | " + " | ".join(KEYS) + " |", "|---|" + "---|" * len(KEYS)]
     for scen, cells in summary.get(method, {}).items():
@@ -48,7 +64,11 @@ def package(
 ) -> tuple[Path, Path]:
     data = load_checkpoint(run / "checkpoints" / "latest.pt")
     history = data.get("history", [])
-    slim = {k: data[k] for k in ("method", "net", "model", "config", "counters") if k in data}
+    slim = {
+        k: data[k]
+        for k in ("method", "net", "model", "config", "counters", "pretrain_info")
+        if k in data
+    }
     slim["history"] = history
     pt = save_checkpoint(models_dir() / f"{name}.pt", slim)
     cfg = data["config"]
@@ -70,6 +90,7 @@ def package(
             f"behaviour cloning of DWA on {pre.get('scenarios') or 'the first stage'} "
             f"({c.get('pretrain_samples', pre.get('steps'))} expert samples, "
             f"{pre.get('epochs')} epochs, action noise {pre.get('action_noise')})"
+            + _dagger_text(pre, data.get("pretrain_info", {}))
             if pre.get("steps")
             else "from the initial weights above (see the notes)"
             if cfg.get("init_checkpoint")

@@ -43,8 +43,9 @@ class WorkerTask:
     seed: int
     gamma: float
     gae_lambda: float
-    kind: str = "ppo"  # "ppo": policy samples; "demo": expert (DWA) demonstrations
+    kind: str = "ppo"  # "ppo": policy samples; "demo": expert (DWA) labels (DART / DAgger)
     action_noise: float = 0.3  # demo: executed = expert + noise (fraction of limits); labels clean
+    expert_prob: float = 1.0  # demo: chance a robot-step executes the expert, else the policy
 
 
 def task_seed(task: WorkerTask) -> int:
@@ -127,10 +128,12 @@ class RolloutWorker:
         if task.kind == "demo":
             from crowdsteer.imitation import demonstrate
 
-            return demonstrate(self.cores, self.keys, task)
-        self.model.load_state_dict(state_dict)
-        if hasattr(self._mean, "sync"):
-            self._mean.sync()
+            learner = None
+            if task.expert_prob < 1.0:
+                self._load(state_dict)
+                learner = self._mean
+            return demonstrate(self.cores, self.keys, task, learner)
+        self._load(state_dict)
         gen = torch.Generator().manual_seed(task_seed(task))
         rng = np.random.default_rng(task_seed(task))
         out: dict = {
@@ -186,6 +189,11 @@ class RolloutWorker:
                 if s.rewards:
                     self._flush(s, obs[i], task, out)
         return _pack(out, self.keys) | {"episodes": episodes, "sim_steps": sim_steps}
+
+    def _load(self, state_dict: dict) -> None:
+        self.model.load_state_dict(state_dict)
+        if hasattr(self._mean, "sync"):
+            self._mean.sync()
 
     def _values(self, obs: list[dict[str, np.ndarray]]) -> np.ndarray:
         """Critic values (float64) of compact observations, in batches of VALUE_BATCH."""

@@ -124,6 +124,7 @@ class Trainer:
         self._restarts_before = 0
         self.demos: tuple[dict, torch.Tensor] | None = None  # kept for ppo.bc_coef > 0
         self.demos_path = self.ckpt_dir / "demos.pt"
+        self.pretrain_info: dict = {}  # per cloning/DAgger round: samples, goal rate, losses
         if resume:
             self._resume()
         elif cfg.init_checkpoint:
@@ -143,6 +144,7 @@ class Trainer:
             "history": self.history,
             "torch_rng": torch.get_rng_state(),
             "worker_restarts": self.worker_restarts,
+            "pretrain_info": self.pretrain_info,
         }
 
     def _resume(self) -> None:
@@ -164,6 +166,7 @@ class Trainer:
         self.counters = dict(data["counters"])
         self.history = list(data["history"])
         self.worker_restarts = int(data.get("worker_restarts", 0))
+        self.pretrain_info = dict(data.get("pretrain_info", {}))
         torch.set_rng_state(data["torch_rng"])
         if self.cfg.ppo.bc_coef > 0 and self.counters.get("pretrained"):
             d = load_tensors(self.demos_path)
@@ -221,6 +224,7 @@ class Trainer:
             "rollout_steps_per_s": n / max(t1 - t0, 1e-9),
             "env_steps_per_s": n / max(t2 - t0, 1e-9),
             "worker_restarts": self.worker_restarts,
+            "pretrain_info": self.pretrain_info,
         }
         self.history.append(row)
         return row
@@ -293,7 +297,10 @@ class Trainer:
         return self.history[-1] if self.history else {}
 
     def _pretrain(self, spec, writer) -> None:
-        """Behaviour cloning of DWA (optional warm start, see crowdsteer/imitation.py)."""
+        """Behaviour cloning of DWA, then optional DAgger rounds (see crowdsteer/imitation.py).
+
+        The aggregate and the weights are checkpointed after the cloning and after every round,
+        so a killed run resumes at the next round (``counters["dagger_round"]``)."""
         from crowdsteer.imitation import behaviour_cloning
 
         cfg, pre = self.cfg, self.cfg.pretrain
@@ -301,42 +308,71 @@ class Trainer:
         env_cfgs = [
             EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=cfg.reward) for s in scenarios
         ]
-        pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
-        nw = max(1, pool.num_workers)
-        tasks = [
-            WorkerTask(-1, w, -(-pre.steps // nw), cfg.seed, cfg.ppo.gamma, cfg.ppo.gae_lambda,
-                       kind="demo", action_noise=pre.action_noise)
-            for w in range(nw)
-        ]  # fmt: skip
         t0 = time.perf_counter()
+        info = dict(self.pretrain_info)
+        pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
         try:
-            results = pool.run({k: v.clone() for k, v in self.model.state_dict().items()}, tasks)
+            nw = max(1, pool.num_workers)
+            rnd = self.counters.get("dagger_round", -1)  # -1: the first cloning is still to do
+            data = None if rnd < 0 else load_tensors(self.demos_path)
+            while rnd < pre.dagger_rounds:
+                steps = pre.steps if rnd < 0 else pre.dagger_steps
+                prob = 1.0 if rnd < 0 else pre.dagger_beta ** (rnd + 1)
+                tasks = [
+                    WorkerTask(-1 - (rnd + 1), w, -(-steps // nw), cfg.seed, cfg.ppo.gamma,
+                               cfg.ppo.gae_lambda, kind="demo", action_noise=pre.action_noise,
+                               expert_prob=prob)
+                    for w in range(nw)
+                ]  # fmt: skip
+                state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}
+                results = pool.run(state, tasks)
+                batch = merge_results(results)
+                if data is None:
+                    data = {"obs": batch.obs, "actions": batch.actions}
+                else:
+                    data = {
+                        "obs": {k: torch.cat([data["obs"][k], batch.obs[k]]) for k in batch.obs},
+                        "actions": torch.cat([data["actions"], batch.actions]),
+                    }
+                epochs = pre.epochs if rnd < 0 else pre.dagger_epochs
+                losses = behaviour_cloning(
+                    self.model, data["obs"], data["actions"], epochs, pre.lr, pre.minibatch,
+                    cfg.seed + rnd + 1,
+                )  # fmt: skip
+                episodes = [e for r in results for e in r["episodes"]]
+                goal = sum(e["outcome"] == "goal" for e in episodes) / max(len(episodes), 1)
+                name = "bc" if rnd < 0 else f"dagger{rnd + 1}"
+                for e, loss in enumerate(losses):
+                    writer.add_scalar(f"pretrain/{name}_loss", loss, e)
+                writer.add_scalar("pretrain/goal_rate", goal, rnd + 1)
+                info[name] = {
+                    "samples": len(batch),
+                    "expert_prob": prob,
+                    "goal_rate": goal,
+                    "episodes": len(episodes),
+                    "loss_first_last": [losses[0], losses[-1]],
+                }
+                rnd += 1
+                self.counters["dagger_round"] = rnd
+                self.counters["pretrain_samples"] = int(data["actions"].shape[0])
+                self.pretrain_info = info
+                save_checkpoint(self.demos_path, data)
+                self.save()
+                if not self.quiet:
+                    print(f"pretrain {name}: {info[name]}")
         finally:
             pool.close()
-        batch = merge_results(results)
-        losses = behaviour_cloning(
-            self.model, batch.obs, batch.actions, pre.epochs, pre.lr, pre.minibatch, cfg.seed
-        )
-        for e, loss in enumerate(losses):
-            writer.add_scalar("pretrain/bc_loss", loss, e)
         with torch.no_grad():
             self.model.log_std.fill_(pre.log_std)
         if cfg.ppo.bc_coef > 0:  # the demonstrations stay in use during PPO; kept for --resume
-            self.demos = (batch.obs, batch.actions)
-            save_checkpoint(self.demos_path, {"obs": batch.obs, "actions": batch.actions})
-        episodes = [e for r in results for e in r["episodes"]]
+            self.demos = (data["obs"], data["actions"])
+        else:
+            self.demos_path.unlink(missing_ok=True)
+        info["seconds"] = info.get("seconds", 0.0) + time.perf_counter() - t0
+        self.pretrain_info = info
         self.counters["pretrained"] = 1
-        self.counters["pretrain_samples"] = len(batch)
-        self.pretrain_info = {
-            "samples": len(batch),
-            "expert_success": sum(e["outcome"] == "goal" for e in episodes) / max(len(episodes), 1),
-            "bc_loss_first_last": [losses[0], losses[-1]],
-            "seconds": time.perf_counter() - t0,
-        }
         self.save()
         copy_atomic(self.latest, self.ckpt_dir / "pretrained.pt")
-        if not self.quiet:
-            print(f"pretrain: {self.pretrain_info}")
 
     def _next_stage(self, k: int) -> None:
         self.counters["stage"] = k + 1

@@ -46,6 +46,13 @@ class PretrainConfig:
     # how many first PPO iterations fit only the critic (the cloned actor is left untouched).
     log_std: float = -1.0
     value_iterations: int = 0
+    # DAgger (Ross et al. 2011) after the first cloning: each round drives the robots with the
+    # cloned policy (the expert's action instead with probability dagger_beta**(round + 1)),
+    # labels every visited state with the expert's action, and re-fits on all samples so far.
+    dagger_rounds: int = 0
+    dagger_steps: int = 8000  # samples per round
+    dagger_epochs: int = 8  # cloning epochs over the aggregate after each round
+    dagger_beta: float = 0.5
 
 
 @dataclass(frozen=True)
@@ -86,7 +93,7 @@ def resolve_config(name_or_path: str | Path) -> Path:
     raise ConfigError(str(name_or_path), "", f"no such config file or shipped config ({names})")
 
 
-_ZERO_OK = {"value_iterations"}  # integer fields for which 0 (off) is valid
+_ZERO_OK = {"value_iterations", "dagger_rounds"}  # integer fields for which 0 (off) is valid
 
 
 def _flat(ld: _Loader, cls, v: Any, f: str):
@@ -171,6 +178,11 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     pre = _flat(ld, PretrainConfig, {"steps": 1, **pre_raw}, "pretrain")
     pre = PretrainConfig(**{**asdict(pre), "steps": int(pre_raw.get("steps", 0)),
                             "scenarios": tuple(pre_scen)})  # fmt: skip
+    if not 0.0 <= pre.dagger_beta <= 1.0:
+        raise ConfigError(src, "pretrain.dagger_beta", f"must be in [0, 1], got {pre.dagger_beta}")
+    if pre.dagger_rounds and not pre.steps:
+        raise ConfigError(src, "pretrain.dagger_rounds", "needs pretrain.steps > 0 (DAgger "
+                          "starts from a cloned policy)")  # fmt: skip
     return TrainConfig(
         method=method,
         stages=tuple(stages),

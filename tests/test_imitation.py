@@ -1,0 +1,89 @@
+"""Expert demonstrations and DAgger: who drives the robot, who labels the samples, and a DAgger
+warm start that resumes exactly after a kill between rounds."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from crowdsteer.env import CrowdCore, EnvConfig
+from crowdsteer.imitation import demonstrate
+from crowdsteer.rollout import WorkerTask
+from crowdsteer.train import Trainer
+from crowdsteer.train_config import PretrainConfig, StageConfig, TrainConfig
+
+KEYS = ("lidar", "goal", "velocity")
+
+
+def _task(expert_prob: float, steps: int = 30) -> WorkerTask:
+    return WorkerTask(-1, 0, steps, 3, 0.99, 0.95, kind="demo", action_noise=0.0,
+                      expert_prob=expert_prob)  # fmt: skip
+
+
+def _standing_learner(x: dict[str, torch.Tensor]) -> torch.Tensor:
+    return torch.zeros(x["goal"].shape[0], 2)
+
+
+@pytest.fixture(scope="module")
+def core():
+    return CrowdCore(EnvConfig(scenario="empty", depth=False))
+
+
+def test_dagger_executes_the_learner_and_labels_with_the_expert(core):
+    # The learner stands still: the robot never moves, yet every label is DWA's drive forward.
+    out = demonstrate([core], KEYS, _task(0.0), _standing_learner)
+    assert len(out["actions"]) == 30
+    np.testing.assert_array_equal(out["obs"]["velocity"], 0.0)
+    assert np.all(out["actions"][:, 0] > 0.0)
+    # With the expert executing (pure demonstrations) the same labels make the robot move.
+    expert = demonstrate([core], KEYS, _task(1.0))
+    assert np.abs(expert["obs"]["velocity"][5:, 0]).min() > 0.05
+    # A half mix moves, but not as far as the expert alone.
+    mixed = demonstrate([core], KEYS, _task(0.5), _standing_learner)
+    v_mixed, v_expert = mixed["obs"]["velocity"][:, 0], expert["obs"]["velocity"][:, 0]
+    assert 0.0 < v_mixed.mean() < v_expert.mean()
+
+
+def test_dagger_without_a_learner_is_refused(core):
+    with pytest.raises(ValueError, match="needs the learner"):
+        demonstrate([core], KEYS, _task(0.5))
+
+
+def _dagger_config() -> TrainConfig:
+    pre = PretrainConfig(steps=48, epochs=2, dagger_rounds=2, dagger_steps=32, dagger_epochs=2)
+    return TrainConfig(
+        method="lidar", stages=(StageConfig("a", ("empty",), 1, 48),), backend="serial",
+        workers=0, checkpoint_every=1, pretrain=pre,
+    )  # fmt: skip
+
+
+def test_dagger_warm_start_resumes_exactly_after_a_kill(tmp_path, monkeypatch):
+    straight = Trainer(_dagger_config(), tmp_path / "a", quiet=True)
+    straight.run()
+    info = straight.pretrain_info
+    assert [info[k]["samples"] for k in ("bc", "dagger1", "dagger2")] == [48, 32, 32]
+    assert [info[k]["expert_prob"] for k in ("bc", "dagger1", "dagger2")] == [1.0, 0.5, 0.25]
+    assert straight.counters["pretrain_samples"] == 112
+    assert not (tmp_path / "a" / "checkpoints" / "demos.pt").exists()  # only kept for bc_coef
+
+    import crowdsteer.imitation as imitation
+
+    real, calls = imitation.behaviour_cloning, []
+
+    def dies_in_round_two(*args, **kw):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt  # the process dies during the second DAgger round
+        return real(*args, **kw)
+
+    monkeypatch.setattr(imitation, "behaviour_cloning", dies_in_round_two)
+    with pytest.raises(KeyboardInterrupt):
+        Trainer(_dagger_config(), tmp_path / "b", quiet=True).run()
+    monkeypatch.setattr(imitation, "behaviour_cloning", real)
+    resumed = Trainer(_dagger_config(), tmp_path / "b", resume=True, quiet=True)
+    assert resumed.counters["dagger_round"] == 1 and not resumed.counters.get("pretrained")
+    resumed.run()
+    assert resumed.counters["pretrain_samples"] == 112
+    for k, v in straight.model.state_dict().items():
+        assert torch.equal(v, resumed.model.state_dict()[k]), k
