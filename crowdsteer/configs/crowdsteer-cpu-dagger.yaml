@@ -1,6 +1,15 @@
 # crowdsteer-cpu warm-started by DWA cloning plus DAgger rounds (the cloned policy drives, DWA
 # labels the states it reaches), on the same training scenes as crowdsteer-cpu-bc, then the same
-# PPO curriculum. Results of this recipe are recorded below once measured.
+# PPO curriculum.
+# Session 6, warm start only (`--stop-after 0`, 40,003 samples, 16.6 min): goal rate of the
+# executed mix per round 0.31 (DWA + noise) / 0.50 / 0.40 / 0.25 (1/8 DWA). Validation, 16
+# episodes, seed 7000 (`crowdsteer evaluate --methods dwa,crowdsteer-cpu,policy:RUN/checkpoints/
+# pretrained.pt --scenarios train-static-random,train-obstacles,train-corridor --episodes 16
+# --seed 7000`): success train-static-random / train-obstacles / train-corridor = DWA 0.97 / 0.38
+# / 0.00, shipped crowdsteer-cpu 0.28 / 0.00 / 0.06, this warm start 0.28 / 0.06 / 0.00 (it
+# drives at ~0.2-0.25 m/s where DWA drives ~0.32, so 0.44 of its static episodes time out). No
+# gain over the shipped policy; the PPO stages were not run and nothing was shipped. DWA plans on
+# the map, which the policy cannot see, and fails every train-corridor episode itself.
 method: crowdsteer-cpu
 seed: 0
 workers: 2
