@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import torch
 
+from crowdsteer.checkpoint import load_checkpoint
 from crowdsteer.env import CrowdCore, EnvConfig
 from crowdsteer.imitation import demonstrate
 from crowdsteer.rollout import WorkerTask
@@ -66,6 +67,17 @@ def test_dagger_warm_start_resumes_exactly_after_a_kill(tmp_path, monkeypatch):
     assert [info[k]["expert_prob"] for k in ("bc", "dagger1", "dagger2")] == [1.0, 0.5, 0.25]
     assert straight.counters["pretrain_samples"] == 112
     assert not (tmp_path / "a" / "checkpoints" / "demos.pt").exists()  # only kept for bc_coef
+    # The model card is written from the run's own records, DAgger rounds included.
+    import crowdsteer.modelcard as modelcard
+
+    monkeypatch.setattr(modelcard, "models_dir", lambda: tmp_path)  # not the shipped models/
+    pt, md = modelcard.package(tmp_path / "a", "dagger-test")
+    card = md.read_text()
+    rates = ", ".join(f"{info[f'dagger{r}']['goal_rate']:.2f}" for r in (1, 2))
+    assert "(112 expert samples, 2 epochs" in card
+    assert "then 2 DAgger rounds of 32 samples (expert share 0.5^round, 2 epochs each; " in card
+    assert f"goal rate of the executed mix per round: {rates})" in card
+    assert load_checkpoint(pt)["pretrain_info"] == info
 
     import crowdsteer.imitation as imitation
 
