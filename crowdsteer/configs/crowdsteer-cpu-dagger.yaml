@@ -10,6 +10,11 @@
 # drives at ~0.2-0.25 m/s where DWA drives ~0.32, so 0.44 of its static episodes time out). No
 # gain over the shipped policy; the PPO stages were not run and nothing was shipped. DWA plans on
 # the map, which the policy cannot see, and fails every train-corridor episode itself.
+# Diagnostic, same recipe on train-static-random alone (warm start only): mix goal rate per round
+# 0.72 / 0.85 / 0.78 / 0.75; validation on train-static-random (16 episodes, seed 7000) 0.59
+# success (shipped 0.28, DWA 0.97), so cloning works better on one scene type than on the mix;
+# but on narrow-static (30 episodes, seed 1000; not a selection step) 0.00 success, 1.00
+# collisions after ~1.8 m: it hits the first block. No training scene has gaps that narrow.
 method: crowdsteer-cpu
 seed: 0
 workers: 2
