@@ -224,7 +224,6 @@ class Trainer:
             "rollout_steps_per_s": n / max(t1 - t0, 1e-9),
             "env_steps_per_s": n / max(t2 - t0, 1e-9),
             "worker_restarts": self.worker_restarts,
-            "pretrain_info": self.pretrain_info,
         }
         self.history.append(row)
         return row
@@ -352,6 +351,8 @@ class Trainer:
                     "episodes": len(episodes),
                     "loss_first_last": [losses[0], losses[-1]],
                 }
+                info["seconds"] = info.get("seconds", 0.0) + time.perf_counter() - t0
+                t0 = time.perf_counter()
                 rnd += 1
                 self.counters["dagger_round"] = rnd
                 self.counters["pretrain_samples"] = int(data["actions"].shape[0])
@@ -368,8 +369,6 @@ class Trainer:
             self.demos = (data["obs"], data["actions"])
         else:
             self.demos_path.unlink(missing_ok=True)
-        info["seconds"] = info.get("seconds", 0.0) + time.perf_counter() - t0
-        self.pretrain_info = info
         self.counters["pretrained"] = 1
         self.save()
         copy_atomic(self.latest, self.ckpt_dir / "pretrained.pt")
