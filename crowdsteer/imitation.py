@@ -55,16 +55,14 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
                 collected += 1
             scale = np.array([core.limits.v_max, core.limits.w_max])
             executed = expert.copy()
+            # Pure demonstrations draw nothing here (the random stream of earlier versions is
+            # kept); DAgger draws for every robot, active or not, so the stream depends only on
+            # the task and the same task and weights give the same episodes.
             if task.expert_prob < 1.0:
-                # Drawn for every robot (active or not): the random stream then depends only on
-                # the task, so the same task and weights give the same episodes.
-                use_learner = rng.random(core.num_robots) >= task.expert_prob
-                mine = active[use_learner[active]]
-            else:  # pure demonstrations: no draw, the stream of earlier versions is kept
-                mine = active[:0]
-            if len(mine):
-                with torch.no_grad():
-                    executed[mine] = learner(stack_obs([obs[i] for i in mine], keys)).numpy()
+                mine = active[(rng.random(core.num_robots) >= task.expert_prob)[active]]
+                if len(mine):
+                    with torch.no_grad():
+                        executed[mine] = learner(stack_obs([obs[i] for i in mine], keys)).numpy()
             executed += rng.normal(0.0, task.action_noise, expert.shape) * scale
             obs, _, term, trunc, infos = core.step(executed)
             for i in active:

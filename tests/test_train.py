@@ -117,6 +117,15 @@ def test_config_errors_name_file_field_reason(tmp_path):
     bad.write_text("method: resnet\nstages: []\n")
     with pytest.raises(ConfigError, match="method: must be one of"):
         load_train_config(bad)
+    stage = "stages: [{name: a, scenarios: empty, iterations: 1}]\n"
+    bad.write_text(
+        "method: lidar\npretrain: {steps: 64, dagger_rounds: 1, dagger_beta: 1.5}\n" + stage
+    )
+    with pytest.raises(ConfigError, match=r"bad.yaml: pretrain.dagger_beta: must be in \[0, 1\]"):
+        load_train_config(bad)
+    bad.write_text("method: lidar\npretrain: {dagger_rounds: 2}\n" + stage)
+    with pytest.raises(ConfigError, match="pretrain.dagger_rounds: needs pretrain.steps > 0"):
+        load_train_config(bad)
     assert main(["train", "--config", str(tmp_path / "missing.yaml"), "--out", str(tmp_path)]) == 2
 
 
