@@ -20,6 +20,8 @@ SHIPPED = [
     "train-static-random",
     "train-obstacles",
     "train-corridor",
+    "train-gaps-a",
+    "train-gaps-b",
 ]
 
 
@@ -37,6 +39,20 @@ def _bounds(rects):
     lo = (rects[:, :2] - np.abs(rects[:, 3:5]).max(axis=1, keepdims=True)).min(axis=0)
     hi = (rects[:, :2] + np.abs(rects[:, 3:5]).max(axis=1, keepdims=True)).max(axis=0)
     return (lo[0], hi[0], lo[1], hi[1])
+
+
+@pytest.mark.parametrize("name", ["train-gaps-a", "train-gaps-b"])
+def test_gap_training_scenes_are_narrow_but_passable(name):
+    # Their narrowest gap is 0.70 m by construction (sdf/worlds/make_worlds.py): wider than
+    # Narrow-Static's 0.65 m, so the curriculum does not copy the test, but a robot must thread it.
+    scenario = load_scenario(name)
+    world = build_world(scenario, lidar=False, depth=False)
+    rects, circles = world.static_map
+    for seed in range(3):
+        ep = world.sample(seed)
+        start, goal = ep.robot_poses[0, :2], ep.goals[0]
+        lps = least_passage_space(rects, circles, start, goal, _bounds(rects), 0.05)
+        assert 0.6 < lps < 0.8, (name, seed, lps)
 
 
 @pytest.mark.parametrize("name", ["narrow-static", "narrow-ped", "occluded-ped", "dense-ped"])

@@ -68,6 +68,22 @@ WORLDS: dict[str, dict] = {
     },
     # Training stage 2: an open 14 m room (obstacles are standing and walking people).
     "train_room": {"ground": (-8, 8, -8, 8), "boxes": walls_around(-7, 7, -7, 7)},
+    # Training, narrow passages (not the Narrow-Static layout): a 3 m corridor, 20 m long, cut
+    # by six 0.4 m partitions, each with one gap of 0.7-1.0 m against a wall or mid-corridor.
+    "train_gaps": {
+        "ground": (-2, 21, -2.5, 2.5),
+        "boxes": walls_around(-1, 20, -1.5, 1.5)
+        + [
+            (1.8, 2.2, -1.5, 0.8),  # gap y in [0.8, 1.5]: 0.70 m, north wall
+            (4.8, 5.2, -0.6, 1.5),  # gap y in [-1.5, -0.6]: 0.90 m, south wall
+            (7.8, 8.2, -1.5, -0.4),  # gap y in [-0.4, 0.35]: 0.75 m, middle
+            (7.8, 8.2, 0.35, 1.5),
+            (10.8, 11.2, -1.5, 0.5),  # gap y in [0.5, 1.5]: 1.00 m, north wall
+            (13.8, 14.2, -0.8, 1.5),  # gap y in [-1.5, -0.8]: 0.70 m, south wall
+            (16.8, 17.2, -1.5, 0.0),  # gap y in [0.0, 0.8]: 0.80 m, off-centre
+            (16.8, 17.2, 0.8, 1.5),
+        ],
+    },
     # Training stage 3: a 2.5 m corridor with two sharp turns (not the test layout).
     "train_corridor": {
         "ground": (-2, 14, -2, 12),
