@@ -144,7 +144,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     from crowdsteer.scenario import load_scenario
 
     if args.ablation == "oscillation":
-        methods = _parse_list(args.methods or "crowdsteer-cpu,crowdsteer-no-osc", "methods")
+        methods = _parse_list(args.methods or "crowdsteer-cpu-ppo,crowdsteer-no-osc", "methods")
         scenarios = _parse_list(args.scenarios or "empty,static-obstacle", "scenarios")
     else:
         methods = _parse_list(args.methods or "dwa,lidar,depth-cpu,crowdsteer-cpu", "methods")

@@ -2,9 +2,11 @@
 
 Names: ``goal`` (naive go-to-goal floor), ``dwa`` (global planner + Dynamic Window Approach),
 the learned methods ``crowdsteer``, ``crowdsteer-cpu``, ``lidar`` (Fan et al.), ``depth``
-(depth-only ablation of the paper network), ``depth-cpu`` (the same ablation of crowdsteer-cpu)
-and ``crowdsteer-no-osc`` (trained without r_osc), which load
-``models/<name>.pt`` unless a checkpoint is given, and ``policy:PATH`` for any checkpoint.
+(depth-only ablation of the paper network), ``depth-cpu`` (the same ablation of crowdsteer-cpu),
+``crowdsteer-no-osc`` (trained without r_osc) and ``crowdsteer-cpu-ppo`` (its Table 2 twin: the
+same warm start and PPO budget with r_osc; the default before the narrow-passage warm start),
+which load ``models/<name>.pt`` unless a checkpoint is given, and ``policy:PATH`` for any
+checkpoint.
 """
 
 from __future__ import annotations
@@ -16,7 +18,10 @@ from crowdsteer.robots import RobotLimits
 from crowdsteer.scenario import Scenario
 
 CLASSIC = ("goal", "dwa")
-LEARNED = ("crowdsteer", "crowdsteer-cpu", "lidar", "depth", "depth-cpu", "crowdsteer-no-osc")
+LEARNED = (
+    "crowdsteer", "crowdsteer-cpu", "lidar", "depth", "depth-cpu", "crowdsteer-no-osc",
+    "crowdsteer-cpu-ppo",
+)  # fmt: skip
 METHOD_NAMES = CLASSIC + LEARNED
 # The architecture behind each learned method name.
 ARCHITECTURE = {
@@ -26,6 +31,7 @@ ARCHITECTURE = {
     "depth": "depth",
     "depth-cpu": "depth-cpu",
     "crowdsteer-no-osc": "crowdsteer-cpu",
+    "crowdsteer-cpu-ppo": "crowdsteer-cpu",
 }
 
 

@@ -97,7 +97,7 @@ def package(
             else "none (pure PPO, the paper's path)"
         ),
         f"- Reward: r_osc {'on' if cfg['reward'].get('use_osc', True) else 'OFF (ablation)'}",
-        "- Stages: "
+        ("- Stages: " if c["iteration"] else "- Stages (configured, none run; warm start only): ")
         + ", ".join(f"{s['name']} {s['scenarios']} x{s['iterations']}" for s in cfg["stages"]),
         f"- Wall-clock time of the PPO iterations: {wall / 60:.1f} min "
         "(rollouts + updates; the warm start and process start-up come on top)",

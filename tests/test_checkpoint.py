@@ -135,3 +135,16 @@ def test_sigkill_in_the_middle_of_a_checkpoint_write(tmp_path):
     assert len(remove_stale_temps(tmp_path)) == 1  # the write that was cut short
     assert not list(tmp_path.glob(".*.tmp"))
     assert load_checkpoint(path)["version"] == k
+
+
+@pytest.mark.parametrize(
+    "name", ["crowdsteer-cpu", "crowdsteer-cpu-ppo", "crowdsteer-no-osc", "lidar", "depth-cpu"]
+)
+def test_every_shipped_model_loads_as_its_method_and_has_a_card(name):
+    from crowdsteer.methods import models_dir, parse_method
+
+    choice = parse_method(name)
+    model = load_policy(choice.checkpoint, choice.architecture)
+    assert sum(p.numel() for p in model.parameters()) > 10_000
+    card = (models_dir() / f"{name}.md").read_text()
+    assert card.startswith(f"# Model card: `{name}`")

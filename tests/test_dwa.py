@@ -21,7 +21,9 @@ def test_astar_goes_around_a_wall():
     assert path_length_astar(grid, np.array([-1.0, 0]), np.array([[1.0, 0]])) > 4.0
 
 
-@pytest.mark.parametrize("name", ["narrow-static", "occluded-ped", "train-corridor", "train-gaps-a"])
+@pytest.mark.parametrize(
+    "name", ["narrow-static", "occluded-ped", "train-corridor", "train-gaps-a"]
+)
 def test_plans_never_pass_through_walls(name):
     sc = load_scenario(name)
     sm = _static_map(sc)

@@ -77,6 +77,7 @@ def test_dagger_warm_start_resumes_exactly_after_a_kill(tmp_path, monkeypatch):
     assert "(112 expert samples, 2 epochs" in card
     assert "then 2 DAgger rounds of 32 samples (expert share 0.5^round, 2 epochs each; " in card
     assert f"goal rate of the executed mix per round: {rates})" in card
+    assert "- Stages: a ['empty'] x1" in card  # one PPO iteration ran after the warm start
     assert load_checkpoint(pt)["pretrain_info"] == info
 
     import crowdsteer.imitation as imitation

@@ -1,4 +1,4 @@
-# More PPO for the shipped default policy: starts from models/crowdsteer-cpu.pt (behaviour cloning
+# More PPO for the former default policy: starts from models/crowdsteer-cpu-ppo.pt (behaviour cloning
 # of DWA + 32 PPO iterations, see its model card) instead of redoing the warm start, with a long
 # discount and a smaller step size for fine-tuning. Stages: the two training scenes with
 # pedestrians and obstacles. Validation: held-out seeds of those scenes, 16 episodes each,
@@ -18,7 +18,7 @@ seed: 1
 workers: 2
 backend: local
 checkpoint_every: 2
-init_checkpoint: models/crowdsteer-cpu.pt
+init_checkpoint: models/crowdsteer-cpu-ppo.pt
 ppo: {objective: kl, epochs: 4, minibatch: 256, lr: 0.0001, entropy_coef: 0.0, kl_target: 0.005, gae_lambda: 0.99, gamma: 0.999}
 stages:
   - {name: obstacles, scenarios: [train-obstacles], iterations: 30, steps_per_iteration: 2048}

@@ -1,0 +1,22 @@
+# The 'depth-cpu' ablation's recipe since session 7: exactly the shipped default's
+# (crowdsteer-cpu-gaps.yaml) with the lidar branch removed, so that Table 1 compares sensors, not
+# training recipes. Only the warm start is run (--stop-after 0), as for the default.
+method: depth-cpu
+seed: 0
+workers: 2
+backend: local
+checkpoint_every: 2
+pretrain:
+  steps: 20000
+  epochs: 20
+  action_noise: 0.2
+  scenarios: [train-static-random, train-gaps-a, train-gaps-b, train-obstacles, train-corridor]
+  dagger_rounds: 3
+  dagger_steps: 8000
+  dagger_epochs: 8
+  dagger_beta: 0.5
+ppo: {objective: kl, epochs: 4, minibatch: 256, lr: 0.0003, entropy_coef: 0.0}
+stages:
+  - {name: static, scenarios: [train-static, train-static-random, train-gaps-a, train-gaps-b], iterations: 8, steps_per_iteration: 2048}
+  - {name: obstacles, scenarios: [train-obstacles], iterations: 12, steps_per_iteration: 2048}
+  - {name: corridor, scenarios: [train-corridor, train-static-random, train-gaps-a, train-gaps-b], iterations: 12, steps_per_iteration: 2048}
