@@ -1,5 +1,6 @@
-# The former default policy's recipe (models/crowdsteer-cpu-ppo.pt): crowdsteer-cpu, warm-started by behaviour cloning of DWA
-# on the training scenes, then PPO (the paper's adaptive-KL objective) through the curriculum.
+# The former default policy's recipe (models/crowdsteer-cpu-ppo.pt): crowdsteer-cpu,
+# warm-started by behaviour cloning of DWA on the training scenes, then PPO (the paper's
+# adaptive-KL objective) through the curriculum.
 method: crowdsteer-cpu
 seed: 0
 workers: 2

@@ -1,4 +1,4 @@
-# More PPO for the former default policy: starts from models/crowdsteer-cpu-ppo.pt (behaviour cloning
+# More PPO for the former default policy: starts from models/crowdsteer-cpu-ppo.pt (cloning
 # of DWA + 32 PPO iterations, see its model card) instead of redoing the warm start, with a long
 # discount and a smaller step size for fine-tuning. Stages: the two training scenes with
 # pedestrians and obstacles. Validation: held-out seeds of those scenes, 16 episodes each,

@@ -1,5 +1,6 @@
-# The former 'depth-cpu' ablation's recipe (before session 7): the former default's (crowdsteer-cpu-bc.yaml) with
-# the lidar branch removed, so that Table 1 compares sensors, not training budgets.
+# The former 'depth-cpu' ablation's recipe (before session 7): the former default's
+# (crowdsteer-cpu-bc.yaml) with the lidar branch removed, so that Table 1 compares sensors, not
+# training budgets.
 method: depth-cpu
 seed: 0
 workers: 2
