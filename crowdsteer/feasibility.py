@@ -16,8 +16,6 @@ import argparse
 
 import numpy as np
 
-from crowdsteer.geometry import min_distance
-
 
 def disc_offsets(radius_cells: float, slack: float = 0.5) -> list[tuple[int, int]]:
     """Grid offsets within ``radius_cells + slack`` of the origin (the one-step move set).
@@ -59,8 +57,10 @@ def reach_time(free_masks, start: tuple[int, int], goal: np.ndarray, offsets, dt
 
 def clairvoyant_reach_time(name: str, seed: int, res: float = 0.05) -> float | None:
     """The bound for episode ``seed`` of scenario ``name`` (robot 0; time in s or None)."""
+    from crowdsteer.lps import clearance_grid
     from crowdsteer.robots import get_profile
     from crowdsteer.scenario import load_scenario
+    from crowdsteer.systems.dwa import _bounds
     from crowdsteer.systems.pedestrian_body import BODY_RADIUS_M
     from crowdsteer.systems.pedestrians import initial_state, pedestrian_step
     from crowdsteer.world import build_world
@@ -69,12 +69,10 @@ def clairvoyant_reach_time(name: str, seed: int, res: float = 0.05) -> float | N
     world = build_world(sc, lidar=False, depth=False)
     rects, circles = world.static_map
     radius = get_profile(sc.robots[0].profile).footprint_radius_m
-    ext = np.abs(rects[:, 3:5]).max(axis=1, keepdims=True)
-    lo, hi = (rects[:, :2] - ext).min(axis=0), (rects[:, :2] + ext).max(axis=0)
-    xs, ys = np.arange(lo[0], hi[0], res), np.arange(lo[1], hi[1], res)
+    clearance, xs, ys = clearance_grid(rects, circles, _bounds(rects, circles, pad=0.0), res)
+    static_free = clearance >= radius
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
     cells = np.column_stack([gx.ravel(), gy.ravel()])
-    static_free = (min_distance(cells, rects, circles) >= radius).reshape(gx.shape)
     ep = world.sample(seed)
     start, goal_xy = ep.robot_poses[0, :2], ep.goals[0]
     goal = np.hypot(gx - goal_xy[0], gy - goal_xy[1]) <= sc.events.goal_tolerance_m

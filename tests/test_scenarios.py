@@ -41,30 +41,30 @@ def _bounds(rects):
     return (lo[0], hi[0], lo[1], hi[1])
 
 
+def _episodes_with_static_lps(name, seeds=range(3)):
+    """(scenario, static map, episode, start, goal, LPS of the walls alone) per seed."""
+    scenario = load_scenario(name)
+    world = build_world(scenario, lidar=False, depth=False)
+    rects, circles = world.static_map
+    for seed in seeds:
+        ep = world.sample(seed)
+        start, goal = ep.robot_poses[0, :2], ep.goals[0]
+        lps = least_passage_space(rects, circles, start, goal, _bounds(rects), 0.05)
+        yield scenario, (rects, circles), ep, start, goal, lps
+
+
 @pytest.mark.parametrize("name", ["train-gaps-a", "train-gaps-b"])
 def test_gap_training_scenes_are_narrow_but_passable(name):
     # Their narrowest gap is 0.70 m by construction (sdf/worlds/make_worlds.py): wider than
     # Narrow-Static's 0.65 m, so the curriculum does not copy the test, but a robot must thread it.
-    scenario = load_scenario(name)
-    world = build_world(scenario, lidar=False, depth=False)
-    rects, circles = world.static_map
-    for seed in range(3):
-        ep = world.sample(seed)
-        start, goal = ep.robot_poses[0, :2], ep.goals[0]
-        lps = least_passage_space(rects, circles, start, goal, _bounds(rects), 0.05)
-        assert 0.6 < lps < 0.8, (name, seed, lps)
+    for *_, lps in _episodes_with_static_lps(name):
+        assert 0.6 < lps < 0.8, (name, lps)
 
 
 @pytest.mark.parametrize("name", ["narrow-static", "narrow-ped", "occluded-ped", "dense-ped"])
 def test_least_passage_space_holds(name):
-    scenario = load_scenario(name)
-    world = build_world(scenario, lidar=False, depth=False)
-    rects, circles = world.static_map
-    for seed in range(3):
-        ep = world.sample(seed)
-        start, goal = ep.robot_poses[0, :2], ep.goals[0]
-        static_lps = least_passage_space(rects, circles, start, goal, _bounds(rects), 0.05)
-        assert static_lps > 0.36, (name, seed, static_lps)  # the walls always let a robot pass
+    for scenario, (rects, circles), ep, start, goal, static_lps in _episodes_with_static_lps(name):
+        assert static_lps > 0.36, (name, ep.seed, static_lps)  # the walls always let a robot pass
         if scenario.lps_source == "crowd":
             # The crowd as it stands at the start of the episode (bodies of radius 0.25 m): it
             # moves, so the passage may even be shut at t = 0; the bound is what is checked.
@@ -74,7 +74,7 @@ def test_least_passage_space_holds(name):
             )
         else:
             lps = static_lps
-        assert lps < scenario.lps_m, (name, seed, lps)
+        assert lps < scenario.lps_m, (name, ep.seed, lps)
 
 
 def _write(tmp_path, text, name="s.yaml"):
