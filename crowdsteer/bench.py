@@ -11,7 +11,7 @@ from crowdsteer.robots import RobotLimits
 from crowdsteer.scenario import load_scenario
 from crowdsteer.systems.controllers import go_to_goal
 from crowdsteer.systems.pedestrians import Pedestrians
-from crowdsteer.world import build_world
+from crowdsteer.world import advance_one_step, build_world
 
 
 def _run(scenario_name: str, steps: int, lidar: bool, depth: bool, seed: int) -> dict:
@@ -51,7 +51,7 @@ def _run(scenario_name: str, steps: int, lidar: bool, depth: bool, seed: int) ->
             depth_port.Eval(ctx)
         t2 = time.perf_counter()
         cmd_port.FixValue(ctx, go_to_goal(state_port.Eval(ctx), target_port.Eval(ctx), limits))
-        sim.AdvanceTo(ctx.get_time() + scenario.dt_s)
+        advance_one_step(sim, scenario.dt_s)
         t3 = time.perf_counter()
         t_lidar += t1 - t0
         t_depth += t2 - t1

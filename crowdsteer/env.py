@@ -36,7 +36,7 @@ from crowdsteer.reward import (
 from crowdsteer.robots import RobotLimits, get_profile
 from crowdsteer.scenario import Scenario, load_scenario
 from crowdsteer.systems.controllers import go_to_goal
-from crowdsteer.world import build_world
+from crowdsteer.world import advance_one_step, build_world
 
 __all__ = ["CrowdCore", "CrowdSteerEnv", "EnvConfig"]
 
@@ -156,7 +156,7 @@ class CrowdCore:
             cmd = self.clip_action(actions[i]) if active[i] else np.zeros(2)
             cmds.append(cmd)
             self._cmd[i].FixValue(self.ctx, cmd)
-        self.sim.AdvanceTo(self.ctx.get_time() + self.dt)
+        advance_one_step(self.sim, self.dt)
         obs = self._observe(reset=False)
         states, targets, ranges = self._last
         outcome = self._outcome.Eval(self.ctx).astype(int)

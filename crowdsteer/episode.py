@@ -8,7 +8,7 @@ import numpy as np
 
 from crowdsteer.events import Outcome, nearest_pedestrian_distance
 from crowdsteer.scenario import Scenario
-from crowdsteer.world import World, build_world
+from crowdsteer.world import World, advance_one_step, build_world
 
 
 @dataclass
@@ -103,7 +103,7 @@ def run_episode(world: World, seed: int, record_meshcat: bool = False) -> Episod
     for _ in range(max_steps):
         if np.all(outcome != Outcome.RUNNING):
             break
-        sim.AdvanceTo(ctx.get_time() + dt)
+        advance_one_step(sim, dt)
         outcome = record()
         newly = (outcome != Outcome.RUNNING) & np.isnan(times)
         times[newly] = ctx.get_time()

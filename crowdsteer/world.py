@@ -119,6 +119,16 @@ class World:
         return Simulator(self.diagram)
 
 
+def advance_one_step(simulator: Simulator, dt: float) -> None:
+    """Advance ``simulator`` to the next multiple of ``dt`` seconds: exactly one control tick.
+
+    ``AdvanceTo(t + dt)`` accumulates rounding in t, and every few hundred steps the target lands
+    just past or short of a periodic event, so one call ran two ticks of every discrete system or
+    none (measured: 4 of 3,000 steps); snapping to the tick grid keeps one call one tick."""
+    t = simulator.get_context().get_time()
+    simulator.AdvanceTo((round(t / dt) + 1) * dt)
+
+
 def _static_frame_poses(plant: MultibodyPlant) -> dict:
     ctx = plant.CreateDefaultContext()
     out = {}

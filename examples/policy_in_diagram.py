@@ -20,7 +20,7 @@ from crowdsteer.checkpoint import load_policy
 from crowdsteer.methods import default_checkpoint
 from crowdsteer.robots import RobotLimits
 from crowdsteer.scenario import load_scenario
-from crowdsteer.world import build_world
+from crowdsteer.world import advance_one_step, build_world
 
 path = sys.argv[1] if len(sys.argv) > 1 else default_checkpoint("crowdsteer-cpu")
 model = load_policy(path)
@@ -49,7 +49,7 @@ policy.reset(policy.GetMyMutableContextFromRoot(ctx))
 sim.Initialize()
 outcome_port = inner.GetOutputPort("outcome")
 while np.all(outcome_port.Eval(inner.GetMyContextFromRoot(ctx)) == 0):
-    sim.AdvanceTo(ctx.get_time() + scenario.dt_s)
+    advance_one_step(sim, scenario.dt_s)
 state = inner.GetOutputPort("robot0_state").Eval(inner.GetMyContextFromRoot(ctx))
 codes = {1: "goal", 2: "collision", 3: "timeout"}
 print(

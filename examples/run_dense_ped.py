@@ -9,7 +9,7 @@ from crowdsteer.systems.controllers import go_to_goal
 
 from crowdsteer.robots import RobotLimits
 from crowdsteer.scenario import load_scenario
-from crowdsteer.world import build_world
+from crowdsteer.world import advance_one_step, build_world
 
 scenario = load_scenario("dense-ped")
 world = build_world(scenario)  # robot0_command is an exported input port
@@ -31,7 +31,7 @@ for step in range(80):
         )
     command = go_to_goal(state, d.GetOutputPort("target").Eval(context), limits)
     d.GetInputPort("robot0_command").FixValue(context, command)
-    simulator.AdvanceTo(context.get_time() + scenario.dt_s)
+    advance_one_step(simulator, scenario.dt_s)
     outcome = int(d.GetOutputPort("outcome").Eval(context)[0])
     if outcome:
         print(f"episode over at t={context.get_time():.1f}s: outcome code {outcome}")

@@ -13,7 +13,7 @@ from crowdsteer.networks import make_network
 from crowdsteer.observation import ObservationBuilder
 from crowdsteer.robots import RobotLimits
 from crowdsteer.scenario import load_scenario
-from crowdsteer.world import build_world
+from crowdsteer.world import advance_one_step, build_world
 
 LIMITS = RobotLimits(0.0, 1.0, 0.4)
 
@@ -43,7 +43,7 @@ def test_observation_in_diagram_matches_environment_builder():
         got = ctrl.observation(cctx)
         for key in ("lidar", "depth", "goal", "velocity"):
             np.testing.assert_allclose(got[key], ref[key], atol=1e-6, err_msg=f"{key} step {k}")
-        sim.AdvanceTo(ctx.get_time() + sc.dt_s)
+        advance_one_step(sim, sc.dt_s)
     assert state[0] != 0.0  # the policy drove the robot
 
 
