@@ -1,0 +1,89 @@
+"""The privileged space-time teacher: its motion model, its maps, its search, a real scene."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from crowdsteer.env import CrowdCore, EnvConfig
+from crowdsteer.robots import RobotLimits
+from crowdsteer.systems.diff_drive import diff_drive_step
+from crowdsteer.teacher import StaticField, Teacher, _prune, plan_command, unicycle_rollout
+
+LIM = RobotLimits()
+BOX = np.array([[5.0, 0.0, 0.0, 0.1, 3.0]])  # one wall (x, y, yaw, half-x, half-y) across x = 5
+
+
+def _wall_field(rects=BOX) -> StaticField:
+    return StaticField(rects, np.zeros((0, 3)), (-2.0, 9.0, -4.5, 4.5), 0.177)
+
+
+def test_rollout_matches_the_robot_base_within_a_centimetre():
+    start = np.array([0.0, 0.0, 0.3, 0.2, 0.0])
+    pts, end = unicycle_rollout(start[None], np.array([[0.8, -0.4]]), 30, 0.1, 1.0, 2.0)
+    s = start.copy()
+    for _ in range(30):
+        s = diff_drive_step(s, np.array([0.8, -0.4]), LIM, 1.0, 2.0, 0.1)
+    assert np.linalg.norm(end[0, :2] - s[:2]) < 0.01
+    assert abs(end[0, 3] - s[3]) < 1e-9 and abs(end[0, 4] - s[4]) < 1e-9
+    assert np.allclose(pts[0, -1], end[0, :2])
+
+
+def test_geodesic_distance_goes_around_a_wall():
+    field = _wall_field()
+    target = np.array([8.0, 0.0])
+    d = field.distance(target, np.array([[2.0, 0.0], [8.0, 4.2], [7.0, 0.0]]))
+    assert d[2] < 1.1  # open line of sight: about the straight distance
+    straight = 6.0
+    around = 2 * np.hypot(3.0, 3.0 + 0.177)  # past the wall's end at y = 3
+    assert d[0] > straight + 1.0 and abs(d[0] - around) < 0.5
+    assert np.isfinite(d[1])
+    blocked = field.distance(target, np.array([[5.0, 0.0]]))  # inside the wall
+    assert np.isinf(blocked[0])
+
+
+def test_prune_keeps_the_best_of_every_group_besides_the_beam():
+    cost = np.array([5.0, 1.0, 2.0, 9.0, 8.0, 3.0])
+    group = np.array([0, 0, 0, 1, 1, 2])
+    keep = _prune(cost, group, beam=2, per_group=1)
+    assert list(keep) == [1, 2, 5, 4]  # the beam (1, 2) plus the best of groups 1 and 2
+
+
+def test_open_floor_drives_straight_at_the_goal():
+    field = StaticField(np.zeros((0, 5)), np.zeros((0, 3)), (-1.0, 9.0, -3.0, 3.0), 0.177)
+    cmd, cost = plan_command(
+        np.zeros(5), np.array([[8.0, 0.0]]), field, np.zeros((70, 0, 2)), np.zeros(0), LIM,
+        1.0, 2.0, 0.1,
+    )  # fmt: skip
+    assert cmd[0] == LIM.v_max and cmd[1] == 0.0
+    assert cost < 8.0 - 3.0  # free, and most of the way there within the 7 s horizon
+
+
+def test_a_walker_head_on_makes_it_swerve_and_stay_clear():
+    field = StaticField(np.zeros((0, 5)), np.zeros((0, 3)), (-1.0, 12.0, -4.0, 4.0), 0.177)
+    t = 0.1 * np.arange(1, 71)
+    walker = np.column_stack([6.0 - 1.2 * t, np.zeros_like(t)])[:, None, :]  # on the robot's line
+    state = np.array([0.0, 0.0, 0.0, 0.5, 0.0])
+    cmd, cost = plan_command(
+        state, np.array([[10.0, 0.0]]), field, walker, np.array([0.25]), LIM, 1.0, 2.0, 0.1
+    )
+    assert cmd[1] != 0.0
+    assert cost < 50.0  # a collision-free sequence exists (a hit costs at least 100)
+    still, _ = plan_command(
+        state, np.array([[10.0, 0.0]]), field, np.zeros((70, 0, 2)), np.zeros(0), LIM,
+        1.0, 2.0, 0.1,
+    )  # fmt: skip
+    assert still[1] == 0.0  # without the walker it would not have turned
+
+
+def test_teacher_predicts_the_robot_blind_crowd_exactly_and_makes_progress():
+    core = CrowdCore(EnvConfig(scenario="dense-ped", depth=False, terminate_on_r_c=False))
+    teacher = Teacher(core)
+    core.reset(1000)
+    pred = teacher.predict_crowd()
+    x0 = core.robot_states[0, 0]
+    for k in range(25):
+        _, _, _, _, infos = core.step(teacher.commands())
+        ctx = core.world._sub(teacher.crowd, core.ctx)
+        np.testing.assert_allclose(teacher.crowd.states(ctx)[:, :2], pred[k], atol=1e-9)
+    assert infos[0]["outcome"] == "running"
+    assert core.robot_states[0, 0] - x0 > 1.0
