@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+from crowdsteer.systems.diff_drive import diff_drive_step
 
 from crowdsteer.env import CrowdCore, EnvConfig
 from crowdsteer.robots import RobotLimits
-from crowdsteer.systems.diff_drive import diff_drive_step
 from crowdsteer.teacher import StaticField, Teacher, _prune, plan_command, unicycle_rollout
 
 LIM = RobotLimits()
