@@ -1,4 +1,5 @@
-"""Optional warm start: behaviour cloning of the DWA planner before PPO.
+"""Optional warm start: behaviour cloning of an expert (the DWA planner, or the privileged
+teacher of crowdsteer/teacher.py with ``expert="teacher"``) before PPO.
 
 The issue allows it to fit the 2-core CPU budget; the pure-PPO path stays the default of the
 paper's configs, and a model card says which was used. Demonstrations follow DART (Laskey et al.
@@ -30,6 +31,10 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
         raise ValueError("a DAgger task (expert_prob < 1) needs the learner's policy")
 
     rng = np.random.default_rng(task_seed(task))
+    if task.expert == "teacher":
+        from crowdsteer.teacher import Teacher
+
+        teachers = {id(c): Teacher(c) for c in cores}
     params = {id(c): [dwa_params(c.scenario, i, c.world.static_map) for i in range(c.num_robots)]
               for c in cores}  # fmt: skip
     out: dict = {k: [] for k in ("obs", "actions", "log_probs", "means", "advantages", "returns")}
@@ -47,9 +52,13 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
         while not core.all_done and collected < task.steps:
             states, targets, ranges = core.raw_readings
             active = np.flatnonzero(~core.done)
-            expert = np.zeros((core.num_robots, 2))
+            if task.expert == "teacher":
+                expert = teachers[id(core)].commands()
+            else:
+                expert = np.zeros((core.num_robots, 2))
+                for i in active:
+                    expert[i] = dwa_control(states[i], targets[i], ranges[i], paths[i], p[i])
             for i in active:
-                expert[i] = dwa_control(states[i], targets[i], ranges[i], paths[i], p[i])
                 out["obs"].append(_compact(obs[i]))
                 out["actions"].append(expert[i].copy())
                 collected += 1

@@ -46,6 +46,7 @@ class WorkerTask:
     kind: str = "ppo"  # "ppo": policy samples; "demo": expert (DWA) labels (DART / DAgger)
     action_noise: float = 0.3  # demo: executed = expert + noise (fraction of limits); labels clean
     expert_prob: float = 1.0  # demo: chance a robot-step executes the expert, else the policy
+    expert: str = "dwa"  # demo: "dwa" or "teacher" (crowdsteer/teacher.py)
 
 
 def task_seed(task: WorkerTask) -> int:

@@ -304,9 +304,13 @@ class Trainer:
 
         cfg, pre = self.cfg, self.cfg.pretrain
         scenarios = pre.scenarios or cfg.stages[0].scenarios
+        # The teacher passes walkers closer than r_c's 0.3 m (contact is the test's collision):
+        # its episodes run on to the monitor's outcome so its samples cover the whole pass.
         env_cfgs = [
-            EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=cfg.reward) for s in scenarios
-        ]
+            EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=cfg.reward,
+                      terminate_on_r_c=pre.expert == "dwa")
+            for s in scenarios
+        ]  # fmt: skip
         t0 = time.perf_counter()
         info = dict(self.pretrain_info)
         pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
@@ -320,7 +324,7 @@ class Trainer:
                 tasks = [
                     WorkerTask(-1 - (rnd + 1), w, -(-steps // nw), cfg.seed, cfg.ppo.gamma,
                                cfg.ppo.gae_lambda, kind="demo", action_noise=pre.action_noise,
-                               expert_prob=prob)
+                               expert_prob=prob, expert=pre.expert)
                     for w in range(nw)
                 ]  # fmt: skip
                 state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}

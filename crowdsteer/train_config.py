@@ -53,6 +53,9 @@ class PretrainConfig:
     dagger_steps: int = 8000  # samples per round
     dagger_epochs: int = 8  # cloning epochs over the aggregate after each round
     dagger_beta: float = 0.5
+    # Who labels the samples: "dwa" (the DWA baseline, sensor-based) or "teacher" (the
+    # privileged space-time planner of crowdsteer/teacher.py, which sees the crowd's plans).
+    expert: str = "dwa"
 
 
 @dataclass(frozen=True)
@@ -93,6 +96,7 @@ def resolve_config(name_or_path: str | Path) -> Path:
     raise ConfigError(str(name_or_path), "", f"no such config file or shipped config ({names})")
 
 
+EXPERTS = ("dwa", "teacher")
 _ZERO_OK = {"value_iterations", "dagger_rounds"}  # integer fields for which 0 (off) is valid
 
 
@@ -178,6 +182,8 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     pre = _flat(ld, PretrainConfig, {"steps": 1, **pre_raw}, "pretrain")
     pre = PretrainConfig(**{**asdict(pre), "steps": int(pre_raw.get("steps", 0)),
                             "scenarios": tuple(pre_scen)})  # fmt: skip
+    if pre.expert not in EXPERTS:
+        raise ConfigError(src, "pretrain.expert", f"must be one of {EXPERTS}, got {pre.expert!r}")
     if not 0.0 <= pre.dagger_beta <= 1.0:
         raise ConfigError(src, "pretrain.dagger_beta", f"must be in [0, 1], got {pre.dagger_beta}")
     if pre.dagger_rounds and not pre.steps:

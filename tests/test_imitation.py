@@ -46,6 +46,17 @@ def test_dagger_executes_the_learner_and_labels_with_the_expert(core):
     assert 0.0 < v_mixed.mean() < v_expert.mean()
 
 
+def test_teacher_labels_come_from_the_privileged_planner():
+    # A walker heads straight at the robot in the dense corridor: DWA (lidar) and the teacher
+    # (the crowd's future) label the same states, and the teacher's run stays collision-free.
+    core = CrowdCore(EnvConfig(scenario="dense-ped", depth=False, terminate_on_r_c=False))
+    task = WorkerTask(-1, 0, 40, 3, 0.99, 0.95, kind="demo", action_noise=0.0, expert="teacher")
+    out = demonstrate([core], KEYS, task)
+    assert len(out["actions"]) == 40 and out["episodes"] == []  # still running: no collision
+    dwa = demonstrate([core], KEYS, _task(1.0, 40))
+    assert not np.allclose(out["actions"], dwa["actions"])
+
+
 def test_dagger_without_a_learner_is_refused(core):
     with pytest.raises(ValueError, match="needs the learner"):
         demonstrate([core], KEYS, _task(0.5))

@@ -22,6 +22,7 @@ SHIPPED = [
     "train-corridor",
     "train-gaps-a",
     "train-gaps-b",
+    "train-crowd",
 ]
 
 
@@ -33,6 +34,8 @@ def test_all_shipped_scenarios_are_listed_and_load():
     assert load_scenario("dense-ped").num_pedestrians == 18
     assert load_scenario("narrow-ped").num_pedestrians == 8
     assert len(load_scenario("train-static").robots) == 2
+    crowd = load_scenario("train-crowd")
+    assert crowd.num_pedestrians == 14 and crowd.world != load_scenario("dense-ped").world
 
 
 def _bounds(rects):

@@ -123,6 +123,9 @@ def test_config_errors_name_file_field_reason(tmp_path):
     )
     with pytest.raises(ConfigError, match=r"bad.yaml: pretrain.dagger_beta: must be in \[0, 1\]"):
         load_train_config(bad)
+    bad.write_text("method: lidar\npretrain: {steps: 64, expert: oracle}\n" + stage)
+    with pytest.raises(ConfigError, match=r"bad.yaml: pretrain.expert: must be one of"):
+        load_train_config(bad)
     bad.write_text("method: lidar\npretrain: {dagger_rounds: 2}\n" + stage)
     with pytest.raises(ConfigError, match="pretrain.dagger_rounds: needs pretrain.steps > 0"):
         load_train_config(bad)
