@@ -24,6 +24,9 @@ KEYS = ("success_rate", "collision_rate", "timeout_rate", "path_length_m", "time
         "avg_velocity_m_s", "oscillations", "min_ped_distance_m")  # fmt: skip
 
 
+_EXPERT_NAMES = {"dwa": "DWA", "teacher": "the privileged teacher (crowdsteer/teacher.py)"}
+
+
 def _dagger_text(pre: dict, info: dict) -> str:
     """The DAgger rounds of a warm start, with the mixed policy's goal rate in each."""
     n = int(pre.get("dagger_rounds", 0))
@@ -87,7 +90,8 @@ def package(
         f"- PPO iterations: {c['iteration']}; env steps (robot-steps) in PPO: {c['env_steps']}",
         "- Warm start: "
         + (
-            f"behaviour cloning of DWA on {pre.get('scenarios') or 'the first stage'} "
+            f"behaviour cloning of {_EXPERT_NAMES[pre.get('expert', 'dwa')]} on "
+            f"{pre.get('scenarios') or 'the first stage'} "
             f"({c.get('pretrain_samples', pre.get('steps'))} expert samples, "
             f"{pre.get('epochs')} epochs, action noise {pre.get('action_noise')})"
             + _dagger_text(pre, data.get("pretrain_info", {}))
