@@ -1,5 +1,6 @@
 """Optional warm start: behaviour cloning of an expert (the DWA planner, or the privileged
-teacher of crowdsteer/teacher.py with ``expert="teacher"``) before PPO.
+teacher of crowdsteer/teacher.py with ``expert="teacher"``, or the teacher where there are
+pedestrians and DWA elsewhere with ``expert="mixed"``) before PPO.
 
 The issue allows it to fit the 2-core CPU budget; the pure-PPO path stays the default of the
 paper's configs, and a model card says which was used. Demonstrations follow DART (Laskey et al.
@@ -31,10 +32,14 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
         raise ValueError("a DAgger task (expert_prob < 1) needs the learner's policy")
 
     rng = np.random.default_rng(task_seed(task))
-    if task.expert == "teacher":
-        from crowdsteer.teacher import Teacher
+    teachers = {}
+    if task.expert in ("teacher", "mixed"):
+        from crowdsteer.teacher import Teacher, TeacherConfig
 
-        teachers = {id(c): Teacher(c) for c in cores}
+        walkers, walls = task.teacher_margins_m
+        tcfg = TeacherConfig(ped_margin_m=walkers, wall_margin_m=walls)
+        teachers = {id(c): Teacher(c, tcfg) for c in cores
+                    if task.expert == "teacher" or c.scenario.num_pedestrians > 0}  # fmt: skip
     params = {id(c): [dwa_params(c.scenario, i, c.world.static_map) for i in range(c.num_robots)]
               for c in cores}  # fmt: skip
     out: dict = {k: [] for k in ("obs", "actions", "log_probs", "means", "advantages", "returns")}
@@ -52,7 +57,7 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
         while not core.all_done and collected < task.steps:
             states, targets, ranges = core.raw_readings
             active = np.flatnonzero(~core.done)
-            if task.expert == "teacher":
+            if id(core) in teachers:
                 expert = teachers[id(core)].commands()
             else:
                 expert = np.zeros((core.num_robots, 2))

@@ -46,7 +46,8 @@ class WorkerTask:
     kind: str = "ppo"  # "ppo": policy samples; "demo": expert (DWA) labels (DART / DAgger)
     action_noise: float = 0.3  # demo: executed = expert + noise (fraction of limits); labels clean
     expert_prob: float = 1.0  # demo: chance a robot-step executes the expert, else the policy
-    expert: str = "dwa"  # demo: "dwa" or "teacher" (crowdsteer/teacher.py)
+    expert: str = "dwa"  # demo: "dwa", "teacher" (crowdsteer/teacher.py) or "mixed"
+    teacher_margins_m: tuple[float, float] = (0.02, 0.01)  # demo: teacher's walker, wall margins
 
 
 def task_seed(task: WorkerTask) -> int:

@@ -53,9 +53,12 @@ class PretrainConfig:
     dagger_steps: int = 8000  # samples per round
     dagger_epochs: int = 8  # cloning epochs over the aggregate after each round
     dagger_beta: float = 0.5
-    # Who labels the samples: "dwa" (the DWA baseline, sensor-based) or "teacher" (the
-    # privileged space-time planner of crowdsteer/teacher.py, which sees the crowd's plans).
+    # Who labels the samples: "dwa" (the DWA baseline, sensor-based), "teacher" (the
+    # privileged space-time planner of crowdsteer/teacher.py, which sees the crowd's plans) or
+    # "mixed" (the teacher in scenes with pedestrians, DWA in the others).
     expert: str = "dwa"
+    teacher_margin_m: float = 0.02  # the teacher's clearance kept to walkers (m)
+    teacher_wall_margin_m: float = 0.01  # and to walls (m)
 
 
 @dataclass(frozen=True)
@@ -96,7 +99,7 @@ def resolve_config(name_or_path: str | Path) -> Path:
     raise ConfigError(str(name_or_path), "", f"no such config file or shipped config ({names})")
 
 
-EXPERTS = ("dwa", "teacher")
+EXPERTS = ("dwa", "teacher", "mixed")
 _ZERO_OK = {"value_iterations", "dagger_rounds"}  # integer fields for which 0 (off) is valid
 
 
@@ -184,6 +187,9 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
                             "scenarios": tuple(pre_scen)})  # fmt: skip
     if pre.expert not in EXPERTS:
         raise ConfigError(src, "pretrain.expert", f"must be one of {EXPERTS}, got {pre.expert!r}")
+    for f in ("teacher_margin_m", "teacher_wall_margin_m"):
+        if not 0.0 <= getattr(pre, f) <= 1.0:
+            raise ConfigError(src, f"pretrain.{f}", f"must be in [0, 1] m, got {getattr(pre, f)}")
     if not 0.0 <= pre.dagger_beta <= 1.0:
         raise ConfigError(src, "pretrain.dagger_beta", f"must be in [0, 1], got {pre.dagger_beta}")
     if pre.dagger_rounds and not pre.steps:

@@ -3,6 +3,8 @@ warm start that resumes exactly after a kill between rounds."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import torch
@@ -55,6 +57,18 @@ def test_teacher_labels_come_from_the_privileged_planner():
     assert len(out["actions"]) == 40 and out["episodes"] == []  # still running: no collision
     dwa = demonstrate([core], KEYS, _task(1.0, 40))
     assert not np.allclose(out["actions"], dwa["actions"])
+    # "mixed" hands scenes with walkers to the teacher: the same labels as "teacher" here.
+    mixed = demonstrate([core], KEYS, replace(task, expert="mixed"))
+    np.testing.assert_array_equal(mixed["actions"], out["actions"])
+
+
+def test_mixed_expert_uses_the_teacher_only_where_there_are_walkers(core):
+    # In the empty scene "mixed" is DWA: the same labels, sample for sample.
+    mixed = WorkerTask(-1, 0, 20, 3, 0.99, 0.95, kind="demo", action_noise=0.0, expert="mixed")
+    np.testing.assert_array_equal(
+        demonstrate([core], KEYS, mixed)["actions"],
+        demonstrate([core], KEYS, _task(1.0, 20))["actions"],
+    )
 
 
 def test_dagger_without_a_learner_is_refused(core):
