@@ -50,10 +50,10 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
         obs = core.reset(int(rng.integers(2**31 - 1)))
         ep = core.episode
         p = params[id(core)]
-        paths = [
+        paths = [  # DWA's global plans; a teacher plans on its own geodesic field
             plan_route(p[i].grid, ep.robot_poses[i][:2], ep.targets[i])
             for i in range(core.num_robots)
-        ]
+        ] if id(core) not in teachers else []  # fmt: skip
         while not core.all_done and collected < task.steps:
             states, targets, ranges = core.raw_readings
             active = np.flatnonzero(~core.done)

@@ -24,7 +24,11 @@ KEYS = ("success_rate", "collision_rate", "timeout_rate", "path_length_m", "time
         "avg_velocity_m_s", "oscillations", "min_ped_distance_m")  # fmt: skip
 
 
-_EXPERT_NAMES = {"dwa": "DWA", "teacher": "the privileged teacher (crowdsteer/teacher.py)"}
+_EXPERT_NAMES = {
+    "dwa": "DWA",
+    "teacher": "the privileged teacher (crowdsteer/teacher.py)",
+    "mixed": "the privileged teacher (scenes with walkers) and DWA (the others)",
+}
 
 
 def _dagger_text(pre: dict, info: dict) -> str:

@@ -6,8 +6,8 @@ lane of a robot-blind walker closing at ~2 m/s, so DWA brakes and is walked into
 This teacher sees what the robot cannot (the pedestrians' plans and states: privileged), rolls the
 crowd forward with the simulator's own social-force step, and searches sequences of piecewise-
 constant commands (S-bends, wait-then-go) whose accel-limited unicycle motion keeps clear of
-walls and walkers over the horizon. It is a DAgger expert and an upper bound on what the robot's
-kinematics allow, not a deployable method.
+walls and walkers over the horizon. It is a DAgger expert and a lower bound on what the robot's
+kinematics allow (what one planner achieves), not a deployable method.
 
 Frames: world frame W, metres, seconds, radians. Robot state rows (x, y, yaw, v, w).
 
@@ -23,9 +23,9 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from crowdsteer.lps import clearance_grid
+from crowdsteer.systems.pedestrian_body import BODY_RADIUS_M
 
 FIELD_RES_M = 0.1
-CROWD_CLEARANCE_M = 0.25  # pedestrian body radius (systems/pedestrian_body.BODY_RADIUS_M)
 
 
 @dataclass(frozen=True)
@@ -46,7 +46,7 @@ class TeacherConfig:
 class StaticField:
     """Walls and geodesic distances of one scene for a robot of ``radius`` (m).
 
-    ``clearance`` is the distance to the nearest wall at 5 cm cells; ``cost_to_go(target)`` is the
+    ``clear`` is the distance to the nearest wall at 5 cm cells; ``cost_to_go(target)`` is the
     8-connected shortest-path length (m) to ``target`` over cells where the robot fits."""
 
     def __init__(self, rects: np.ndarray, circles: np.ndarray, bounds, radius: float):
@@ -66,7 +66,8 @@ class StaticField:
         return grid[i, j]
 
     def wall_clearance(self, pts: np.ndarray) -> np.ndarray:
-        """Distance (m) from robot centres ``pts`` (..., 2) to the robot's surface-free walls."""
+        """Free distance (m) between the robot's footprint at centres ``pts`` (..., 2) and the
+        nearest wall."""
         return self._lookup(self.xs, self.ys, self.clear, pts) - self.radius
 
     def cost_to_go(self, target: np.ndarray) -> np.ndarray:
@@ -75,8 +76,7 @@ class StaticField:
             nx, ny = self._free.shape
             i = int(np.clip(np.rint((target[0] - self._fx[0]) / FIELD_RES_M), 0, nx - 1))
             j = int(np.clip(np.rint((target[1] - self._fy[0]) / FIELD_RES_M), 0, ny - 1))
-            d = dijkstra(self._graph, indices=i * ny + j).reshape(nx, ny)
-            self._fields[key] = d + 0.0
+            self._fields[key] = dijkstra(self._graph, indices=i * ny + j).reshape(nx, ny)
         return self._fields[key]
 
     def distance(self, target: np.ndarray, pts: np.ndarray) -> np.ndarray:
@@ -159,7 +159,6 @@ def plan_command(
     )
     rest = np.sum(np.linalg.norm(np.diff(targets, axis=0), axis=1)) if len(targets) > 1 else 0.0
     tol = goal_tol if len(targets) == 1 else wp_tol
-    horizon_steps = int(sum(round(s / dt) for s in cfg.segments_s))
     nodes = np.asarray(state, float)[None, :5]
     first = np.zeros((1, 2))
     first_id = np.zeros(1, int)
@@ -202,7 +201,6 @@ def plan_command(
         nodes, first, first_id, hit_at = nodes[keep], first[keep], first_id[keep], hit_at[keep]
         reach_at, discomfort = reach_at[keep], discomfort[keep]
         best = float(cost[keep[0]])
-    assert t0 == horizon_steps
     return first[0], best
 
 
@@ -247,7 +245,8 @@ class Teacher:
         sc = core.scenario
         rects, circles = core.world.static_map
         bounds = _bounds(rects, circles)
-        self.fields = [StaticField(rects, circles, bounds, float(r)) for r in core.radii]
+        by_radius = {float(r): StaticField(rects, circles, bounds, float(r)) for r in core.radii}
+        self.fields = [by_radius[float(r)] for r in core.radii]
         self.profiles = [get_profile(r.profile) for r in sc.robots]
         crowd = core.world.crowd
         self.crowd = crowd if isinstance(crowd, Pedestrians) else None
@@ -289,9 +288,7 @@ class Teacher:
             vel = s[:, 3:4] * np.column_stack([np.cos(s[:, 2]), np.sin(s[:, 2])])
             robots = s[None, :, :2] + steps * vel[None]  # constant-velocity guess
             obstacles = np.concatenate([walkers, robots], axis=1)
-            radii = np.concatenate(
-                [np.full(walkers.shape[1], CROWD_CLEARANCE_M), core.radii[others]]
-            )
+            radii = np.concatenate([np.full(walkers.shape[1], BODY_RADIUS_M), core.radii[others]])
             p = self.profiles[i]
             out[i], _ = plan_command(
                 states[i], self._remaining_targets(i), self.fields[i], obstacles, radii,

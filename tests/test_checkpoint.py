@@ -148,3 +148,10 @@ def test_every_shipped_model_loads_as_its_method_and_has_a_card(name):
     assert sum(p.numel() for p in model.parameters()) > 10_000
     card = (models_dir() / f"{name}.md").read_text()
     assert card.startswith(f"# Model card: `{name}`")
+
+
+def test_model_cards_can_name_every_configurable_expert():
+    from crowdsteer.modelcard import _EXPERT_NAMES
+    from crowdsteer.train_config import EXPERTS
+
+    assert set(_EXPERT_NAMES) == set(EXPERTS)
