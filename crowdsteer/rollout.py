@@ -48,6 +48,7 @@ class WorkerTask:
     expert_prob: float = 1.0  # demo: chance a robot-step executes the expert, else the policy
     expert: str = "dwa"  # demo: "dwa", "teacher" (crowdsteer/teacher.py) or "mixed"
     teacher_margins_m: tuple[float, float] = (0.02, 0.01)  # demo: teacher's walker, wall margins
+    teacher_sensed_only: bool = False  # demo: the teacher sees only the walkers the lidar reaches
 
 
 def task_seed(task: WorkerTask) -> int:

@@ -41,6 +41,12 @@ class TeacherConfig:
     comfort_weight: float = 1.0  # metres of progress per metre of intrusion
     heading_weight: float = 0.3
     hit_cost: float = 100.0
+    # Less privilege, so that labels depend more on what a student's three frames can tell:
+    # plan only against the walkers the lidar reaches now (in range, in the field of view, not
+    # hidden behind a nearer hit), and/or extrapolate walkers at their current velocity instead of
+    # rolling the crowd's own model forward.
+    sensed_only: bool = False
+    constant_velocity: bool = False
 
 
 class StaticField:
@@ -233,6 +239,33 @@ def _cost(nodes, targets, rest, field, hit_at, reach_at, discomfort, t_end, dt, 
     return cost + np.where(np.isfinite(hit_at), cfg.hit_cost, 0.0) + cfg.hit_cost * late * dt
 
 
+def visible_walkers(
+    origin: np.ndarray,
+    yaw: float,
+    ranges: np.ndarray,
+    centres: np.ndarray,
+    radius: float,
+    fov_rad: float,
+    max_range: float,
+    tol: float = 0.15,
+) -> np.ndarray:
+    """Mask (N,) of walkers (centres (N, 2) in W, body ``radius`` m) that some beam of the scan
+    ``ranges`` (beam 0 rightmost, as geometry.beam_directions) taken at ``origin`` (W) with heading
+    ``yaw`` (rad) reaches: the walker lies within the field of view and range and the beam's return
+    is not nearer than the walker's near side by more than ``tol`` m (else a wall or another body
+    hides it)."""
+    if centres.shape[0] == 0:
+        return np.zeros(0, bool)
+    rel = centres - origin
+    d = np.hypot(rel[:, 0], rel[:, 1])
+    bearing = np.angle(np.exp(1j * (np.arctan2(rel[:, 1], rel[:, 0]) - yaw)))
+    half = np.arcsin(np.clip(radius / np.maximum(d, 1e-6), 0.0, 1.0))
+    angles = np.linspace(-fov_rad / 2.0, fov_rad / 2.0, len(ranges))
+    inside = np.abs(angles[None, :] - bearing[:, None]) <= half[:, None]  # (N, B)
+    reaches = ranges[None, :] >= (d - radius - tol)[:, None]
+    return (d - radius <= max_range) & (inside & reaches).any(axis=1)
+
+
 class Teacher:
     """The teacher's commands for every robot of a ``CrowdCore`` (reads its privileged state)."""
 
@@ -279,10 +312,11 @@ class Teacher:
         """(R, 2) commands; robots that are done get zeros."""
         core = self.core
         states = core.robot_states
-        walkers = self.predict_crowd()
         steps = np.arange(1, self.horizon + 1)[:, None, None] * core.dt
+        rolled = None if self.cfg.constant_velocity else self.predict_crowd()
         out = np.zeros((core.num_robots, 2))
         for i in np.flatnonzero(~core.done):
+            walkers = self._walkers_for(i, steps, rolled)
             others = [j for j in range(core.num_robots) if j != i]
             s = states[others]
             vel = s[:, 3:4] * np.column_stack([np.cos(s[:, 2]), np.sin(s[:, 2])])
@@ -296,6 +330,25 @@ class Teacher:
                 core.scenario.events.goal_tolerance_m, core.scenario.events.waypoint_tolerance_m,
             )  # fmt: skip
         return out
+
+    def _walkers_for(self, i: int, steps: np.ndarray, rolled: np.ndarray | None) -> np.ndarray:
+        """Walker centres (H, n, 2) robot ``i`` plans against: ``rolled`` (the crowd model's
+        forecast) or a constant-velocity one, of every walker or of those its lidar sees now."""
+        if self.crowd is None or self.crowd.count == 0:
+            return np.zeros((self.horizon, 0, 2))
+        core = self.core
+        ped = self.crowd.states(core.world._sub(self.crowd, core.ctx))
+        seen = np.ones(ped.shape[0], bool)
+        if self.cfg.sensed_only:
+            state, ranges = core.robot_states[i], core.raw_readings[2][i]
+            lidar = core.scenario.sensors.lidar
+            seen = visible_walkers(
+                state[:2], float(state[2]), np.asarray(ranges), ped[:, :2], BODY_RADIUS_M,
+                np.deg2rad(lidar.fov_deg), lidar.max_range_m,
+            )  # fmt: skip
+        if rolled is not None:
+            return rolled[:, seen]
+        return ped[None, seen, :2] + steps * ped[None, seen, 2:4]
 
     def _remaining_targets(self, i: int) -> np.ndarray:
         targets = self.core.episode.targets[i]
@@ -314,9 +367,17 @@ def main() -> None:
     p.add_argument("scenario")
     p.add_argument("--seed", type=int, default=1000)
     p.add_argument("--episodes", type=int, default=10)
+    p.add_argument("--ped-margin", type=float, default=TeacherConfig.ped_margin_m, help="m")
+    p.add_argument("--wall-margin", type=float, default=TeacherConfig.wall_margin_m, help="m")
+    p.add_argument("--sensed-only", action="store_true", help="plan against seen walkers only")
+    p.add_argument("--constant-velocity", action="store_true", help="walkers keep their velocity")
     a = p.parse_args()
     core = CrowdCore(EnvConfig(scenario=a.scenario, depth=False, terminate_on_r_c=False))
-    teacher = Teacher(core)
+    cfg = TeacherConfig(
+        ped_margin_m=a.ped_margin, wall_margin_m=a.wall_margin, sensed_only=a.sensed_only,
+        constant_velocity=a.constant_velocity,
+    )  # fmt: skip
+    teacher = Teacher(core, cfg)
     counts: dict[str, int] = {}
     for seed in range(a.seed, a.seed + a.episodes):
         core.reset(seed)

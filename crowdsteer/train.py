@@ -325,7 +325,8 @@ class Trainer:
                     WorkerTask(-1 - (rnd + 1), w, -(-steps // nw), cfg.seed, cfg.ppo.gamma,
                                cfg.ppo.gae_lambda, kind="demo", action_noise=pre.action_noise,
                                expert_prob=prob, expert=pre.expert,
-                               teacher_margins_m=(pre.teacher_margin_m, pre.teacher_wall_margin_m))
+                               teacher_margins_m=(pre.teacher_margin_m, pre.teacher_wall_margin_m),
+                               teacher_sensed_only=pre.teacher_sensed_only)
                     for w in range(nw)
                 ]  # fmt: skip
                 state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}

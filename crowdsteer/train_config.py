@@ -59,6 +59,7 @@ class PretrainConfig:
     expert: str = "dwa"
     teacher_margin_m: float = 0.02  # the teacher's clearance kept to walkers (m)
     teacher_wall_margin_m: float = 0.01  # and to walls (m)
+    teacher_sensed_only: bool = False  # the teacher plans only against walkers the lidar sees now
 
 
 @dataclass(frozen=True)

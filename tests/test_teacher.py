@@ -4,10 +4,19 @@ from __future__ import annotations
 
 import numpy as np
 from crowdsteer.systems.diff_drive import diff_drive_step
+from crowdsteer.systems.lidar import LidarConfig, scan
 
 from crowdsteer.env import CrowdCore, EnvConfig
 from crowdsteer.robots import RobotLimits
-from crowdsteer.teacher import StaticField, Teacher, _prune, plan_command, unicycle_rollout
+from crowdsteer.teacher import (
+    StaticField,
+    Teacher,
+    TeacherConfig,
+    _prune,
+    plan_command,
+    unicycle_rollout,
+    visible_walkers,
+)
 
 LIM = RobotLimits()
 BOX = np.array([[5.0, 0.0, 0.0, 0.1, 3.0]])  # one wall (x, y, yaw, half-x, half-y) across x = 5
@@ -87,3 +96,44 @@ def test_teacher_predicts_the_robot_blind_crowd_exactly_and_makes_progress():
         np.testing.assert_allclose(teacher.crowd.states(ctx)[:, :2], pred[k], atol=1e-9)
     assert infos[0]["outcome"] == "running"
     assert core.robot_states[0, 0] - x0 > 1.0
+
+
+def test_visibility_follows_the_real_scan_range_field_of_view_and_occlusion():
+    # Walkers (r = 0.25 m) seen from the origin facing +x, with the real ray caster's scan of
+    # the walkers and one wall: ahead (seen), behind the wall (hidden), in the 120 deg blind
+    # sector behind the robot (hidden), beyond 4 m (hidden), behind another walker (hidden).
+    walkers = np.array([[2.0, 0.0], [0.0, 3.0], [-2.0, 0.0], [4.6, 1.0], [3.5, 0.0]])
+    wall = np.array([[0.0, 2.0, 0.0, 1.0, 0.05]])  # across the way to walker 1
+    circles = np.column_stack([walkers, np.full(len(walkers), 0.25)])
+    cfg = LidarConfig()
+    ranges = scan(np.zeros(2), 0.0, wall, circles, cfg)
+    seen = visible_walkers(
+        np.zeros(2), 0.0, ranges, walkers, 0.25, np.deg2rad(cfg.fov_deg), cfg.max_range_m
+    )
+    assert seen.tolist() == [True, False, False, False, False]
+    # Turned to face it, the robot sees the walker that was in its blind sector.
+    ranges = scan(np.zeros(2), np.pi, wall, circles, cfg)
+    seen = visible_walkers(
+        np.zeros(2), np.pi, ranges, walkers, 0.25, np.deg2rad(cfg.fov_deg), cfg.max_range_m
+    )
+    assert seen[2] and not seen[0]
+
+
+def test_sensed_only_teacher_plans_against_the_walkers_its_lidar_sees():
+    core = CrowdCore(EnvConfig(scenario="dense-ped", depth=False, terminate_on_r_c=False))
+    full = Teacher(core)
+    seen = Teacher(core, TeacherConfig(sensed_only=True))
+    cv = Teacher(core, TeacherConfig(sensed_only=True, constant_velocity=True))
+    core.reset(1000)
+    steps = np.arange(1, full.horizon + 1)[:, None, None] * core.dt
+    everyone = full._walkers_for(0, steps, full.predict_crowd())
+    some = seen._walkers_for(0, steps, seen.predict_crowd())
+    assert 0 < some.shape[1] < everyone.shape[1]  # 18 walkers in a 19 m corridor: not all in 4 m
+    # The seen walkers' forecasts are the model's own; constant velocity starts the same way.
+    matches = (np.abs(everyone[:, :, None] - some[:, None]).max(axis=(0, 3)) < 1e-12).any(axis=0)
+    assert matches.all()
+    straight = cv._walkers_for(0, steps, None)
+    assert straight.shape == some.shape
+    np.testing.assert_allclose(straight[0], some[0], atol=0.05)  # 1 step: ~13 cm walked
+    command = seen.commands()
+    assert command.shape == (1, 2) and 0.0 <= command[0, 0] <= core.limits.v_max
