@@ -5,6 +5,7 @@ from __future__ import annotations
 import importlib.util
 import json
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -126,10 +127,24 @@ def test_config_errors_name_file_field_reason(tmp_path):
     bad.write_text("method: lidar\npretrain: {steps: 64, expert: oracle}\n" + stage)
     with pytest.raises(ConfigError, match=r"bad.yaml: pretrain.expert: must be one of"):
         load_train_config(bad)
+    bad.write_text("method: lidar\npretrain: {steps: 64, teacher_sensed_only: maybe}\n" + stage)
+    with pytest.raises(ConfigError, match=r"bad.yaml: pretrain.teacher_sensed_only: expected"):
+        load_train_config(bad)
     bad.write_text("method: lidar\npretrain: {dagger_rounds: 2}\n" + stage)
     with pytest.raises(ConfigError, match="pretrain.dagger_rounds: needs pretrain.steps > 0"):
         load_train_config(bad)
     assert main(["train", "--config", str(tmp_path / "missing.yaml"), "--out", str(tmp_path)]) == 2
+
+
+def test_every_shipped_config_loads():
+    import crowdsteer
+
+    names = sorted((Path(crowdsteer.__file__).parent / "configs").glob("*.yaml"))
+    assert len(names) >= 10
+    for path in names:
+        assert load_train_config(path.stem).method  # a shipped config that fails raises here
+    seen = load_train_config("crowdsteer-cpu-seen").pretrain
+    assert seen.teacher_sensed_only and seen.expert == "mixed"
 
 
 def _task(it=0):
