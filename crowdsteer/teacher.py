@@ -7,7 +7,10 @@ This teacher sees what the robot cannot (the pedestrians' plans and states: priv
 crowd forward with the simulator's own social-force step, and searches sequences of piecewise-
 constant commands (S-bends, wait-then-go) whose accel-limited unicycle motion keeps clear of
 walls and walkers over the horizon. It is a DAgger expert and a lower bound on what the robot's
-kinematics allow (what one planner achieves), not a deployable method.
+kinematics allow (what one planner achieves), not a deployable method. ``TeacherConfig``'s
+``sensed_only`` and ``constant_velocity`` take part of the privilege away (only the walkers the
+lidar reaches now; straight-line forecasts), so that its labels depend less on what a student
+cannot sense.
 
 Frames: world frame W, metres, seconds, radians. Robot state rows (x, y, yaw, v, w).
 

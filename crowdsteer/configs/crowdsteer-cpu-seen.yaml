@@ -1,9 +1,15 @@
 # As crowdsteer-cpu-mixed, but the teacher plans only against the walkers the lidar reaches now
 # (pretrain.teacher_sensed_only; their futures still come from the crowd's model), so that fewer
 # labels depend on what the student cannot sense, and train-crowd is drawn twice as often.
-# The teacher so restricted (0.15 / 0.05 m margins): dense-ped 4/5, train-crowd 2/3 (seeds 1000 /
+# The teacher so restricted (0.15 / 0.05 m margins): dense-ped 4/5, train-crowd 3/4 (seeds 1000 /
 # 7000); with constant-velocity forecasts instead, dense-ped 2/5, train-crowd 1/4.
 # Warm start only: run with `--stop-after 0`.
+# Measured (session 9, 18 min on 2 cores): goal rate of the executed mix per round 0.85 / 0.71 /
+# 0.53 / 0.34. Validation (16 episodes, seed 7000, as crowdsteer-cpu-teacher's header): 0.50 /
+# 0.62 / 0.94 / 0.19 / 0.19 / 0.12, the first student to solve any train-crowd episode (2/16; the
+# default 0.44 / 0.25 / 0.81 / 0.25 / 0.00 / 0.00, crowdsteer-cpu-mixed 0.50 / 0.69 / 0.56 / 0.12
+# / 0.50 / 0.00). Table 1 (30 episodes, seed 1000): 0.40 (18 collisions) / 0.00 / 0.00 / 0.13,
+# below the default's 1.00 / 0.00 / 0.00 / 0.17: not shipped.
 method: crowdsteer-cpu
 seed: 0
 workers: 2
