@@ -343,11 +343,14 @@ class Teacher:
         ped = self.crowd.states(core.world._sub(self.crowd, core.ctx))
         seen = np.ones(ped.shape[0], bool)
         if self.cfg.sensed_only:
-            state, ranges = core.robot_states[i], core.raw_readings[2][i]
+            x, y, yaw = core.robot_states[i, :3]
+            mx, my = self.profiles[i].lidar_xyz_m[:2]  # the scan's origin, in the body frame
+            origin = np.array([x + np.cos(yaw) * mx - np.sin(yaw) * my,
+                               y + np.sin(yaw) * mx + np.cos(yaw) * my])  # fmt: skip
             lidar = core.scenario.sensors.lidar
             seen = visible_walkers(
-                state[:2], float(state[2]), np.asarray(ranges), ped[:, :2], BODY_RADIUS_M,
-                np.deg2rad(lidar.fov_deg), lidar.max_range_m,
+                origin, float(yaw), np.asarray(core.raw_readings[2][i]), ped[:, :2],
+                BODY_RADIUS_M, np.deg2rad(lidar.fov_deg), lidar.max_range_m,
             )  # fmt: skip
         if rolled is not None:
             return rolled[:, seen]

@@ -1,8 +1,11 @@
 # As crowdsteer-cpu-mixed, but the teacher plans only against the walkers the lidar reaches now
 # (pretrain.teacher_sensed_only; their futures still come from the crowd's model), so that fewer
 # labels depend on what the student cannot sense, and train-crowd is drawn twice as often.
-# The teacher so restricted (0.15 / 0.05 m margins): dense-ped 4/5, train-crowd 3/4 (seeds 1000 /
-# 7000); with constant-velocity forecasts instead, dense-ped 2/5, train-crowd 1/4.
+# The teacher so restricted (0.15 / 0.05 m margins): dense-ped 7/10, train-crowd 3/4 (seeds 1000 /
+# 7000); with constant-velocity forecasts as well, dense-ped 2/5, train-crowd 1/4. The students of
+# this header and of crowdsteer-cpu-seen-more were trained before the visibility test moved from
+# the robot's centre to the lidar's mount (5 cm ahead): on dense-ped seeds 1000-1004 that moved
+# the teacher from 4/5 to 3/5.
 # Warm start only: run with `--stop-after 0`.
 # Measured (session 9, 18 min on 2 cores): goal rate of the executed mix per round 0.85 / 0.71 /
 # 0.53 / 0.34. Validation (16 episodes, seed 7000, as crowdsteer-cpu-teacher's header): 0.50 /
