@@ -29,9 +29,22 @@ def beam_directions(yaw: float, fov_rad: float, num_beams: int) -> np.ndarray:
     return np.stack([c * local[:, 0] - s * local[:, 1], s * local[:, 0] + c * local[:, 1]], axis=1)
 
 
+def beam_angles(fov_rad: float, num_beams: int) -> np.ndarray:
+    """Beam angles (num_beams,) in the sensor frame (rad), rightmost first."""
+    return np.linspace(-fov_rad / 2.0, fov_rad / 2.0, num_beams)
+
+
+def body_point_in_world(x: float, y: float, yaw: float, offset_xy) -> np.ndarray:
+    """Position (2,) in W of the point ``offset_xy`` (m, body frame) of a body at (x, y, yaw)."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array(
+        [x + c * offset_xy[0] - s * offset_xy[1], y + s * offset_xy[0] + c * offset_xy[1]]
+    )
+
+
 @functools.lru_cache(maxsize=16)
 def _local_beam_directions(fov_rad: float, num_beams: int) -> np.ndarray:
-    angles = np.linspace(-fov_rad / 2.0, fov_rad / 2.0, num_beams)
+    angles = beam_angles(fov_rad, num_beams)
     out = np.stack([np.cos(angles), np.sin(angles)], axis=1)
     out.flags.writeable = False
     return out

@@ -36,10 +36,7 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
     if task.expert in ("teacher", "mixed"):
         from crowdsteer.teacher import Teacher, TeacherConfig
 
-        walkers, walls = task.teacher_margins_m
-        tcfg = TeacherConfig(
-            ped_margin_m=walkers, wall_margin_m=walls, sensed_only=task.teacher_sensed_only
-        )
+        tcfg = task.teacher or TeacherConfig()
         teachers = {id(c): Teacher(c, tcfg) for c in cores
                     if task.expert == "teacher" or c.scenario.num_pedestrians > 0}  # fmt: skip
     params = {id(c): [dwa_params(c.scenario, i, c.world.static_map) for i in range(c.num_robots)]

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import torch
@@ -28,6 +29,9 @@ from crowdsteer.networks import make_network, traced_mean
 from crowdsteer.observation import DEPTH_LEVELS
 from crowdsteer.ppo import gae, gaussian_log_prob, obs_to_float
 from crowdsteer.reward import TERMS
+
+if TYPE_CHECKING:
+    from crowdsteer.teacher import TeacherConfig
 
 SEED_STRIDE = 1_000_003
 VALUE_BATCH = 512  # critic minibatch when a trajectory is flushed
@@ -47,8 +51,7 @@ class WorkerTask:
     action_noise: float = 0.3  # demo: executed = expert + noise (fraction of limits); labels clean
     expert_prob: float = 1.0  # demo: chance a robot-step executes the expert, else the policy
     expert: str = "dwa"  # demo: "dwa", "teacher" (crowdsteer/teacher.py) or "mixed"
-    teacher_margins_m: tuple[float, float] = (0.02, 0.01)  # demo: teacher's walker, wall margins
-    teacher_sensed_only: bool = False  # demo: the teacher sees only the walkers the lidar reaches
+    teacher: TeacherConfig | None = None  # demo: the teacher's settings (None: its defaults)
 
 
 def task_seed(task: WorkerTask) -> int:

@@ -25,6 +25,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
+from crowdsteer.geometry import beam_angles, body_point_in_world, wrap_angle
 from crowdsteer.lps import clearance_grid
 from crowdsteer.systems.pedestrian_body import BODY_RADIUS_M
 
@@ -261,9 +262,9 @@ def visible_walkers(
         return np.zeros(0, bool)
     rel = centres - origin
     d = np.hypot(rel[:, 0], rel[:, 1])
-    bearing = np.angle(np.exp(1j * (np.arctan2(rel[:, 1], rel[:, 0]) - yaw)))
+    bearing = wrap_angle(np.arctan2(rel[:, 1], rel[:, 0]) - yaw)
     half = np.arcsin(np.clip(radius / np.maximum(d, 1e-6), 0.0, 1.0))
-    angles = np.linspace(-fov_rad / 2.0, fov_rad / 2.0, len(ranges))
+    angles = beam_angles(fov_rad, len(ranges))
     inside = np.abs(angles[None, :] - bearing[:, None]) <= half[:, None]  # (N, B)
     reaches = ranges[None, :] >= (d - radius - tol)[:, None]
     return (d - radius <= max_range) & (inside & reaches).any(axis=1)
@@ -344,9 +345,7 @@ class Teacher:
         seen = np.ones(ped.shape[0], bool)
         if self.cfg.sensed_only:
             x, y, yaw = core.robot_states[i, :3]
-            mx, my = self.profiles[i].lidar_xyz_m[:2]  # the scan's origin, in the body frame
-            origin = np.array([x + np.cos(yaw) * mx - np.sin(yaw) * my,
-                               y + np.sin(yaw) * mx + np.cos(yaw) * my])  # fmt: skip
+            origin = body_point_in_world(x, y, yaw, self.profiles[i].lidar_xyz_m)
             lidar = core.scenario.sensors.lidar
             seen = visible_walkers(
                 origin, float(yaw), np.asarray(core.raw_readings[2][i]), ped[:, :2],

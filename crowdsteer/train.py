@@ -301,6 +301,7 @@ class Trainer:
         The aggregate and the weights are checkpointed after the cloning and after every round,
         so a killed run resumes at the next round (``counters["dagger_round"]``)."""
         from crowdsteer.imitation import behaviour_cloning
+        from crowdsteer.teacher import TeacherConfig
 
         cfg, pre = self.cfg, self.cfg.pretrain
         scenarios = pre.scenarios or cfg.stages[0].scenarios
@@ -311,6 +312,10 @@ class Trainer:
                       terminate_on_r_c=pre.expert == "dwa")
             for s in scenarios
         ]  # fmt: skip
+        teacher = TeacherConfig(
+            ped_margin_m=pre.teacher_margin_m, wall_margin_m=pre.teacher_wall_margin_m,
+            sensed_only=pre.teacher_sensed_only,
+        )  # fmt: skip
         t0 = time.perf_counter()
         info = dict(self.pretrain_info)
         pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
@@ -325,8 +330,7 @@ class Trainer:
                     WorkerTask(-1 - (rnd + 1), w, -(-steps // nw), cfg.seed, cfg.ppo.gamma,
                                cfg.ppo.gae_lambda, kind="demo", action_noise=pre.action_noise,
                                expert_prob=prob, expert=pre.expert,
-                               teacher_margins_m=(pre.teacher_margin_m, pre.teacher_wall_margin_m),
-                               teacher_sensed_only=pre.teacher_sensed_only)
+                               teacher=teacher)
                     for w in range(nw)
                 ]  # fmt: skip
                 state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}

@@ -9,7 +9,12 @@ from crowdsteer.systems.planar_scene import PlanarScene
 from pydrake.geometry import QueryObject
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from crowdsteer.geometry import beam_directions, raycast_circles, raycast_rectangles
+from crowdsteer.geometry import (
+    beam_directions,
+    body_point_in_world,
+    raycast_circles,
+    raycast_rectangles,
+)
 
 
 @dataclass(frozen=True)
@@ -91,13 +96,7 @@ class Lidar2D(LeafSystem):
         query: QueryObject = self._query_port.Eval(context)
         poses = self._scene.frame_poses(query)
         x, y, yaw = poses[self._frame]
-        c, s = np.cos(yaw), np.sin(yaw)
-        origin = np.array(
-            [
-                x + c * self._mount[0] - s * self._mount[1],
-                y + s * self._mount[0] + c * self._mount[1],
-            ]
-        )
+        origin = body_point_in_world(x, y, yaw, self._mount)
         rects, circles = self._shapes.in_world(poses)
         ranges = scan(origin, yaw, rects, circles, self._cfg)
         if self._cfg.noise_std_m > 0.0:
