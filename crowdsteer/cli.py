@@ -137,6 +137,15 @@ def _parse_list(text: str, what: str) -> list[str]:
     return items
 
 
+def _check_teacher(method: str, scenarios: list) -> None:
+    """The privileged teacher runs only where it can forecast the crowd (ScenarioError)."""
+    if method == "teacher":
+        from crowdsteer.teacher import check_teacher_scenario
+
+        for sc in scenarios:
+            check_teacher_scenario(sc)
+
+
 def _cmd_evaluate(args: argparse.Namespace) -> int:
     from crowdsteer.checkpoint import load_policy
     from crowdsteer.evaluate import evaluate
@@ -168,6 +177,8 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
             load_policy(choice.checkpoint, choice.architecture)
     if args.trajectories is not None and not Path(args.trajectories).is_file():
         raise ScenarioError(str(args.trajectories), "--trajectories", "no such file")
+    for m in methods:
+        _check_teacher(m, [load_scenario(s) for s in scenarios])
     out = Path(args.out)
     summary = evaluate(
         methods, scenarios, args.episodes, args.seed, out, args.workers, checkpoints,
@@ -187,7 +198,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from crowdsteer.episode import make_controllers, run_episode
+    from crowdsteer.episode import make_commander, make_controllers, run_episode
     from crowdsteer.methods import sensors_for
     from crowdsteer.scenario import load_scenario
     from crowdsteer.viz import make_meshcat, plot_trajectories, write_meshcat_html
@@ -202,8 +213,10 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     if args.meshcat:
         print(f"Meshcat (localhost only): {meshcat.web_url()}")
     world = build_world(
-        scenario, lidar=lidar, depth=depth, controllers=controllers, meshcat=meshcat
+        scenario, lidar=lidar, depth=depth, controllers=controllers or None, meshcat=meshcat
     )
+    _check_teacher(args.method, [scenario])
+    commander = make_commander(args.method, world)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     tag = (
@@ -216,7 +229,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     for k in range(args.episodes):
         seed = args.seed + k
         t0 = time.perf_counter()
-        res = run_episode(world, seed, record_meshcat=(k == 0))
+        res = run_episode(world, seed, k == 0, commander)
         if k == 0:
             html = write_meshcat_html(meshcat, out / f"{scenario.name}-{tag}.html")
         results.append(res)

@@ -71,8 +71,23 @@ def make_controllers(kind: str, scenario: Scenario, checkpoint: str | None = Non
     return make_method_controllers(parse_method(kind, checkpoint), scenario)
 
 
-def run_episode(world: World, seed: int, record_meshcat: bool = False) -> EpisodeResult:
-    """Reset ``world`` to episode ``seed`` and simulate until every robot has an outcome."""
+def make_commander(kind: str, world: World):
+    """What drives a controller-less world for method ``kind`` (the teacher), else None."""
+    if kind != "teacher":
+        return None
+    from crowdsteer.teacher import TeacherCommander
+
+    return TeacherCommander(world)
+
+
+def run_episode(
+    world: World, seed: int, record_meshcat: bool = False, commander=None
+) -> EpisodeResult:
+    """Reset ``world`` to episode ``seed`` and simulate until every robot has an outcome.
+
+    ``commander`` drives a world built without controllers: ``commander.reset(ctx, episode)``
+    once, then ``commander.commands()`` (R, 2) is fixed on the ``robot{i}_command`` inputs before
+    every step (the privileged teacher runs this way)."""
     sim = world.make_simulator()
     ctx = sim.get_mutable_context()
     episode = world.sample(seed)
@@ -94,6 +109,12 @@ def run_episode(world: World, seed: int, record_meshcat: bool = False) -> Episod
         min_clear[:] = np.minimum(min_clear, clearance_port.Eval(ctx))
         return outcome_port.Eval(ctx).astype(int)
 
+    cmd_ports = []
+    if commander is not None:
+        commander.reset(ctx, episode)
+        cmd_ports = [d.GetInputPort(f"robot{i}_command") for i in range(world.num_robots)]
+        for port in cmd_ports:
+            port.FixValue(ctx, np.zeros(2))
     if record_meshcat and world.visualizer is not None:
         world.visualizer.StartRecording(False)
     sim.Initialize()
@@ -103,6 +124,9 @@ def run_episode(world: World, seed: int, record_meshcat: bool = False) -> Episod
     for _ in range(max_steps):
         if np.all(outcome != Outcome.RUNNING):
             break
+        if commander is not None:
+            for port, cmd in zip(cmd_ports, commander.commands(), strict=True):
+                port.FixValue(ctx, np.asarray(cmd, float))
         advance_one_step(sim, dt)
         outcome = record()
         newly = (outcome != Outcome.RUNNING) & np.isnan(times)
@@ -140,9 +164,10 @@ def simulate(
     need_lidar, need_depth = sensors_for(controllers)
     world = build_world(
         scenario,
-        controllers=controllers,
+        controllers=controllers or None,
         meshcat=meshcat,
         lidar=need_lidar or bool(lidar),
         depth=need_depth or bool(depth),
     )
-    return world, run_episode(world, seed, record_meshcat=meshcat is not None)
+    commander = make_commander(controller, world)
+    return world, run_episode(world, seed, meshcat is not None, commander)

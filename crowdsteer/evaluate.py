@@ -82,7 +82,7 @@ def shortest_path_m(world, robot: int, start: np.ndarray, targets: np.ndarray) -
 
 def run_job(job: Job) -> list[dict]:
     """Episodes of one (method, scenario) pair; returns one row per robot-episode."""
-    from crowdsteer.episode import make_controllers, run_episode
+    from crowdsteer.episode import make_commander, make_controllers, run_episode
     from crowdsteer.methods import sensors_for
     from crowdsteer.viz import make_meshcat, write_meshcat_html
     from crowdsteer.world import build_world
@@ -93,13 +93,15 @@ def run_job(job: Job) -> list[dict]:
     def build(meshcat=None):
         ctrls = make_controllers(job.method, scenario, job.checkpoint)
         lidar, depth = sensors_for(ctrls)
-        return build_world(scenario, lidar=lidar, depth=depth, controllers=ctrls, meshcat=meshcat)
+        return build_world(
+            scenario, lidar=lidar, depth=depth, controllers=ctrls or None, meshcat=meshcat
+        )
 
     world = build()
     for seed, idx in zip(job.seeds, job.indices, strict=True):
         replay = job.replay_dir is not None and idx == 0
         w = build(make_meshcat()) if replay else world
-        res = run_episode(w, seed, record_meshcat=replay)
+        res = run_episode(w, seed, replay, make_commander(job.method, w))
         if replay:
             name = f"{job.method.replace(':', '_').replace('/', '_')}__{job.scenario}.html"
             write_meshcat_html(w.meshcat, Path(job.replay_dir) / name)
@@ -253,6 +255,14 @@ def _paper_key(method: str) -> str | None:
     return method if method in ("dwa", "lidar") else None
 
 
+TEACHER_LABEL = "teacher: privileged reference (knows every walker's future), not a method"
+
+
+def method_label(method: str) -> str:
+    """A method's name as tables print it; the teacher's says what it is."""
+    return TEACHER_LABEL if method == "teacher" else method
+
+
 def table1(summary: dict, methods, scenarios) -> str:
     lines = ["# Table 1 (reproduced): ours, mean [95% CI]; the paper's value in parentheses", "",
              "| Metric | Method | " + " | ".join(scenarios) + " |",
@@ -268,7 +278,7 @@ def table1(summary: dict, methods, scenarios) -> str:
                 if pk and s in PAPER_SCENARIOS:
                     c += f" ({PAPER_TABLE1[key][pk][PAPER_SCENARIOS.index(s)]})"
                 cells.append(c)
-            lines.append(f"| {label} | {m} | " + " | ".join(cells) + " |")
+            lines.append(f"| {label} | {method_label(m)} | " + " | ".join(cells) + " |")
     lines += ["", "Failed episodes are measured until the collision or until the robot is stuck "
               "(see crowdsteer/metrics.py), as in the paper."]  # fmt: skip
     return "\n".join(lines) + "\n"

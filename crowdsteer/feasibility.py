@@ -61,7 +61,7 @@ def clairvoyant_reach_time(name: str, seed: int, res: float = 0.05) -> float | N
     from crowdsteer.robots import get_profile
     from crowdsteer.scenario import load_scenario
     from crowdsteer.systems.dwa import _bounds
-    from crowdsteer.systems.pedestrian_body import BODY_RADIUS_M
+    from crowdsteer.systems.pedestrian_body import CONTACT_RADIUS_M
     from crowdsteer.systems.pedestrians import initial_state, pedestrian_step
     from crowdsteer.world import build_world
 
@@ -87,7 +87,7 @@ def clairvoyant_reach_time(name: str, seed: int, res: float = 0.05) -> float | N
                     state, plan, k * sc.dt_s, crowd._walls, nobody, sc.dt_s, crowd._params
                 )
                 d = np.linalg.norm(cells[:, None, :] - state[None, :, :2], axis=-1).min(axis=1)
-                yield static_free & (d >= radius + BODY_RADIUS_M).reshape(gx.shape)
+                yield static_free & (d >= radius + CONTACT_RADIUS_M).reshape(gx.shape)
             else:
                 yield static_free
 

@@ -6,7 +6,8 @@ the learned methods ``crowdsteer``, ``crowdsteer-cpu``, ``lidar`` (Fan et al.), 
 ``crowdsteer-no-osc`` (trained without r_osc) and ``crowdsteer-cpu-ppo`` (its Table 2 twin: the
 same warm start and PPO budget with r_osc; the default before the narrow-passage warm start),
 which load ``models/<name>.pt`` unless a checkpoint is given, and ``policy:PATH`` for any
-checkpoint.
+checkpoint. ``teacher`` is the privileged reference of crowdsteer/teacher.py: it knows every
+walker's future, so tables report it as a reference, never as a competitor.
 """
 
 from __future__ import annotations
@@ -18,11 +19,12 @@ from crowdsteer.robots import RobotLimits
 from crowdsteer.scenario import Scenario
 
 CLASSIC = ("goal", "dwa")
+PRIVILEGED = ("teacher",)  # reads the simulator's state: a reference row, not a method
 LEARNED = (
     "crowdsteer", "crowdsteer-cpu", "lidar", "depth", "depth-cpu", "crowdsteer-no-osc",
     "crowdsteer-cpu-ppo",
 )  # fmt: skip
-METHOD_NAMES = CLASSIC + LEARNED
+METHOD_NAMES = CLASSIC + LEARNED + PRIVILEGED
 # The architecture behind each learned method name.
 ARCHITECTURE = {
     "crowdsteer": "crowdsteer",
@@ -50,7 +52,7 @@ class MethodChoice:
     """A parsed method: name, kind and, when learned, its checkpoint and architecture."""
 
     name: str
-    kind: str  # "goal" | "dwa" | "policy"
+    kind: str  # "goal" | "dwa" | "policy" | "teacher"
     checkpoint: Path | None = None
     architecture: str | None = None
 
@@ -64,7 +66,7 @@ def parse_method(text: str, checkpoint: str | Path | None = None) -> MethodChoic
         if not path.is_file():
             raise CheckpointError(path, "no such checkpoint file")
         return MethodChoice(text, "policy", path, None)
-    if text in CLASSIC:
+    if text in CLASSIC or text in PRIVILEGED:
         return MethodChoice(text, text)
     if text in LEARNED:
         path = Path(checkpoint) if checkpoint else default_checkpoint(text)
@@ -83,7 +85,10 @@ def parse_method(text: str, checkpoint: str | Path | None = None) -> MethodChoic
 
 
 def make_method_controllers(choice: MethodChoice, scenario: Scenario) -> list:
-    """One controller system per robot of ``scenario`` (all robots run the same method)."""
+    """One controller system per robot of ``scenario`` (all robots run the same method); none
+    for the teacher, which drives the world's command inputs from outside (episode.py)."""
+    if choice.kind == "teacher":
+        return []
     limits = RobotLimits(scenario.limits.v_min, scenario.limits.v_max, scenario.limits.w_max)
     n = len(scenario.robots)
     if choice.kind == "goal":

@@ -78,7 +78,7 @@ class DepthSpec:
     fov_y_deg: float = 49.5
     min_range_m: float = 1.4
     max_range_m: float = 5.0
-    noise_std_m: float = 0.0
+    noise_std_m: float = 0.2  # the paper's N(0, 0.2) on every depth pixel (m)
 
 
 @dataclass(frozen=True)

@@ -27,7 +27,7 @@ from scipy.sparse.csgraph import dijkstra
 
 from crowdsteer.geometry import beam_angles, body_point_in_world, wrap_angle
 from crowdsteer.lps import clearance_grid
-from crowdsteer.systems.pedestrian_body import BODY_RADIUS_M
+from crowdsteer.systems.pedestrian_body import CONTACT_RADIUS_M
 
 FIELD_RES_M = 0.1
 
@@ -288,7 +288,7 @@ class Teacher:
         crowd = core.world.crowd
         self.crowd = crowd if isinstance(crowd, Pedestrians) else None
         if crowd is not None and self.crowd is None:
-            raise ValueError(f"scenario '{sc.name}': the teacher needs simulated pedestrians")
+            check_teacher_scenario(sc)
         self.horizon = int(sum(round(s / core.dt) for s in cfg.segments_s))
 
     def predict_crowd(self) -> np.ndarray:
@@ -326,7 +326,7 @@ class Teacher:
             vel = s[:, 3:4] * np.column_stack([np.cos(s[:, 2]), np.sin(s[:, 2])])
             robots = s[None, :, :2] + steps * vel[None]  # constant-velocity guess
             obstacles = np.concatenate([walkers, robots], axis=1)
-            radii = np.concatenate([np.full(walkers.shape[1], BODY_RADIUS_M), core.radii[others]])
+            radii = np.concatenate([np.full(walkers.shape[1], CONTACT_RADIUS_M), core.radii[others]])
             p = self.profiles[i]
             out[i], _ = plan_command(
                 states[i], self._remaining_targets(i), self.fields[i], obstacles, radii,
@@ -349,7 +349,7 @@ class Teacher:
             lidar = core.scenario.sensors.lidar
             seen = visible_walkers(
                 origin, float(yaw), np.asarray(core.raw_readings[2][i]), ped[:, :2],
-                BODY_RADIUS_M, np.deg2rad(lidar.fov_deg), lidar.max_range_m,
+                CONTACT_RADIUS_M, np.deg2rad(lidar.fov_deg), lidar.max_range_m,
             )  # fmt: skip
         if rolled is not None:
             return rolled[:, seen]
@@ -360,6 +360,82 @@ class Teacher:
         current = self.core.raw_readings[1][i]
         k = int(np.argmin(np.linalg.norm(targets - current, axis=1)))
         return targets[k:]
+
+
+class DiagramCore:
+    """The view of a built ``World`` and its running context that ``Teacher`` reads (the same
+    names as ``env.CrowdCore``), so that the teacher can drive evaluation episodes through the
+    world's exported ``robot{i}_command`` ports."""
+
+    def __init__(self, world):
+        from crowdsteer.env import scenario_limits
+        from crowdsteer.robots import get_profile
+
+        self.world, self.scenario = world, world.scenario
+        self.num_robots = world.num_robots
+        self.dt = self.scenario.dt_s
+        self.limits = scenario_limits(self.scenario)
+        self.radii = np.array(
+            [get_profile(r.profile).footprint_radius_m for r in self.scenario.robots]
+        )
+        d = world.diagram
+        self._states = d.GetOutputPort("robot_states")
+        self._targets = d.GetOutputPort("target")
+        self._outcome = d.GetOutputPort("outcome")
+        self._ranges = [
+            d.GetOutputPort(f"robot{i}_ranges") if d.HasOutputPort(f"robot{i}_ranges") else None
+            for i in range(self.num_robots)
+        ]
+        self.ctx = None
+        self.episode = None
+
+    def bind(self, ctx, episode) -> None:
+        """Read from ``ctx`` (the world's root context) during ``episode`` from now on."""
+        self.ctx, self.episode = ctx, episode
+
+    @property
+    def robot_states(self) -> np.ndarray:
+        return self._states.Eval(self.ctx).reshape(self.num_robots, 5).copy()
+
+    @property
+    def done(self) -> np.ndarray:
+        from crowdsteer.events import Outcome
+
+        return self._outcome.Eval(self.ctx).astype(int) != Outcome.RUNNING
+
+    @property
+    def raw_readings(self) -> tuple[np.ndarray, np.ndarray, list]:
+        targets = self._targets.Eval(self.ctx).reshape(self.num_robots, 2).copy()
+        ranges = [None if p is None else p.Eval(self.ctx).copy() for p in self._ranges]
+        return self.robot_states, targets, ranges
+
+
+class TeacherCommander:
+    """Drives every robot of a controller-less ``World`` with the teacher: ``reset(ctx,
+    episode)`` at the start of an episode, then ``commands()`` (R, 2) before each step."""
+
+    def __init__(self, world, cfg: TeacherConfig = TeacherConfig()):
+        self.core = DiagramCore(world)
+        self.teacher = Teacher(self.core, cfg)
+
+    def reset(self, ctx, episode) -> None:
+        self.core.bind(ctx, episode)
+
+    def commands(self) -> np.ndarray:
+        return self.teacher.commands()
+
+
+def check_teacher_scenario(scenario) -> None:
+    """Raise ScenarioError when the teacher cannot forecast ``scenario``'s crowd."""
+    from crowdsteer.scenario import ScenarioError
+
+    if scenario.recorded_crowd is not None:
+        raise ScenarioError(
+            scenario.source,
+            "recorded_crowd",
+            "the teacher forecasts simulated pedestrians only; a recorded crowd has no model to "
+            "roll forward (use a scene with 'pedestrians')",
+        )
 
 
 def main() -> None:

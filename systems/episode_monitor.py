@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from crowdsteer.systems.pedestrian_body import BODY_RADIUS_M
+from crowdsteer.systems.pedestrian_body import CONTACT_RADIUS_M
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import (
     BasicVector,
@@ -37,7 +37,7 @@ class MonitorConfig:
     goal_tolerance_m: float = 0.3
     waypoint_tolerance_m: float = 0.5
     collision_clearance_m: float = 0.0
-    pedestrian_radius_m: float = BODY_RADIUS_M
+    pedestrian_radius_m: float = CONTACT_RADIUS_M
 
 
 class EpisodeMonitor(LeafSystem):

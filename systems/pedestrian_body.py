@@ -34,7 +34,12 @@ from crowdsteer.paths import sdf_dir
 
 # Where pedestrians that are not in the scene wait: far beyond every sensor's range.
 PARKED_XY = np.array([1.0e4, 1.0e4])
-BODY_RADIUS_M = 0.25  # collision disc of a pedestrian
+# A walker's shoulders: the disc the crowd model keeps between walkers (social force, LPS).
+BODY_RADIUS_M = 0.25
+# What a robot can touch: everything of a walker below the torso (0.85 m, above both robots'
+# tops) is the two legs, 0.11 m either side of the centre with 0.07 m radius, so contact is the
+# 0.18 m disc that holds them - the same shape the knee-height lidar sees.
+CONTACT_RADIUS_M = 0.18
 
 _MESH = sdf_dir() / "pedestrian" / "pedestrian.obj"
 _PARTS = (
