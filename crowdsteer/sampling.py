@@ -12,7 +12,6 @@ from crowdsteer.scenario import PedestrianGroupSpec, Pose2, Range, Scenario, Sce
 from crowdsteer.systems.pedestrians import END_LOOP, END_STOP, PedestrianPlan
 
 _MAX_TRIES = 200
-PED_SPACING_M = 0.6  # minimum centre distance between spawned pedestrians
 
 
 @dataclass
@@ -117,7 +116,7 @@ def _sample_crowd(
                     walls,
                     0.3,
                     others,
-                    PED_SPACING_M,
+                    g.spawn_spacing_m,
                     f"pedestrians[{gi}].spawn",
                     scenario,
                 )

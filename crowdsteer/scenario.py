@@ -111,6 +111,9 @@ class PedestrianGroupSpec:
     end: str = "stop"  # stop | loop
     start_time_s: Range = Range(0.0, 0.0)
     layout: str = "random"  # random: anywhere in the spawn box; row: evenly across spawn.y
+    # Least centre distance (m) from a random spawn to earlier ones: people walking in a file
+    # keep more than the social force's reach apart, or they shove each other out of it.
+    spawn_spacing_m: float = 0.6
 
 
 @dataclass(frozen=True)
@@ -342,6 +345,7 @@ class _Loader:
             "end",
             "start_time_s",
             "layout",
+            "spawn_spacing_m",
         }
         v = self.mapping(v, f, allowed, {"count", "spawn"})
         spawn = self.mapping(v["spawn"], f"{f}.spawn", {"x", "y"}, {"x", "y"})
@@ -367,6 +371,9 @@ class _Loader:
             end=self.string(v.get("end", "stop"), f"{f}.end", ("stop", "loop")),
             start_time_s=self.range(v.get("start_time_s", 0.0), f"{f}.start_time_s", 0.0, 1e4),
             layout=self.string(v.get("layout", "random"), f"{f}.layout", ("random", "row")),
+            spawn_spacing_m=self.number(
+                v.get("spawn_spacing_m", 0.6), f"{f}.spawn_spacing_m", 0.6, 20.0
+            ),
         )
 
     def recorded(self, v: Any, f: str) -> RecordedCrowdSpec:

@@ -290,6 +290,7 @@ class Teacher:
         if crowd is not None and self.crowd is None:
             check_teacher_scenario(sc)
         self.horizon = int(sum(round(s / core.dt) for s in cfg.segments_s))
+        self._forecast = None  # (plan, time, states (H, N, PED_STATE)) of the last forecast
 
     def predict_crowd(self) -> np.ndarray:
         """Walker centres (H, N, 2) at steps 1..H, robots held where they are now."""
@@ -303,14 +304,29 @@ class Teacher:
         plan = core.episode.pedestrians
         t = core.ctx.get_time()
         robots = core.robot_states[:, :2]
-        out = np.empty((self.horizon, state.shape[0], 2))
-        for k in range(self.horizon):
-            state = pedestrian_step(
-                state, plan, t + k * core.dt, self.crowd._walls, robots, core.dt,
-                self.crowd._params,
-            )  # fmt: skip
-            out[k] = state[:, :2]
-        return out
+
+        def step(st: np.ndarray, k: int) -> np.ndarray:
+            return pedestrian_step(
+                st, plan, t + k * core.dt, self.crowd._walls, robots, core.dt, self.crowd._params
+            )
+
+        # Robot-blind walkers ignore the robots, so the last forecast is still exact one step
+        # later whenever the crowd went where it said: shift it and extend it by one step.
+        c = self._forecast
+        if (
+            c is not None
+            and c[0] is plan
+            and abs(c[1] + core.dt - t) < 1e-9
+            and not plan.robot_aware.any()
+            and np.array_equal(c[2][0], state)
+        ):
+            full = np.concatenate([c[2][1:], step(c[2][-1], self.horizon - 1)[None]])
+        else:
+            full = np.empty((self.horizon, *state.shape))
+            for k in range(self.horizon):
+                state = full[k] = step(state, k)
+        self._forecast = (plan, t, full)
+        return full[:, :, :2].copy()
 
     def commands(self) -> np.ndarray:
         """(R, 2) commands; robots that are done get zeros."""
@@ -326,7 +342,9 @@ class Teacher:
             vel = s[:, 3:4] * np.column_stack([np.cos(s[:, 2]), np.sin(s[:, 2])])
             robots = s[None, :, :2] + steps * vel[None]  # constant-velocity guess
             obstacles = np.concatenate([walkers, robots], axis=1)
-            radii = np.concatenate([np.full(walkers.shape[1], CONTACT_RADIUS_M), core.radii[others]])
+            radii = np.concatenate(
+                [np.full(walkers.shape[1], CONTACT_RADIUS_M), core.radii[others]]
+            )
             p = self.profiles[i]
             out[i], _ = plan_command(
                 states[i], self._remaining_targets(i), self.fields[i], obstacles, radii,
