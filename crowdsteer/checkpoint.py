@@ -30,6 +30,9 @@ class CheckpointError(ValueError):
         self.path = str(path)
         self.reason = reason
 
+    def __reduce__(self):  # picklable across worker processes (see ScenarioError)
+        return type(self), (self.path, self.reason)
+
 
 def save_checkpoint(path: str | Path, payload: dict[str, Any]) -> Path:
     """Write ``payload`` to ``path`` atomically: a temporary file in the same folder, fsync, rename.

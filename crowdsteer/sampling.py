@@ -12,6 +12,7 @@ from crowdsteer.scenario import PedestrianGroupSpec, Pose2, Range, Scenario, Sce
 from crowdsteer.systems.pedestrians import END_LOOP, END_STOP, PedestrianPlan
 
 _MAX_TRIES = 200
+DEFAULT_SPACING_M = 0.6  # least centre distance between spawned pedestrians (scenario default)
 
 
 @dataclass
@@ -43,13 +44,18 @@ def _draw_free_point(
     walls,
     radius: float,
     others: list[np.ndarray],
-    spacing: float,
+    spacing: float | list[float],
     what: str,
     scenario: Scenario,
 ) -> np.ndarray:
+    """A uniform draw from ``pose``'s box, clear of walls by ``radius`` and at least
+    ``spacing`` (one value, or one per point) from every point of ``others``."""
+    gaps = [spacing] * len(others) if np.isscalar(spacing) else spacing
     for _ in range(_MAX_TRIES):
         p = np.array([_draw(rng, pose.x), _draw(rng, pose.y)])
-        if _free(p, walls, radius) and all(np.linalg.norm(p - o) >= spacing for o in others):
+        if _free(p, walls, radius) and all(
+            np.linalg.norm(p - o) >= g for o, g in zip(others, gaps, strict=True)
+        ):
             return p
     raise ScenarioError(
         scenario.source,
@@ -91,6 +97,7 @@ def _sample_crowd(
     starts, routes, speeds, aware, groups, ends, t0 = [], [], [], [], [], [], []
     next_group = 0
     for gi, g in enumerate(scenario.pedestrians):
+        first = len(starts)  # this group's first walker
         row_x = _draw(rng, g.spawn_x)
         row_y = np.linspace(g.spawn_y.lo, g.spawn_y.hi, g.count)
         for k in range(g.count):
@@ -109,14 +116,18 @@ def _sample_crowd(
                 route = routes[-1] + (start - starts[-1])
                 speed = speeds[-1]
             else:
+                # The group's own spacing applies within the group (a file of walkers); everyone
+                # else, robots included, only needs the default room.
                 others = starts + list(robot_xy)
+                gaps = [g.spawn_spacing_m if j >= first else DEFAULT_SPACING_M
+                        for j in range(len(starts))] + [DEFAULT_SPACING_M] * len(robot_xy)  # fmt: skip
                 start = _draw_free_point(
                     rng,
                     Pose2(g.spawn_x, g.spawn_y),
                     walls,
                     0.3,
                     others,
-                    g.spawn_spacing_m,
+                    gaps,
                     f"pedestrians[{gi}].spawn",
                     scenario,
                 )

@@ -25,6 +25,12 @@ class ScenarioError(ValueError):
         self.source, self.field_path, self.reason = source, field_path, reason
         super().__init__(f"{source}: {field_path or '<top>'}: {reason}")
 
+    def __reduce__(self):
+        # Raised in an evaluation worker, it must unpickle in the parent: the default
+        # reduction would call __init__ with the one message argument, which kills the pool's
+        # result thread and leaves the run waiting forever.
+        return type(self), (self.source, self.field_path, self.reason)
+
 
 @dataclass(frozen=True)
 class Range:
@@ -111,8 +117,9 @@ class PedestrianGroupSpec:
     end: str = "stop"  # stop | loop
     start_time_s: Range = Range(0.0, 0.0)
     layout: str = "random"  # random: anywhere in the spawn box; row: evenly across spawn.y
-    # Least centre distance (m) from a random spawn to earlier ones: people walking in a file
-    # keep more than the social force's reach apart, or they shove each other out of it.
+    # Least centre distance (m) between this group's random spawns (0.6 m to everyone else):
+    # people walking in a file keep more than the social force's reach apart, or they shove
+    # each other out of it.
     spawn_spacing_m: float = 0.6
 
 

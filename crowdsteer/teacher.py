@@ -62,6 +62,7 @@ class StaticField:
     def __init__(self, rects: np.ndarray, circles: np.ndarray, bounds, radius: float):
         self.radius = radius
         self.clear, self.xs, self.ys = clearance_grid(rects, circles, bounds, 0.05)
+        self._clear_capped = np.minimum(self.clear, 1e3)  # no walls: inf, which 0 * inf spoils
         step = int(round(FIELD_RES_M / 0.05))
         self._free = self.clear[::step, ::step] >= radius
         self._fx, self._fy = self.xs[::step], self.ys[::step]
@@ -77,8 +78,17 @@ class StaticField:
 
     def wall_clearance(self, pts: np.ndarray) -> np.ndarray:
         """Free distance (m) between the robot's footprint at centres ``pts`` (..., 2) and the
-        nearest wall."""
-        return self._lookup(self.xs, self.ys, self.clear, pts) - self.radius
+        nearest wall, bilinear between 5 cm cells (a nearest-cell lookup is off by up to 3.5 cm,
+        a quarter of the room a 0.65 m gap leaves a Turtlebot)."""
+        res = self.xs[1] - self.xs[0]
+        fx = np.clip((pts[..., 0] - self.xs[0]) / res, 0.0, len(self.xs) - 1.000001)
+        fy = np.clip((pts[..., 1] - self.ys[0]) / res, 0.0, len(self.ys) - 1.000001)
+        i, j = fx.astype(int), fy.astype(int)
+        ax, ay = fx - i, fy - j
+        g = self._clear_capped
+        top = g[i, j] * (1 - ax) + g[i + 1, j] * ax
+        bottom = g[i, j + 1] * (1 - ax) + g[i + 1, j + 1] * ax
+        return top * (1 - ay) + bottom * ay - self.radius
 
     def cost_to_go(self, target: np.ndarray) -> np.ndarray:
         key = (round(float(target[0]), 3), round(float(target[1]), 3))

@@ -82,3 +82,48 @@ def test_oscillation_ablation_writes_table2(tmp_path):
     assert rc == 0
     text = (out / "table2.md").read_text()
     assert "| empty |" in text and "9.8 / 2.0" in text  # ours beside the paper's
+
+
+def test_teacher_runs_as_a_labelled_reference(tmp_path):
+    out = tmp_path / "t"
+    args = ["evaluate", "--methods", "teacher", "--scenarios", "empty", "--episodes", "1",
+            "--out", str(out), "--no-replays"]  # fmt: skip
+    assert main(args) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["teacher"]["empty"]["success_rate"]["mean"] == 1.0
+    assert (
+        "privileged reference (knows every walker's future), not a method"
+        in (out / "table1.md").read_text()
+    )
+
+
+def test_teacher_refuses_a_recorded_crowd_with_one_line(tmp_path, capsys):
+    out = tmp_path / "r"
+    args = ["evaluate", "--methods", "dwa,teacher", "--scenarios", "replay", "--episodes", "1",
+            "--out", str(out)]  # fmt: skip
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "recorded_crowd" in err[0] and "teacher" in err[0]
+    assert not out.exists()
+
+
+def test_an_error_in_a_worker_reaches_the_command_instead_of_hanging(tmp_path):
+    # Every episode fails to place its crowd (20 walkers 1.5 m apart in a 2 m box): the
+    # ScenarioError raised inside a pool worker must unpickle in the parent and end the run
+    # with exit 2; before errors were picklable, the pool waited forever.
+    import subprocess
+    import sys
+
+    scene = tmp_path / "crowded.yaml"
+    scene.write_text(
+        "name: crowded\ndescription: no room\nworld: worlds/open.sdf\n"
+        "robots:\n  - {profile: turtlebot2, start: {x: 0, y: 0}, goal: {x: 3, y: 0}}\n"
+        "pedestrians:\n  - {count: 20, spawn: {x: [4, 6], y: [0, 1]}, route: [[0, 5]],"
+        " spawn_spacing_m: 1.5}\n"
+    )
+    cmd = [sys.executable, "-m", "crowdsteer.cli", "evaluate", "--methods", "goal",
+           "--scenarios", str(scene), "--episodes", "4", "--workers", "2",
+           "--out", str(tmp_path / "o"), "--no-replays"]  # fmt: skip
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 2, res.stderr[-2000:]
+    assert "no free position" in res.stderr

@@ -14,6 +14,8 @@ SHIPPED = [
     "narrow-ped",
     "occluded-ped",
     "dense-ped",
+    "narrow-ped-blind",
+    "occluded-ped-blind",
     "circle",
     "replay",
     "train-static",
@@ -64,7 +66,11 @@ def test_gap_training_scenes_are_narrow_but_passable(name):
         assert 0.6 < lps < 0.8, (name, lps)
 
 
-@pytest.mark.parametrize("name", ["narrow-static", "narrow-ped", "occluded-ped", "dense-ped"])
+@pytest.mark.parametrize(
+    "name",
+    ["narrow-static", "narrow-ped", "occluded-ped", "dense-ped", "narrow-ped-blind",
+     "occluded-ped-blind"],
+)  # fmt: skip
 def test_least_passage_space_holds(name):
     for scenario, (rects, circles), ep, start, goal, static_lps in _episodes_with_static_lps(name):
         assert static_lps > 0.36, (name, ep.seed, static_lps)  # the walls always let a robot pass
@@ -164,3 +170,28 @@ def test_jackal_profile_runs_with_both_sensors(tmp_path):
     ranges = world.diagram.GetOutputPort("robot0_ranges").Eval(ctx)
     depth = world.diagram.GetOutputPort("robot0_depth").Eval(ctx)
     assert np.all(np.isfinite(ranges)) and np.all(np.isfinite(depth))
+
+
+def test_stress_variants_are_listed_as_such_and_keep_the_former_layouts():
+    listed = list_scenarios()
+    for name, world in (("narrow-ped-blind", "narrow_corridor.sdf"),
+                        ("occluded-ped-blind", "occluded.sdf")):  # fmt: skip
+        assert listed[name].startswith("Stress variant")
+        sc = load_scenario(name)
+        assert sc.world.name == world and not any(g.robot_aware for g in sc.pedestrians)
+    assert load_scenario("narrow-ped-blind").num_pedestrians == 8
+
+
+def test_narrow_ped_files_keep_their_spacing_and_their_side():
+    scenario = load_scenario("narrow-ped")
+    world = build_world(scenario, lidar=False, depth=False)
+    for seed in range(1000, 1030):
+        p = world.sample(seed).pedestrians
+        for side in (1.0, -1.0):
+            f = p.start[np.sign(p.start[:, 1]) == side]
+            assert len(f) == 4
+            d = np.linalg.norm(f[:, None] - f[None], axis=-1) + np.eye(4) * 99
+            assert d.min() >= 1.5  # spawn_spacing_m within a file
+            assert np.all(np.abs(f[:, 1]) >= 0.45) and np.all(np.abs(f[:, 1]) <= 0.6)
+        assert np.all(p.speed > 1.0) and np.all(p.start_time_s == 0.0)
+        assert not p.robot_aware.any()

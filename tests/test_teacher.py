@@ -137,3 +137,31 @@ def test_sensed_only_teacher_plans_against_the_walkers_its_lidar_sees():
     np.testing.assert_allclose(straight[0], some[0], atol=0.05)  # 1 step: ~13 cm walked
     command = seen.commands()
     assert command.shape == (1, 2) and 0.0 <= command[0, 0] <= core.limits.v_max
+
+
+def test_reused_forecast_equals_a_fresh_one(monkeypatch):
+    import crowdsteer.systems.pedestrians as peds
+
+    calls = []
+    real = peds.pedestrian_step
+    monkeypatch.setattr(peds, "pedestrian_step", lambda *a, **k: calls.append(1) or real(*a, **k))
+    core = CrowdCore(EnvConfig(scenario="dense-ped", depth=False, terminate_on_r_c=False))
+    teacher = Teacher(core)
+    core.reset(1001)
+    core.step(teacher.commands())
+    for _ in range(10):
+        calls.clear()
+        reused = teacher.predict_crowd()
+        assert len(calls) == 1  # shifted and extended by one step, not rolled out again
+        kept, teacher._forecast = teacher._forecast, None
+        np.testing.assert_array_equal(reused, teacher.predict_crowd())  # a fresh roll-out
+        teacher._forecast = kept
+        core.step(teacher.commands())
+
+
+def test_wall_clearance_is_within_a_millimetre_of_the_true_distance():
+    field = _wall_field()
+    rng = np.random.default_rng(0)
+    pts = np.column_stack([rng.uniform(0.0, 4.7, 200), rng.uniform(-2.5, 2.5, 200)])
+    true = np.abs(pts[:, 0] - 4.9) - 0.177  # the wall's face at x = 4.9
+    assert np.max(np.abs(field.wall_clearance(pts) - true)) < 1e-3

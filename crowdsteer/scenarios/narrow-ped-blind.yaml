@@ -1,5 +1,5 @@
-name: narrow-ped
-description: 8 robot-blind pedestrians walk toward the robot in a 1.4 m corridor (LPS < 1.5 m).
+name: narrow-ped-blind
+description: "Stress variant of Narrow-Ped, not in Table 1: 8 robot-blind pedestrians walk toward the robot down the middle of a 1.4 m corridor (LPS < 1.5 m); the privileged teacher solved 1 of 10."
 world: worlds/narrow_corridor.sdf
 time_limit_s: 90
 lps_m: 1.5

@@ -1,5 +1,5 @@
-name: occluded-ped
-description: 2 m corridor with three sharp turns and 0.9 m pinch points; pedestrians hidden behind corners (LPS < 1 m).
+name: occluded-ped-blind
+description: "Stress variant of Occluded-Ped, not in Table 1: 2 m corridor with three sharp turns and one-sided 0.9 m pinch points; robot-blind pedestrians hidden behind corners walk the corridor centre line toward the robot (LPS < 1 m)."
 world: worlds/occluded.sdf
 time_limit_s: 150
 lps_m: 1.0
