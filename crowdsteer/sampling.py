@@ -119,8 +119,9 @@ def _sample_crowd(
                 # The group's own spacing applies within the group (a file of walkers); everyone
                 # else, robots included, only needs the default room.
                 others = starts + list(robot_xy)
-                gaps = [g.spawn_spacing_m if j >= first else DEFAULT_SPACING_M
-                        for j in range(len(starts))] + [DEFAULT_SPACING_M] * len(robot_xy)  # fmt: skip
+                own = [g.spawn_spacing_m if j >= first else DEFAULT_SPACING_M
+                       for j in range(len(starts))]  # fmt: skip
+                gaps = own + [DEFAULT_SPACING_M] * len(robot_xy)
                 start = _draw_free_point(
                     rng,
                     Pose2(g.spawn_x, g.spawn_y),
