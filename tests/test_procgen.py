@@ -1,0 +1,90 @@
+"""Generated scenes: reproducible, walled correctly, valid, placeable and passable."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from crowdsteer.geometry import min_distance
+from crowdsteer.lps import least_passage_space
+from crowdsteer.procgen import GenConfig, generate, wall_boxes
+from crowdsteer.scenario import load_scenario
+from crowdsteer.world import build_world
+
+SEEDS = range(0, 12)
+
+
+def test_same_seed_same_scene_and_seeds_differ():
+    a, b, c = generate(3), generate(3), generate(4)
+    assert a.scenario == b.scenario and a.boxes == b.boxes
+    assert a.boxes != c.boxes
+
+
+def test_walls_enclose_a_rectangle_with_a_0_2_m_band():
+    boxes = wall_boxes([(0.0, 4.0, -1.0, 1.0)])
+    inner = np.array([[0.05, 0.0], [3.95, 0.0], [2.0, 0.95], [2.0, -0.95]])
+    b = np.array(boxes)
+    inside_any = lambda p: ((b[:, 0] <= p[0]) & (p[0] <= b[:, 1]) & (b[:, 2] <= p[1])  # noqa: E731
+                            & (p[1] <= b[:, 3])).any()  # fmt: skip
+    assert not any(inside_any(p) for p in inner)  # the free rectangle stays free
+    for p in ([-0.1, 0.0], [4.1, 0.0], [2.0, 1.1], [2.0, -1.1], [-0.1, 1.1]):
+        assert inside_any(p), p  # the band is walled all round, corners included
+    assert not inside_any([2.0, 1.3])  # and only 0.2 m thick
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_generated_scene_is_valid_placeable_and_passable(tmp_path, seed):
+    scene = generate(seed)
+    scenario = load_scenario(scene.write(tmp_path))  # the scenario validator
+    world = build_world(scenario, lidar=False, depth=False)
+    rects, circles = world.static_map
+    bounds = (rects[:, 0].min() - 1, rects[:, 0].max() + 1, rects[:, 1].min() - 1,
+              rects[:, 1].max() + 1)  # fmt: skip
+    for s in range(3):
+        ep = world.sample(100 + s)  # seeds the generator did not check
+        start, goal = ep.robot_poses[0, :2], ep.goals[0]
+        assert min_distance(np.vstack([start, ep.targets[0]]), rects, circles).min() > 0.177
+        if len(ep.pedestrians.start):
+            assert min_distance(ep.pedestrians.start, rects, circles).min() > 0.3
+            # Nobody spawns on the robot.
+            assert np.linalg.norm(ep.pedestrians.start - start, axis=1).min() >= 0.6
+        lps = least_passage_space(rects, circles, start, goal, bounds, 0.05)
+        assert 0.6 < lps < 20.0, (seed, lps)  # a Turtlebot fits; and the walls are closed
+
+
+def test_config_is_checked():
+    with pytest.raises(ValueError, match="patterns"):
+        GenConfig(patterns=("rank", "stampede"))
+    with pytest.raises(ValueError, match="pinch_gap_m"):
+        GenConfig(pinch_gap_m=(0.3, 0.5))
+    with pytest.raises(ValueError, match="width_m"):
+        GenConfig(width_m=(3.0, 2.0))
+
+
+def test_robot_aware_share_and_pattern_choice_are_honoured():
+    blind = [generate(s, GenConfig(robot_aware_share=0.0)) for s in range(6)]
+    aware = [generate(s, GenConfig(robot_aware_share=1.0)) for s in range(6)]
+    groups = lambda scenes: [g for sc in scenes for g in sc.scenario.get("pedestrians", [])  # noqa: E731
+                             if g.get("behaviour") != "stand"]  # fmt: skip
+    assert groups(blind) and not any(g["robot_aware"] for g in groups(blind))
+    assert groups(aware) and all(g["robot_aware"] for g in groups(aware))
+    ranks = [generate(s, GenConfig(patterns=("rank",), turns=(0, 0), width_m=(3.0, 4.0)))
+             for s in range(4)]  # fmt: skip
+    assert all(g.get("layout") == "row" for g in groups(ranks))
+
+
+def test_the_shipped_validation_suite_is_what_the_generator_writes(tmp_path):
+    from crowdsteer.cli import _expand_scenarios
+    from crowdsteer.paths import scenarios_dir, sdf_dir
+    from crowdsteer.procgen import PRESETS, VALIDATION_SEED
+
+    names = _expand_scenarios(["val-*"])
+    assert len(names) == 12 and {n.rsplit("-", 1)[0] for n in names} == {
+        "val-narrow", "val-occluded", "val-dense", "val-static"}  # fmt: skip
+    for name in names:
+        preset, k = name.split("-")[1], int(name.rsplit("-", 1)[1])
+        path = generate(VALIDATION_SEED + k, PRESETS[preset], name=name).write(tmp_path)
+        assert path.read_text() == (scenarios_dir() / f"{name}.yaml").read_text(), name
+        assert (tmp_path / "worlds" / f"{name}.sdf").read_text() == (
+            sdf_dir() / "worlds" / f"{name}.sdf"
+        ).read_text()
