@@ -169,6 +169,11 @@ def _route(g: PedestrianGroupSpec, rng: np.random.Generator, start: np.ndarray) 
         pts[:, 1] += start[1] - g.spawn_y.mid
     if g.route_jitter_m > 0:
         pts = pts + rng.uniform(-g.route_jitter_m, g.route_jitter_m, pts.shape)
+    if g.route_start == "ahead":
+        # Join the route at the first point nearer its end than the spawn (the draws above
+        # are the same either way, so the rest of the episode is too).
+        to_end = np.linalg.norm(pts - pts[-1], axis=1)
+        pts = pts[int(np.argmax(to_end < np.linalg.norm(start - pts[-1]))) :]
     return pts
 
 

@@ -121,6 +121,10 @@ class PedestrianGroupSpec:
     # people walking in a file keep more than the social force's reach apart, or they shove
     # each other out of it.
     spawn_spacing_m: float = 0.6
+    # first: every walker walks the whole route; ahead: it joins the route at the first point
+    # nearer the route's end than its spawn (walkers spread along a lane keep to the lane
+    # without turning back to its first points).
+    route_start: str = "first"
 
 
 @dataclass(frozen=True)
@@ -353,6 +357,7 @@ class _Loader:
             "start_time_s",
             "layout",
             "spawn_spacing_m",
+            "route_start",
         }
         v = self.mapping(v, f, allowed, {"count", "spawn"})
         spawn = self.mapping(v["spawn"], f"{f}.spawn", {"x", "y"}, {"x", "y"})
@@ -380,6 +385,9 @@ class _Loader:
             layout=self.string(v.get("layout", "random"), f"{f}.layout", ("random", "row")),
             spawn_spacing_m=self.number(
                 v.get("spawn_spacing_m", 0.6), f"{f}.spawn_spacing_m", 0.6, 20.0
+            ),
+            route_start=self.string(
+                v.get("route_start", "first"), f"{f}.route_start", ("first", "ahead")
             ),
         )
 

@@ -2,7 +2,7 @@
 controls of the diff-drive robot against the crowd's simulated future.
 
 DWA scores single constant-(v, w) arcs against a scan; with w <= 0.4 rad/s no such arc leaves the
-lane of a robot-blind walker closing at ~2 m/s, so DWA brakes and is walked into (session 6).
+lane of a robot-blind walker closing at ~2 m/s, so DWA brakes and is walked into.
 This teacher sees what the robot cannot (the pedestrians' plans and states: privileged), rolls the
 crowd forward with the simulator's own social-force step, and searches sequences of piecewise-
 constant commands (S-bends, wait-then-go) whose accel-limited unicycle motion keeps clear of

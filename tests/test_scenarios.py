@@ -192,6 +192,23 @@ def test_narrow_ped_files_keep_their_spacing_and_their_side():
             assert len(f) == 4
             d = np.linalg.norm(f[:, None] - f[None], axis=-1) + np.eye(4) * 99
             assert d.min() >= 1.5  # spawn_spacing_m within a file
-            assert np.all(np.abs(f[:, 1]) >= 0.45) and np.all(np.abs(f[:, 1]) <= 0.6)
+            assert np.all(np.abs(f[:, 1]) >= 0.48) and np.all(np.abs(f[:, 1]) <= 0.54)
         assert np.all(p.speed > 1.0) and np.all(p.start_time_s == 0.0)
         assert not p.robot_aware.any()
+
+
+def test_route_start_ahead_joins_the_lane_where_the_walker_stands(tmp_path):
+    text = GOOD + (
+        "pedestrians:\n"
+        "  - {count: 1, spawn: {x: 6.0, y: 0.5}, route: [[10, 0.5], [7, 0.5], [4, 0.5], [1, 0.5]],"
+        " route_start: ahead}\n"
+        "  - {count: 1, spawn: {x: 6.0, y: -0.5}, route: [[10, -0.5], [7, -0.5], [4, -0.5]]}\n"
+    )
+    scenario = load_scenario(_write(tmp_path, text))
+    world = build_world(scenario, lidar=False, depth=False)
+    p = world.sample(0).pedestrians
+    assert p.route_len.tolist() == [2, 3]  # [4, 1] ahead of x = 6; the default walks all three
+    np.testing.assert_allclose(p.routes[0, :2], [[4, 0.5], [1, 0.5]])
+    bad = GOOD + "pedestrians:\n  - {count: 1, spawn: {x: 1, y: 1}, route: [[0, 0]], route_start: mid}\n"
+    with pytest.raises(ScenarioError, match="route_start"):
+        load_scenario(_write(tmp_path, bad, "bad.yaml"))
