@@ -209,6 +209,8 @@ def test_route_start_ahead_joins_the_lane_where_the_walker_stands(tmp_path):
     p = world.sample(0).pedestrians
     assert p.route_len.tolist() == [2, 3]  # [4, 1] ahead of x = 6; the default walks all three
     np.testing.assert_allclose(p.routes[0, :2], [[4, 0.5], [1, 0.5]])
-    bad = GOOD + "pedestrians:\n  - {count: 1, spawn: {x: 1, y: 1}, route: [[0, 0]], route_start: mid}\n"
+    bad = GOOD + (
+        "pedestrians:\n  - {count: 1, spawn: {x: 1, y: 1}, route: [[0, 0]], route_start: mid}\n"
+    )
     with pytest.raises(ScenarioError, match="route_start"):
         load_scenario(_write(tmp_path, bad, "bad.yaml"))
