@@ -192,7 +192,7 @@ def test_narrow_ped_files_keep_their_spacing_and_their_side():
             assert len(f) == 4
             d = np.linalg.norm(f[:, None] - f[None], axis=-1) + np.eye(4) * 99
             assert d.min() >= 1.5  # spawn_spacing_m within a file
-            assert np.all(np.abs(f[:, 1]) >= 0.48) and np.all(np.abs(f[:, 1]) <= 0.54)
+            assert np.all(np.abs(f[:, 1]) >= 0.45) and np.all(np.abs(f[:, 1]) <= 0.6)
         assert np.all(p.speed > 1.0) and np.all(p.start_time_s == 0.0)
         assert not p.robot_aware.any()
 

@@ -17,7 +17,7 @@ SEEDS = range(1000, 1030)  # the Table 1 episodes: --episodes 30 --seed 1000
 
 PINNED = {  # frozen 2026-12-16 (docs/experiments.md: "Table 1 scenes rebuilt and calibrated")
     "narrow-static": "f77bddadad2af9ba00ad0645b6493e76aa1d2ccbed9b7cb030f385aed90bcc78",
-    "narrow-ped": "a1010e3021b89a776776d99477eccef7a753b5bdfef50d0dbe038b728b0b7d94",
+    "narrow-ped": "235c4cff25998fd8eb9d9ec48ded8cf229cb90aedbf85c03812524a481f647a2",
     "occluded-ped": "3f7c31a362ffa0d4edb545a516f716f6330cf7470739e49dec640fd668abdff3",
     "dense-ped": "21f7198f623c104c626e4722e7919006a9066f96e7d6817fc683392388871a16",
 }

@@ -40,8 +40,8 @@ WORLDS: dict[str, dict] = {
     },
     # Narrow-Ped: 1.4 m corridor, 17 m long.
     "narrow_corridor": {"ground": (-2, 17, -1.5, 1.5), "boxes": walls_around(-1, 16, -0.7, 0.7)},
-    # Narrow-Ped: a 2.4 m corridor, 17 m long (two files of walkers leave less than 1.5 m).
-    "lane_corridor": {"ground": (-2, 17, -2, 2), "boxes": walls_around(-1, 16, -1.2, 1.2)},
+    # Narrow-Ped: a 2.2 m corridor, 17 m long (two files of walkers leave less than 1.5 m).
+    "lane_corridor": {"ground": (-2, 17, -2, 2), "boxes": walls_around(-1, 16, -1.1, 1.1)},
     # Occluded-Ped: 2 m corridor with three sharp turns and three 0.9 m pinch points.
     "occluded": {
         "ground": (-2, 18, -2, 13),
