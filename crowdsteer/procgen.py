@@ -389,13 +389,18 @@ class _Builder:
                     route_jitter_m=min(0.5, half))  # fmt: skip
 
 
+def _rects(b: np.ndarray) -> np.ndarray:
+    """Boxes (x0, x1, y0, y1) as geometry.py rectangles (cx, cy, yaw, half_x, half_y)."""
+    return np.column_stack([(b[:, 0] + b[:, 1]) / 2, (b[:, 2] + b[:, 3]) / 2, np.zeros(len(b)),
+                            (b[:, 1] - b[:, 0]) / 2, (b[:, 3] - b[:, 2]) / 2])  # fmt: skip
+
+
 def passage_m(boxes: list[tuple], goal: np.ndarray) -> float:
     """Least passage space (m) between the start (origin) and ``goal`` among ``boxes``."""
     from crowdsteer.lps import least_passage_space
 
     b = np.array(boxes, float)
-    rects = np.column_stack([(b[:, 0] + b[:, 1]) / 2, (b[:, 2] + b[:, 3]) / 2, np.zeros(len(b)),
-                             (b[:, 1] - b[:, 0]) / 2, (b[:, 3] - b[:, 2]) / 2])  # fmt: skip
+    rects = _rects(b)
     bounds = (b[:, 0].min(), b[:, 1].max(), b[:, 2].min(), b[:, 3].max())
     return least_passage_space(rects, np.zeros((0, 3)), np.zeros(2), goal, bounds, 0.05)
 
@@ -465,10 +470,7 @@ def _drop_unplaceable(scene: Scene, seeds: range = range(8)) -> Scene:
     from crowdsteer.sampling import sample_episode
     from crowdsteer.scenario import ScenarioError, load_scenario
 
-    b = np.array(scene.boxes, float)
-    rects = np.column_stack([(b[:, 0] + b[:, 1]) / 2, (b[:, 2] + b[:, 3]) / 2, np.zeros(len(b)),
-                             (b[:, 1] - b[:, 0]) / 2, (b[:, 3] - b[:, 2]) / 2])  # fmt: skip
-    walls = (rects, np.zeros((0, 3)))
+    walls = (_rects(np.array(scene.boxes, float)), np.zeros((0, 3)))
     with tempfile.TemporaryDirectory() as tmp:
         while True:
             scenario = load_scenario(scene.write(tmp))

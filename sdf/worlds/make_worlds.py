@@ -25,6 +25,20 @@ def walls_around(x0: float, x1: float, y0: float, y1: float) -> list[tuple]:
     ]
 
 
+# Occluded-Ped's four legs (2 m wide) joined by three sharp turns: bounds of every wall.
+OCCLUDED_WALLS = [
+    (-1.2, 9.2, -1.2, -1.0),  # south wall of leg A
+    (-1.2, -1.0, -1.0, 1.0),  # west end of leg A
+    (-1.2, 7.0, 1.0, 1.2),  # north wall of leg A
+    (9.0, 9.2, -1.0, 6.0),  # east wall of legs A and B
+    (6.8, 7.0, 1.0, 8.2),  # west wall of leg B
+    (6.8, 15.0, 8.0, 8.2),  # north wall of leg C
+    (9.0, 17.2, 5.8, 6.0),  # south wall of leg C
+    (17.0, 17.2, 6.0, 12.2),  # east wall of legs C and D
+    (14.8, 15.0, 8.0, 12.2),  # west wall of leg D
+    (14.8, 17.2, 12.0, 12.2),  # north end of leg D
+]
+
 WORLDS: dict[str, dict] = {
     # Open 16 m square: empty scene, Circle test.
     "open": {"ground": (-9, 9, -9, 9), "boxes": walls_around(-8, 8, -8, 8)},
@@ -45,17 +59,8 @@ WORLDS: dict[str, dict] = {
     # Occluded-Ped: 2 m corridor with three sharp turns and three 0.9 m pinch points.
     "occluded": {
         "ground": (-2, 18, -2, 13),
-        "boxes": [
-            (-1.2, 9.2, -1.2, -1.0),  # south wall of leg A
-            (-1.2, -1.0, -1.0, 1.0),  # west end of leg A
-            (-1.2, 7.0, 1.0, 1.2),  # north wall of leg A
-            (9.0, 9.2, -1.0, 6.0),  # east wall of legs A and B
-            (6.8, 7.0, 1.0, 8.2),  # west wall of leg B
-            (6.8, 15.0, 8.0, 8.2),  # north wall of leg C
-            (9.0, 17.2, 5.8, 6.0),  # south wall of leg C
-            (17.0, 17.2, 6.0, 12.2),  # east wall of legs C and D
-            (14.8, 15.0, 8.0, 12.2),  # west wall of leg D
-            (14.8, 17.2, 12.0, 12.2),  # north end of leg D
+        "boxes": OCCLUDED_WALLS
+        + [
             (3.8, 4.2, -1.0, 0.1),  # pinch in leg A: 0.9 m gap at y in [0.1, 1.0]
             (7.9, 9.0, 3.3, 3.7),  # pinch in leg B: 0.9 m gap at x in [7.0, 7.9]
             (11.8, 12.2, 6.0, 7.1),  # pinch in leg C: 0.9 m gap at y in [7.1, 8.0]
@@ -65,17 +70,8 @@ WORLDS: dict[str, dict] = {
     # leaves a 0.9 m gap on either side (people pass it keeping right).
     "occluded_pillars": {
         "ground": (-2, 18, -2, 13),
-        "boxes": [
-            (-1.2, 9.2, -1.2, -1.0),  # south wall of leg A
-            (-1.2, -1.0, -1.0, 1.0),  # west end of leg A
-            (-1.2, 7.0, 1.0, 1.2),  # north wall of leg A
-            (9.0, 9.2, -1.0, 6.0),  # east wall of legs A and B
-            (6.8, 7.0, 1.0, 8.2),  # west wall of leg B
-            (6.8, 15.0, 8.0, 8.2),  # north wall of leg C
-            (9.0, 17.2, 5.8, 6.0),  # south wall of leg C
-            (17.0, 17.2, 6.0, 12.2),  # east wall of legs C and D
-            (14.8, 15.0, 8.0, 12.2),  # west wall of leg D
-            (14.8, 17.2, 12.0, 12.2),  # north end of leg D
+        "boxes": OCCLUDED_WALLS
+        + [
             (3.8, 4.2, -0.1, 0.1),  # pillar in leg A: 0.9 m gaps at y in [-1, -0.1], [0.1, 1]
             (7.9, 8.1, 3.3, 3.7),  # pillar in leg B: 0.9 m gaps at x in [7, 7.9], [8.1, 9]
             (11.8, 12.2, 6.9, 7.1),  # pillar in leg C: 0.9 m gaps at y in [6, 6.9], [7.1, 8]
