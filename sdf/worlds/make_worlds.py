@@ -104,7 +104,7 @@ WORLDS: dict[str, dict] = {
             (16.8, 17.2, 0.8, 1.5),
         ],
     },
-    # Training crowds (session 8, the teacher's scene): a 4.5 m corridor, 22 m long; narrower and
+    # Training crowds (the teacher's scene, 2026-12-15): a 4.5 m corridor, 22 m long; narrower and
     # longer than Dense-Ped's 6 m x 19 m, walkers scattered rather than in ranks.
     "train_crowd": {"ground": (-2, 22, -3.25, 3.25), "boxes": walls_around(-1, 21, -2.25, 2.25)},
     # Training stage 3: a 2.5 m corridor with two sharp turns (not the test layout).
