@@ -8,7 +8,7 @@ import sys
 import time
 from pathlib import Path
 
-from crowdsteer.scenario import ScenarioError
+from crowdsteer.scenario import ScenarioError, expand_scenarios
 from crowdsteer.trajectories import TrajectoryError
 
 USER_ERRORS: tuple[type[Exception], ...] = (ScenarioError, TrajectoryError)
@@ -137,24 +137,6 @@ def _parse_list(text: str, what: str) -> list[str]:
     return items
 
 
-def _expand_scenarios(names: list[str]) -> list[str]:
-    """Shipped-scenario patterns (``val-*``: the validation suite) expanded, in name order."""
-    from fnmatch import fnmatchcase
-
-    from crowdsteer.scenario import list_scenarios
-
-    out: list[str] = []
-    for n in names:
-        if "*" not in n:
-            out.append(n)
-            continue
-        hits = sorted(s for s in list_scenarios() if fnmatchcase(s, n))
-        if not hits:
-            raise ScenarioError(n, "--scenarios", "no shipped scenario matches this pattern")
-        out += [h for h in hits if h not in out]
-    return out
-
-
 def _check_teacher(method: str, scenarios: list) -> None:
     """The privileged teacher runs only where it can forecast the crowd (ScenarioError)."""
     if method == "teacher":
@@ -178,7 +160,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         scenarios = _parse_list(
             args.scenarios or "narrow-static,narrow-ped,occluded-ped,dense-ped", "scenarios"
         )
-    scenarios = _expand_scenarios(scenarios)
+    scenarios = expand_scenarios(scenarios)
     if args.episodes < 1:
         raise ValueError("--episodes must be >= 1")
     checkpoints = {}

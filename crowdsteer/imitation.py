@@ -91,9 +91,9 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
 
 def behaviour_cloning(
     model, obs: dict[str, torch.Tensor], actions: torch.Tensor, epochs: int, lr: float,
-    minibatch: int, seed: int,
+    minibatch: int, seed: int, space: str = "action",
 ) -> list[float]:  # fmt: skip
-    """Fit the policy mean to expert ``actions`` (MSE in units of the action limits)."""
+    """Fit the policy mean to expert ``actions`` (``ppo.bc_loss`` in ``space``)."""
     from crowdsteer.ppo import bc_loss, channels_last_obs, take_obs
 
     gen = torch.Generator().manual_seed(seed)
@@ -107,7 +107,7 @@ def behaviour_cloning(
         total = 0.0
         for s in range(0, n, minibatch):
             idx = perm[s : s + minibatch]
-            loss = bc_loss(model, take_obs(obs, idx), actions[idx])
+            loss = bc_loss(model, take_obs(obs, idx), actions[idx], space)
             opt.zero_grad(set_to_none=True)
             loss.backward()
             opt.step()

@@ -134,9 +134,13 @@ class ActorCritic(nn.Module):
         nn.init.orthogonal_(self.value_head.weight, 1.0)
         nn.init.zeros_(self.value_head.bias)
 
+    def pre_squash(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
+        """The mean head's output (B, 2) before the sigmoid (v) and tanh (w)."""
+        return self.mean_head(self.actor(obs))
+
     def mean(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """Action mean (B, 2) in command units (m/s, rad/s)."""
-        raw = self.mean_head(self.actor(obs))
+        raw = self.pre_squash(obs)
         mean = torch.stack([torch.sigmoid(raw[:, 0]), torch.tanh(raw[:, 1])], dim=-1)
         return mean * self.action_scale
 

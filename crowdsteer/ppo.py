@@ -41,6 +41,19 @@ class PPOConfig:
     # iteration. 0 (default) is the paper's objective alone.
     bc_coef: float = 0.0
     bc_decay: float = 1.0
+    # Online expert labels (DAgger inside PPO): every label_every-th step of each robot's stream
+    # is labelled by the expert of ``pretrain`` (its settings there) at collection time, and each
+    # actor step adds label_coef * label_decay**iteration x bc_loss on the minibatch's labelled
+    # samples. 0 (default): off. The labels come from the states the current policy visits, so no
+    # aggregate has to be stored: the run's state stays the weights and counters.
+    label_every: int = 0
+    label_coef: float = 0.0
+    label_decay: float = 1.0
+    # Where imitation losses compare: "action" (MSE in units of the limits) or "presquash" (Huber
+    # on the head's output against logit / atanh of the label clipped inside the range: labels at
+    # v_max, which the sigmoid never reaches, otherwise saturate the head and starve the rare
+    # slow-down labels of gradient).
+    bc_space: str = "action"
 
 
 def gae(
@@ -129,6 +142,7 @@ class Batch:
     means: torch.Tensor
     advantages: torch.Tensor
     returns: torch.Tensor
+    expert: torch.Tensor | None = None  # (N, 2) online expert labels, NaN where unlabelled
 
     def __len__(self) -> int:
         return int(self.actions.shape[0])
@@ -179,10 +193,31 @@ def take_obs(obs: dict[str, torch.Tensor], idx: torch.Tensor) -> dict[str, torch
     return out
 
 
-def bc_loss(model, obs: dict[str, torch.Tensor], actions: torch.Tensor) -> torch.Tensor:
-    """Mean squared error of the policy mean against expert ``actions``, in units of the action
-    limits (so v and w errors weigh alike)."""
-    pred = model.mean(obs_to_float(obs))
+BC_SPACES = ("action", "presquash")
+PRESQUASH_CLIP = 0.95  # labels are moved inside (1 - c, c) of v's and (-c, c) of w's range
+
+
+def presquash_targets(actions: torch.Tensor, scale: torch.Tensor) -> torch.Tensor:
+    """Expert actions (N, 2) in m/s, rad/s -> the mean head's outputs that produce them, after
+    clipping into the open range (logit for v's sigmoid, atanh for w's tanh)."""
+    c = PRESQUASH_CLIP
+    u = actions / scale
+    v = u[:, 0].clamp(1.0 - c, c)
+    w = u[:, 1].clamp(-c, c)
+    return torch.stack([torch.logit(v), torch.atanh(w)], dim=-1)
+
+
+def bc_loss(
+    model, obs: dict[str, torch.Tensor], actions: torch.Tensor, space: str = "action"
+) -> torch.Tensor:
+    """Imitation loss of the policy mean against expert ``actions``: ``action``, MSE in units of
+    the action limits (so v and w errors weigh alike); ``presquash``, Huber (delta 1) between the
+    head's output and :func:`presquash_targets`."""
+    x = obs_to_float(obs)
+    if space == "presquash":
+        target = presquash_targets(actions, model.action_scale)
+        return torch.nn.functional.smooth_l1_loss(model.pre_squash(x), target)
+    pred = model.mean(x)
     return (((pred - actions) / model.action_scale) ** 2).mean()
 
 
@@ -196,6 +231,7 @@ def ppo_update(
     train_actor: bool = True,
     demos: tuple[dict[str, torch.Tensor], torch.Tensor] | None = None,
     bc_weight: float = 0.0,
+    label_weight: float = 0.0,
 ) -> tuple[dict[str, float], float]:
     """``cfg.epochs`` passes of minibatch SGD; returns (statistics, new beta).
 
@@ -203,7 +239,9 @@ def ppo_update(
     carry no gradient and beta is left as it is): a critic warm-up after behaviour cloning, so
     that the first policy steps follow advantages of a fitted baseline rather than of random
     value weights. ``demos`` (observations, expert actions) with ``bc_weight`` > 0 add
-    ``bc_weight`` x :func:`bc_loss` on a random demonstration minibatch to every actor step.
+    ``bc_weight`` x :func:`bc_loss` on a random demonstration minibatch to every actor step;
+    ``label_weight`` > 0 adds ``label_weight`` x :func:`bc_loss` on the minibatch's samples that
+    carry an online expert label (``batch.expert``).
     """
     n = len(batch)
     adv = batch.advantages
@@ -212,8 +250,12 @@ def ppo_update(
     with torch.no_grad():
         std_old = model.std().detach()
     stats = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "kl": 0.0, "clip_frac": 0.0,
-             "bc_loss": 0.0}  # fmt: skip
+             "bc_loss": 0.0, "label_loss": 0.0, "labelled_frac": 0.0}  # fmt: skip
     use_bc = train_actor and demos is not None and bc_weight > 0.0
+    labelled = None
+    if train_actor and label_weight > 0.0 and batch.expert is not None:
+        labelled = torch.isfinite(batch.expert).all(dim=1)
+        stats["labelled_frac"] = float(labelled.float().mean()) if n else 0.0
     all_obs = channels_last_obs(batch.obs)
     if use_bc:
         demos = (channels_last_obs(demos[0]), demos[1])
@@ -240,9 +282,15 @@ def ppo_update(
             if use_bc:
                 d_obs, d_act = demos
                 j = torch.randint(len(d_act), (len(idx),), generator=generator)
-                bc = bc_loss(model, take_obs(d_obs, j), d_act[j])
+                bc = bc_loss(model, take_obs(d_obs, j), d_act[j], cfg.bc_space)
                 loss = loss + bc_weight * bc
                 stats["bc_loss"] += bc.item()
+            if labelled is not None:
+                lab = idx[labelled[idx]]
+                if len(lab):
+                    lb = bc_loss(model, take_obs(all_obs, lab), batch.expert[lab], cfg.bc_space)
+                    loss = loss + label_weight * lb
+                    stats["label_loss"] += lb.item()
             optimizer.zero_grad(set_to_none=True)
             loss.backward()
             # Clipped separately: the value gradients must not shrink the policy's.
@@ -255,7 +303,7 @@ def ppo_update(
             stats["kl"] += kl.mean().item()
             stats["clip_frac"] += float(((ratio - 1).abs() > cfg.clip).float().mean())
             count += 1
-    stats = {k: v / max(count, 1) for k, v in stats.items()}
+    stats = {k: v if k == "labelled_frac" else v / max(count, 1) for k, v in stats.items()}
     if cfg.objective == "kl" and train_actor:
         beta = adapt_beta(beta, stats["kl"], cfg.kl_target)
     stats["beta"] = beta

@@ -52,6 +52,7 @@ class WorkerTask:
     expert_prob: float = 1.0  # demo: chance a robot-step executes the expert, else the policy
     expert: str = "dwa"  # demo: "dwa", "teacher" (crowdsteer/teacher.py) or "mixed"
     teacher: TeacherConfig | None = None  # demo: the teacher's settings (None: its defaults)
+    label_every: int = 0  # ppo: every k-th step of an episode also gets the teacher's label
 
 
 def task_seed(task: WorkerTask) -> int:
@@ -84,6 +85,7 @@ class _Stream:
     def __init__(self):
         self.obs: list[dict[str, np.ndarray]] = []
         self.actions, self.logp, self.means, self.rewards = [], [], [], []
+        self.expert: list[np.ndarray] = []
         self.terms = {k: 0.0 for k in TERMS}
         self.terminated = False
 
@@ -106,6 +108,14 @@ class RolloutWorker:
         self.model.eval()
         self.keys = self.model.input_keys
         self._mean = per_step_actor(self.model, torch_threads)
+        self._teachers: dict[int, object] = {}  # core index -> Teacher, for online labels
+
+    def _labeller(self, k: int, task: WorkerTask):
+        from crowdsteer.teacher import Teacher, TeacherConfig
+
+        if k not in self._teachers:
+            self._teachers[k] = Teacher(self.cores[k], task.teacher or TeacherConfig())
+        return self._teachers[k]
 
     def _flush(
         self, s: _Stream, last_obs: dict[str, np.ndarray] | None, task: WorkerTask, out: dict
@@ -128,6 +138,7 @@ class RolloutWorker:
         out["means"].extend(s.means)
         out["advantages"].extend(adv.tolist())
         out["returns"].extend(ret.tolist())
+        out.setdefault("expert", []).extend(s.expert)
 
     def collect(self, state_dict: dict, task: WorkerTask) -> dict:
         """Samples and episode statistics for ``task`` with weights ``state_dict``."""
@@ -143,18 +154,30 @@ class RolloutWorker:
         gen = torch.Generator().manual_seed(task_seed(task))
         rng = np.random.default_rng(task_seed(task))
         out: dict = {
-            k: [] for k in ("obs", "actions", "log_probs", "means", "advantages", "returns")
+            k: []
+            for k in ("obs", "actions", "log_probs", "means", "advantages", "returns", "expert")
         }
         episodes: list[dict] = []
         collected = 0
         sim_steps = 0
+        unlabelled = np.full(2, np.nan, np.float32)
         while collected < task.steps:
-            core = self.cores[int(rng.integers(len(self.cores)))]
+            k_core = int(rng.integers(len(self.cores)))
+            core = self.cores[k_core]
             seed = int(rng.integers(2**31 - 1))
             obs = core.reset(seed)
             streams = [_Stream() for _ in range(core.num_robots)]
+            teacher = self._labeller(k_core, task) if task.label_every > 0 else None
+            t_ep = 0
             while not core.all_done and collected < task.steps:
                 active = np.flatnonzero(~core.done)
+                labels = None
+                if teacher is not None:
+                    if t_ep % task.label_every == 0:
+                        labels = teacher.commands().astype(np.float32)
+                    elif not teacher.cfg.constant_velocity:
+                        teacher.predict_crowd()  # keeps its forecast cache one step behind
+                t_ep += 1
                 with torch.no_grad():
                     x = stack_obs([obs[i] for i in active], self.keys)
                     mean = self._mean(x)
@@ -171,6 +194,7 @@ class RolloutWorker:
                     s.actions.append(act[j].numpy())
                     s.logp.append(float(logp[j]))
                     s.means.append(mean[j].numpy())
+                    s.expert.append(labels[i] if labels is not None else unlabelled)
                     s.rewards.append(float(rew[i]))
                     for k, v in infos[i]["reward_terms"].items():
                         s.terms[k] += v
@@ -230,4 +254,5 @@ def _pack(out: dict, keys) -> dict:
         "means": np.array(out["means"], np.float32).reshape(n, 2),
         "advantages": np.array(out["advantages"], np.float32),
         "returns": np.array(out["returns"], np.float32),
+        "expert": np.array(out.get("expert") or np.full((n, 2), np.nan), np.float32).reshape(n, 2),
     }

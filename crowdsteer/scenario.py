@@ -174,6 +174,24 @@ def list_scenarios() -> dict[str, str]:
     return out
 
 
+def expand_scenarios(names: list[str]) -> list[str]:
+    """Shipped-scenario patterns (``val-*``: the validation suite) expanded, in name order;
+    names without ``*`` pass through unchanged."""
+    from fnmatch import fnmatchcase
+
+    shipped = sorted(p.stem for p in scenario_dir().glob("*.yaml"))
+    out: list[str] = []
+    for n in names:
+        if "*" not in n:
+            out.append(n)
+            continue
+        hits = [s for s in shipped if fnmatchcase(s, n)]
+        if not hits:
+            raise ScenarioError(n, "--scenarios", "no shipped scenario matches this pattern")
+        out += [h for h in hits if h not in out]
+    return out
+
+
 def resolve_scenario(name_or_path: str) -> Path:
     """A shipped scenario's name or a path to a scenario file."""
     p = Path(name_or_path)

@@ -45,6 +45,10 @@ class TeacherConfig:
     comfort_weight: float = 1.0  # metres of progress per metre of intrusion
     heading_weight: float = 0.3
     hit_cost: float = 100.0
+    # Near-ties between swerving left and right flip the label from one step to the next, and a
+    # regression averages the two: this cost (m per full w range) of a first command's turn rate
+    # away from the robot's current one keeps the teacher on the side it has started to take.
+    turn_change_weight: float = 0.0
     # Less privilege, so that labels depend more on what a student's three frames can tell:
     # plan only against the walkers the lidar reaches now (in range, in the field of view, not
     # hidden behind a nearer hit), and/or extrapolate walkers at their current velocity instead of
@@ -217,6 +221,10 @@ def plan_command(
         # Ties (the ramp makes several first commands end alike): prefer faster, then straighter,
         # so the label a student learns is not an artefact of the command order.
         cost = cost + 1e-3 * (1.0 - first[:, 0] / limits.v_max + np.abs(first[:, 1]) / limits.w_max)
+        if cfg.turn_change_weight:
+            cost = cost + cfg.turn_change_weight * np.abs(first[:, 1] - state[4]) / (
+                2.0 * limits.w_max
+            )
         keep = _prune(cost, first_id, cfg.beam, cfg.per_first)
         nodes, first, first_id, hit_at = nodes[keep], first[keep], first_id[keep], hit_at[keep]
         reach_at, discomfort = reach_at[keep], discomfort[keep]

@@ -49,9 +49,11 @@ def merge_results(results: list[dict]) -> Batch:
         return torch.from_numpy(np.concatenate([r[name] for r in parts]))
 
     obs = {k: torch.from_numpy(np.concatenate([r["obs"][k] for r in parts])) for k in keys}
+    expert = cat("expert") if all("expert" in r for r in parts) else None
     return Batch(
-        obs, cat("actions"), cat("log_probs"), cat("means"), cat("advantages"), cat("returns")
-    )
+        obs, cat("actions"), cat("log_probs"), cat("means"), cat("advantages"), cat("returns"),
+        expert,
+    )  # fmt: skip
 
 
 def episode_stats(episodes: list[dict]) -> dict[str, float]:
@@ -101,7 +103,7 @@ class Trainer:
         self.ckpt_dir = self.out / "checkpoints"
         self.latest = self.ckpt_dir / "latest.pt"
         torch.manual_seed(cfg.seed)
-        first = load_scenario(cfg.stages[0].scenarios[0])
+        first = _first_scenario(cfg)
         ls, ds, lim = first.sensors.lidar, first.sensors.depth, first.limits
         self.net_info = {
             "num_beams": ls.num_beams,
@@ -125,6 +127,7 @@ class Trainer:
         self.demos: tuple[dict, torch.Tensor] | None = None  # kept for ppo.bc_coef > 0
         self.demos_path = self.ckpt_dir / "demos.pt"
         self.pretrain_info: dict = {}  # per cloning/DAgger round: samples, goal rate, losses
+        self.validation: list[dict] = []  # one row per validation run
         if resume:
             self._resume()
         elif cfg.init_checkpoint:
@@ -145,6 +148,7 @@ class Trainer:
             "torch_rng": torch.get_rng_state(),
             "worker_restarts": self.worker_restarts,
             "pretrain_info": self.pretrain_info,
+            "validation": self.validation,
         }
 
     def _resume(self) -> None:
@@ -167,6 +171,7 @@ class Trainer:
         self.history = list(data["history"])
         self.worker_restarts = int(data.get("worker_restarts", 0))
         self.pretrain_info = dict(data.get("pretrain_info", {}))
+        self.validation = list(data.get("validation", []))
         torch.set_rng_state(data["torch_rng"])
         if self.cfg.ppo.bc_coef > 0 and self.counters.get("pretrained"):
             d = load_tensors(self.demos_path)
@@ -184,8 +189,11 @@ class Trainer:
         per = -(-stage.steps_per_iteration // nw)
         it = self.counters["iteration"]
         tasks = [
-            WorkerTask(it, w, per, cfg.seed, cfg.ppo.gamma, cfg.ppo.gae_lambda) for w in range(nw)
-        ]
+            WorkerTask(it, w, per, cfg.seed, cfg.ppo.gamma, cfg.ppo.gae_lambda,
+                       teacher=teacher_config(cfg) if cfg.ppo.label_every else None,
+                       label_every=cfg.ppo.label_every)
+            for w in range(nw)
+        ]  # fmt: skip
         state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}
         t0 = time.perf_counter()
         results = pool.run(state, tasks)
@@ -196,12 +204,15 @@ class Trainer:
         critic_only = pre.steps > 0 and it < pre.value_iterations
         use_bc = self.demos is not None and not critic_only
         bc_weight = cfg.ppo.bc_coef * cfg.ppo.bc_decay**it if use_bc else 0.0
+        label_weight = cfg.ppo.label_coef * cfg.ppo.label_decay**it if cfg.ppo.label_every else 0.0
         self.model.train()
         stats, self.beta = ppo_update(
             self.model, self.optimizer, batch, cfg.ppo, self.beta, gen,
             train_actor=not critic_only, demos=self.demos, bc_weight=bc_weight,
+            label_weight=label_weight,
         )  # fmt: skip
         stats["bc_weight"] = bc_weight
+        stats["label_weight"] = label_weight
         self.model.eval()
         t2 = time.perf_counter()
         n = len(batch)
@@ -259,9 +270,10 @@ class Trainer:
                 if self.counters["stage_iteration"] >= stage.iterations:
                     self._next_stage(k)
                     continue
+                block = self._block(stage)
                 env_cfgs = [
                     EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=cfg.reward)
-                    for s in stage.scenarios
+                    for s in [*stage.scenarios, *self._generated_scenes(k, stage)]
                 ]
                 pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
                 self._restarts_before = self.worker_restarts
@@ -269,6 +281,8 @@ class Trainer:
                     while self.counters["stage_iteration"] < stage.iterations:
                         if stop_after is not None and done_here >= stop_after:
                             break
+                        if self._block(stage) != block:
+                            break  # the next block of generated scenes: a new pool
                         row = self.iteration(pool, k)
                         done_here += 1
                         self._log(writer, row)
@@ -282,11 +296,15 @@ class Trainer:
                         done = self.counters["stage_iteration"] >= stage.iterations
                         if done or self.counters["iteration"] % cfg.checkpoint_every == 0:
                             self.save(f"stage{k}-{stage.name}" if done else None)
+                        if self._validation_due():
+                            self.validate(writer)
                 finally:
                     pool.close()
                 if self.counters["stage_iteration"] < stage.iterations:
-                    self.save()  # stopped early (stop_after): resume continues from here
-                    break
+                    if stop_after is not None and done_here >= stop_after:
+                        self.save()  # stopped early (stop_after): resume continues from here
+                        break
+                    continue
                 self._next_stage(k)
         finally:
             bar.close()
@@ -301,10 +319,12 @@ class Trainer:
         The aggregate and the weights are checkpointed after the cloning and after every round,
         so a killed run resumes at the next round (``counters["dagger_round"]``)."""
         from crowdsteer.imitation import behaviour_cloning
-        from crowdsteer.teacher import TeacherConfig
 
         cfg, pre = self.cfg, self.cfg.pretrain
-        scenarios = pre.scenarios or cfg.stages[0].scenarios
+        scenarios = pre.scenarios or [
+            *cfg.stages[0].scenarios,
+            *self._generated_scenes(0, cfg.stages[0]),
+        ]
         # The teacher passes walkers closer than r_c's 0.3 m (contact is the test's collision):
         # its episodes run on to the monitor's outcome so its samples cover the whole pass.
         env_cfgs = [
@@ -312,10 +332,7 @@ class Trainer:
                       terminate_on_r_c=pre.expert == "dwa")
             for s in scenarios
         ]  # fmt: skip
-        teacher = TeacherConfig(
-            ped_margin_m=pre.teacher_margin_m, wall_margin_m=pre.teacher_wall_margin_m,
-            sensed_only=pre.teacher_sensed_only,
-        )  # fmt: skip
+        teacher = teacher_config(cfg)
         t0 = time.perf_counter()
         info = dict(self.pretrain_info)
         pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
@@ -346,7 +363,7 @@ class Trainer:
                 epochs = pre.epochs if rnd < 0 else pre.dagger_epochs
                 losses = behaviour_cloning(
                     self.model, data["obs"], data["actions"], epochs, pre.lr, pre.minibatch,
-                    cfg.seed + rnd + 1,
+                    cfg.seed + rnd + 1, cfg.ppo.bc_space,
                 )  # fmt: skip
                 episodes = [e for r in results for e in r["episodes"]]
                 goal = sum(e["outcome"] == "goal" for e in episodes) / max(len(episodes), 1)
@@ -383,6 +400,74 @@ class Trainer:
         self.save()
         copy_atomic(self.latest, self.ckpt_dir / "pretrained.pt")
 
+    # -- generated scenes and validation -------------------------------------------------------
+    def _block(self, stage) -> int:
+        g = stage.generated
+        return self.counters["stage_iteration"] // g.refresh_every if g and g.refresh_every else 0
+
+    def _generated_scenes(self, k: int, stage) -> list[str]:
+        """Scenario files of the stage's current block of generated scenes (written into
+        ``OUT/scenes/`` once; the same seeds always give the same files)."""
+        from crowdsteer.procgen import PRESETS, generate
+
+        g = stage.generated
+        if g is None:
+            return []
+        folder = self.out / "scenes" / f"stage{k}-block{self._block(stage)}"
+        paths = []
+        for seed in g.seeds(self.counters["stage_iteration"]):
+            name = f"gen-{g.preset}-{seed}"
+            path = folder / f"{name}.yaml"
+            if not path.is_file():
+                path = generate(seed, PRESETS[g.preset], name=name).write(folder)
+            paths.append(str(path))
+        return paths
+
+    def _validation_due(self) -> bool:
+        every = self.cfg.validation.every
+        return bool(every) and self.counters["iteration"] % every == 0
+
+    def validate(self, writer=None) -> dict:
+        """Evaluate the current weights on the validation scenes; keeps ``best.pt``."""
+        from crowdsteer.evaluate import evaluate
+
+        v, it = self.cfg.validation, self.counters["iteration"]
+        self.save()
+        snap = self.ckpt_dir / f"val-{it:06d}.pt"
+        copy_atomic(self.latest, snap)
+        t0 = time.perf_counter()
+        summary = evaluate(
+            [f"policy:{snap}"], list(v.scenarios), v.episodes, v.seed,
+            self.out / "validation" / f"it{it:06d}", workers=max(1, self.cfg.workers),
+            replays=False, progress=False,
+        )  # fmt: skip
+        per = {s: summary[f"policy:{snap}"][s]["success_rate"]["mean"] for s in v.scenarios}
+        cats: dict[str, list[float]] = {}
+        for s, x in per.items():
+            cats.setdefault(s.rsplit("-", 1)[0] if s.startswith("val-") else s, []).append(x)
+        row = {
+            "iteration": it,
+            "env_steps": self.counters["env_steps"],
+            "success": float(np.mean(list(per.values()))),
+            **{f"success/{c}": float(np.mean(xs)) for c, xs in sorted(cats.items())},
+            "seconds": time.perf_counter() - t0,
+        }
+        self.validation.append(row)
+        best = max((r["success"] for r in self.validation[:-1]), default=-1.0)
+        if row["success"] > best:
+            copy_atomic(snap, self.ckpt_dir / "best.pt")
+            self.counters["best_validation_iteration"] = it
+        snap.unlink(missing_ok=True)
+        self.save()
+        if writer is not None:
+            for key, value in row.items():
+                if key.startswith("success"):
+                    writer.add_scalar(f"validation/{key}", value, it)
+            writer.flush()
+        if not self.quiet:
+            print(f"validation at iteration {it}: {row}")
+        return row
+
     def _next_stage(self, k: int) -> None:
         self.counters["stage"] = k + 1
         self.counters["stage_iteration"] = 0
@@ -404,10 +489,46 @@ class Trainer:
             for h in self.history:
                 w.writerow({k: h.get(k) for k in keys})
         write_reward_curve(self.history, self.out / "reward_curve.png", f"{self.cfg.method} PPO")
+        if self.validation:
+            keys = sorted(
+                {k for r in self.validation for k in r}, key=lambda k: (k != "iteration", k)
+            )
+            with open(self.out / "validation.csv", "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=keys)
+                w.writeheader()
+                w.writerows(self.validation)
+
+
+def _first_scenario(cfg: TrainConfig):
+    """The scene whose sensors and limits size the network: the first stage's first scenario,
+    or its first generated scene."""
+    import tempfile
+
+    from crowdsteer.procgen import PRESETS, generate
+
+    stage = cfg.stages[0]
+    if stage.scenarios:
+        return load_scenario(stage.scenarios[0])
+    g = stage.generated
+    with tempfile.TemporaryDirectory() as tmp:
+        return load_scenario(generate(g.seed, PRESETS[g.preset], name="first").write(tmp))
+
+
+def teacher_config(cfg: TrainConfig):
+    """The teacher's settings from a config's ``pretrain`` block (demonstrations and labels)."""
+    from crowdsteer.teacher import TeacherConfig
+
+    pre = cfg.pretrain
+    return TeacherConfig(
+        ped_margin_m=pre.teacher_margin_m, wall_margin_m=pre.teacher_wall_margin_m,
+        sensed_only=pre.teacher_sensed_only, constant_velocity=pre.teacher_constant_velocity,
+        turn_change_weight=pre.teacher_turn_change_weight,
+    )  # fmt: skip
 
 
 PPO_STATS = ("policy_loss", "value_loss", "entropy", "kl", "beta", "clip_frac", "bc_loss",
-             "bc_weight", "log_std_v", "log_std_w")  # fmt: skip
+             "bc_weight", "log_std_v", "log_std_w", "label_loss", "label_weight",
+             "labelled_frac")  # fmt: skip
 
 
 def _tb_name(key: str) -> str:

@@ -13,9 +13,9 @@ from typing import Any
 import yaml
 
 from crowdsteer.networks import METHODS
-from crowdsteer.ppo import PPOConfig
+from crowdsteer.ppo import BC_SPACES, PPOConfig
 from crowdsteer.reward import RewardConfig
-from crowdsteer.scenario import ScenarioError, _Loader, resolve_scenario
+from crowdsteer.scenario import ScenarioError, _Loader, expand_scenarios, resolve_scenario
 
 CONFIG_DIR = Path(__file__).resolve().parent / "configs"
 
@@ -25,11 +25,42 @@ class ConfigError(ScenarioError):
 
 
 @dataclass(frozen=True)
+class GeneratedScenes:
+    """Procedurally generated training scenes (crowdsteer/procgen.py) for a stage: ``count``
+    scenes of ``preset`` from generator seed ``seed`` on, replaced by the next ``count`` seeds
+    every ``refresh_every`` iterations (0: never), so that a long stage keeps meeting new worlds.
+    Seeds stay below ``procgen.VALIDATION_SEED`` (the validation suite's)."""
+
+    preset: str = "train"
+    count: int = 16
+    seed: int = 0
+    refresh_every: int = 0
+
+    def seeds(self, stage_iteration: int) -> range:
+        block = stage_iteration // self.refresh_every if self.refresh_every else 0
+        first = self.seed + block * self.count
+        return range(first, first + self.count)
+
+
+@dataclass(frozen=True)
 class StageConfig:
     name: str
     scenarios: tuple[str, ...]  # episodes are drawn from these, one diagram each per worker
     iterations: int
     steps_per_iteration: int = 2048  # samples (robot-steps) per iteration, over all workers
+    generated: GeneratedScenes | None = None  # drawn alongside ``scenarios``
+
+
+@dataclass(frozen=True)
+class ValidationConfig:
+    """Evaluation of the current policy on held-out scenes during training (model selection):
+    every ``every`` iterations (0: never), ``episodes`` per scene from ``seed``; the best mean
+    success so far is kept as ``checkpoints/best.pt``."""
+
+    every: int = 0
+    scenarios: tuple[str, ...] = ("val-*",)
+    episodes: int = 2
+    seed: int = 7000
 
 
 @dataclass(frozen=True)
@@ -60,6 +91,8 @@ class PretrainConfig:
     teacher_margin_m: float = 0.02  # the teacher's clearance kept to walkers (m)
     teacher_wall_margin_m: float = 0.01  # and to walls (m)
     teacher_sensed_only: bool = False  # the teacher plans only against walkers the lidar sees now
+    teacher_constant_velocity: bool = False  # and extrapolates them at their current velocity
+    teacher_turn_change_weight: float = 0.0  # tie-break toward its current turn (teacher.py)
 
 
 @dataclass(frozen=True)
@@ -74,12 +107,14 @@ class TrainConfig:
     reward: RewardConfig = field(default_factory=RewardConfig)
     init_checkpoint: str | None = None  # start the first stage from these weights
     pretrain: PretrainConfig = field(default_factory=PretrainConfig)
+    validation: ValidationConfig = field(default_factory=ValidationConfig)
     source: str = ""
 
     def to_dict(self) -> dict:
         d = asdict(self)
         d["stages"] = [asdict(s) | {"scenarios": list(s.scenarios)} for s in self.stages]
         d["pretrain"]["scenarios"] = list(self.pretrain.scenarios)
+        d["validation"]["scenarios"] = list(self.validation.scenarios)
         return d
 
     @property
@@ -101,7 +136,8 @@ def resolve_config(name_or_path: str | Path) -> Path:
 
 
 EXPERTS = ("dwa", "teacher", "mixed")
-_ZERO_OK = {"value_iterations", "dagger_rounds"}  # integer fields for which 0 (off) is valid
+# integer fields for which 0 (off) is valid
+_ZERO_OK = {"value_iterations", "dagger_rounds", "label_every", "refresh_every", "every", "seed"}
 
 
 def _flat(ld: _Loader, cls, v: Any, f: str):
@@ -155,14 +191,18 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     for i, s in enumerate(raw["stages"]):
         f = f"stages[{i}]"
         s = ld.mapping(
-            s, f, {"name", "scenarios", "iterations", "steps_per_iteration"},
-            {"name", "scenarios", "iterations"},
+            s, f, {"name", "scenarios", "iterations", "steps_per_iteration", "generated"},
+            {"name", "iterations"},
         )  # fmt: skip
-        scen = s["scenarios"]
+        scen = s.get("scenarios", [])
         if isinstance(scen, str):
             scen = [scen]
-        if not scen:
-            raise ConfigError(src, f"{f}.scenarios", "expected a scenario name or a list of them")
+        gen = None
+        if "generated" in s:
+            gen = _generated(ld, src, s["generated"], f"{f}.generated")
+        if not scen and gen is None:
+            raise ConfigError(src, f"{f}.scenarios", "expected a scenario name or a list of them "
+                              "(or a 'generated' block)")  # fmt: skip
         _scenario_names(ld, src, scen, f"{f}.scenarios")
         stages.append(
             StageConfig(
@@ -172,6 +212,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
                 ld.integer(
                     s.get("steps_per_iteration", 2048), f"{f}.steps_per_iteration", 1, 10**7
                 ),
+                gen,
             )
         )
     ppo = _flat(ld, PPOConfig, raw.get("ppo", {}), "ppo")
@@ -193,6 +234,23 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
             raise ConfigError(src, f"pretrain.{f}", f"must be in [0, 1] m, got {getattr(pre, f)}")
     if not 0.0 <= pre.dagger_beta <= 1.0:
         raise ConfigError(src, "pretrain.dagger_beta", f"must be in [0, 1], got {pre.dagger_beta}")
+    if ppo.bc_space not in BC_SPACES:
+        raise ConfigError(src, "ppo.bc_space", f"must be one of {BC_SPACES}, got {ppo.bc_space!r}")
+    if ppo.label_every and pre.expert != "teacher":
+        raise ConfigError(src, "ppo.label_every", "online labels come from the teacher: set "
+                          "pretrain.expert: teacher")  # fmt: skip
+    val_raw = ld.mapping(raw.get("validation", {}), "validation",
+                         {x.name for x in fields(ValidationConfig)})  # fmt: skip
+    val_scen = val_raw.pop("scenarios", ["val-*"])
+    if isinstance(val_scen, str):
+        val_scen = [val_scen]
+    try:
+        val_scen = expand_scenarios(list(val_scen))
+    except ScenarioError as exc:
+        raise ConfigError(src, "validation.scenarios", exc.reason) from None
+    _scenario_names(ld, src, val_scen, "validation.scenarios")
+    val = ValidationConfig(**{**asdict(_flat(ld, ValidationConfig, val_raw, "validation")),
+                              "scenarios": tuple(val_scen)})  # fmt: skip
     if pre.dagger_rounds and not pre.steps:
         raise ConfigError(src, "pretrain.dagger_rounds", "needs pretrain.steps > 0 (DAgger "
                           "starts from a cloned policy)")  # fmt: skip
@@ -207,8 +265,21 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
         reward=_flat(ld, RewardConfig, raw.get("reward", {}), "reward"),
         init_checkpoint=None if init is None else ld.string(init, "init_checkpoint"),
         pretrain=pre,
+        validation=val,
         source=src,
     )
+
+
+def _generated(ld: _Loader, src: str, v: Any, f: str) -> GeneratedScenes:
+    from crowdsteer.procgen import PRESETS, VALIDATION_SEED
+
+    g = _flat(ld, GeneratedScenes, v, f)
+    if g.preset not in PRESETS:
+        raise ConfigError(src, f"{f}.preset", f"must be one of {sorted(PRESETS)}, got {g.preset!r}")
+    if g.seed + g.count > VALIDATION_SEED:
+        raise ConfigError(src, f"{f}.seed", f"training seeds must stay below {VALIDATION_SEED} "
+                          "(the validation suite's)")  # fmt: skip
+    return g
 
 
 def config_from_dict(d: dict) -> TrainConfig:
@@ -216,7 +287,13 @@ def config_from_dict(d: dict) -> TrainConfig:
     return TrainConfig(
         method=d["method"],
         stages=tuple(
-            StageConfig(s["name"], tuple(s["scenarios"]), s["iterations"], s["steps_per_iteration"])
+            StageConfig(
+                s["name"],
+                tuple(s["scenarios"]),
+                s["iterations"],
+                s["steps_per_iteration"],
+                GeneratedScenes(**s["generated"]) if s.get("generated") else None,
+            )
             for s in d["stages"]
         ),
         seed=d["seed"],
@@ -230,6 +307,12 @@ def config_from_dict(d: dict) -> TrainConfig:
             **{
                 **d.get("pretrain", {}),
                 "scenarios": tuple(d.get("pretrain", {}).get("scenarios", ())),
+            }
+        ),
+        validation=ValidationConfig(
+            **{
+                **d.get("validation", {}),
+                "scenarios": tuple(d.get("validation", {}).get("scenarios", ("val-*",))),
             }
         ),
         source=d.get("source", ""),

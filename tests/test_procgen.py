@@ -74,11 +74,11 @@ def test_robot_aware_share_and_pattern_choice_are_honoured():
 
 
 def test_the_shipped_validation_suite_is_what_the_generator_writes(tmp_path):
-    from crowdsteer.cli import _expand_scenarios
     from crowdsteer.paths import scenarios_dir, sdf_dir
     from crowdsteer.procgen import PRESETS, VALIDATION_SEED
+    from crowdsteer.scenario import expand_scenarios
 
-    names = _expand_scenarios(["val-*"])
+    names = expand_scenarios(["val-*"])
     assert len(names) == 12 and {n.rsplit("-", 1)[0] for n in names} == {
         "val-narrow", "val-occluded", "val-dense", "val-static"}  # fmt: skip
     for name in names:

@@ -1,0 +1,53 @@
+# The multi-hour training campaign for crowdsteer-cpu (started 2026-12-16; progress in
+# docs/training-log.md, resumable state in campaign/crowdsteer-cpu-campaign/):
+#   crowdsteer train --config crowdsteer-cpu-campaign --out campaign/crowdsteer-cpu-campaign --resume
+# Recipe:
+# - Worlds: procedurally generated scenes (crowdsteer/procgen.py, preset "train": corridors and
+#   rooms 1.2-6 m wide, 0-3 turns, junctions, pinch points, boxes, standing people, six crowd
+#   patterns at 0.5-1.5 m/s), 24 per block, a new block of 24 seeds every 25 iterations. No
+#   Table 1 or validation layout is used.
+# - Warm start: cloning the teacher (crowdsteer/teacher.py) on the first block. The teacher plans
+#   only against walkers the lidar sees now (so labels rest on what a student can sense), keeps
+#   5 cm from walkers, and breaks left/right ties toward the turn it has started (labels that
+#   flip sides from one step to the next average to a head-on course).
+# - PPO with the paper's reward and adaptive-KL objective plus online teacher labels on every
+#   third step of the states the policy itself visits (DAgger inside PPO), weighted 2.0 and
+#   decaying by 0.997 per iteration. Imitation in pre-squash space: the teacher's many v = v_max
+#   labels no longer saturate the sigmoid.
+# - After cloning: log-std -1.6 (w spread ~20% of its range, was -1.0, ~37%) and 3 critic-only
+#   iterations so the first policy steps follow a fitted value.
+# - Model selection: the validation suite (val-*, 2 episodes per scene, seed 7000) every 20
+#   iterations; the best mean success is kept as checkpoints/best.pt.
+method: crowdsteer-cpu
+seed: 20261216
+workers: 2
+backend: local
+checkpoint_every: 5
+pretrain:
+  steps: 24000
+  epochs: 10
+  lr: 0.001
+  minibatch: 256
+  action_noise: 0.1
+  expert: teacher
+  teacher_margin_m: 0.05
+  teacher_sensed_only: true
+  teacher_turn_change_weight: 0.05
+  log_std: -1.6
+  value_iterations: 3
+ppo:
+  objective: kl
+  epochs: 4
+  minibatch: 256
+  lr: 0.0003
+  entropy_coef: 0.0
+  label_every: 3
+  label_coef: 2.0
+  label_decay: 0.997
+  bc_space: presquash
+validation: {every: 20, scenarios: [val-*], episodes: 2, seed: 7000}
+stages:
+  - name: generated-worlds
+    iterations: 1500
+    steps_per_iteration: 4096
+    generated: {preset: train, count: 24, seed: 0, refresh_every: 25}

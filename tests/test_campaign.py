@@ -1,0 +1,169 @@
+"""The campaign's pieces: imitation in pre-squash space, online teacher labels inside PPO,
+generated training scenes refreshed in blocks, and validation during training."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from crowdsteer.env import EnvConfig
+from crowdsteer.ppo import PPOConfig, bc_loss, ppo_update, presquash_targets
+from crowdsteer.rollout import RolloutWorker, WorkerTask
+from crowdsteer.train import Trainer
+from crowdsteer.train_config import (
+    ConfigError,
+    GeneratedScenes,
+    PretrainConfig,
+    StageConfig,
+    TrainConfig,
+    ValidationConfig,
+    load_train_config,
+)
+
+
+def test_presquash_targets_invert_the_output_layer_inside_the_range():
+    scale = torch.tensor([1.0, 0.4])
+    actions = torch.tensor([[0.5, 0.0], [1.0, 0.4], [0.0, -0.4], [0.25, 0.1]])
+    raw = presquash_targets(actions, scale)
+    back = torch.stack([torch.sigmoid(raw[:, 0]), torch.tanh(raw[:, 1])], 1) * scale
+    # in-range labels come back exactly; labels at the limits come back clipped to 95%
+    assert torch.allclose(back[[0, 3]], actions[[0, 3]], atol=1e-6)
+    assert torch.allclose(back[1], torch.tensor([0.95, 0.38]), atol=1e-6)
+    assert torch.allclose(back[2], torch.tensor([0.05, -0.38]), atol=1e-6)
+
+
+def test_presquash_loss_keeps_a_gradient_where_the_sigmoid_saturates():
+    """A head saturated at v_max (pre-squash 6) and a slow-down label: the action-space loss's
+    gradient on the head bias is ~sigmoid'(6) = 0.0025 of what the pre-squash loss gives."""
+    from crowdsteer.networks import make_network
+
+    model = make_network("lidar")
+    obs = {"lidar": torch.rand(8, 3, 512), "goal": torch.rand(8, 2), "velocity": torch.rand(8, 2)}
+    labels = torch.tensor([[0.2, 0.0]]).repeat(8, 1)
+    grads = {}
+    for space in ("action", "presquash"):
+        with torch.no_grad():
+            model.mean_head.weight.zero_()
+            model.mean_head.bias.copy_(torch.tensor([6.0, 0.0]))
+        model.zero_grad()
+        bc_loss(model, obs, labels, space).backward()
+        grads[space] = abs(float(model.mean_head.bias.grad[0]))
+    assert grads["presquash"] > 50 * grads["action"] > 0
+
+
+def _toy_batch(model, n=64, labelled_every=2):
+    from crowdsteer.ppo import Batch
+
+    g = torch.Generator().manual_seed(1)
+    obs = {"lidar": torch.rand(n, 3, 512, generator=g), "goal": torch.rand(n, 2, generator=g),
+           "velocity": torch.rand(n, 2, generator=g)}  # fmt: skip
+    with torch.no_grad():
+        mean = model.mean(obs)
+    actions = mean + 0.05 * torch.randn(n, 2, generator=g)
+    from crowdsteer.ppo import gaussian_log_prob
+
+    logp = gaussian_log_prob(mean, model.std().detach(), actions)
+    expert = torch.full((n, 2), float("nan"))
+    expert[::labelled_every] = torch.tensor([0.8, -0.2])
+    z = torch.zeros(n)
+    return Batch(obs, actions, logp, mean, z.clone(), z.clone(), expert)
+
+
+def test_online_labels_pull_the_mean_and_only_labelled_samples_count():
+    from crowdsteer.networks import make_network
+
+    torch.manual_seed(0)
+    model = make_network("lidar")
+    batch = _toy_batch(model)
+    lab = torch.isfinite(batch.expert).all(1)
+    obs_l = {k: v[lab] for k, v in batch.obs.items()}
+    before = bc_loss(model, obs_l, batch.expert[lab], "presquash").item()
+    opt = torch.optim.Adam(model.parameters(), lr=3e-3)
+    cfg = PPOConfig(objective="clip", epochs=10, minibatch=32, bc_space="presquash")
+    stats, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), label_weight=1.0)
+    after = bc_loss(model, obs_l, batch.expert[lab], "presquash").item()
+    assert stats["labelled_frac"] == pytest.approx(0.5)
+    assert stats["label_loss"] > 0 and after < 0.5 * before
+    # weight 0: no label term at all
+    stats0, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator())
+    assert stats0["label_loss"] == 0.0
+
+
+def test_rollout_labels_every_kth_step_with_the_teacher():
+    from crowdsteer.networks import make_network
+    from crowdsteer.teacher import TeacherConfig
+
+    worker = RolloutWorker([EnvConfig("narrow-ped", lidar=True, depth=False)], "lidar")
+    state = make_network("lidar").state_dict()
+    task = WorkerTask(0, 0, 30, 5, 0.99, 0.95, teacher=TeacherConfig(), label_every=3)
+    out = worker.collect(state, task)
+    finite = np.isfinite(out["expert"]).all(axis=1)
+    assert out["expert"].shape == (30, 2)
+    assert finite[::3].all() and not finite[1::3].any() and not finite[2::3].any()
+    lim = np.array([1.0, 0.4]) + 1e-6
+    assert (np.abs(out["expert"][finite]) <= lim).all()
+    plain = worker.collect(state, WorkerTask(0, 0, 30, 5, 0.99, 0.95))
+    assert not np.isfinite(plain["expert"]).any()
+    # labels do not change what the policy does: same samples with and without them
+    assert np.array_equal(plain["actions"], out["actions"])
+
+
+def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
+    g = GeneratedScenes("train", count=3, seed=10, refresh_every=4)
+    assert list(g.seeds(0)) == list(g.seeds(3)) == [10, 11, 12]
+    assert list(g.seeds(4)) == [13, 14, 15]
+    assert list(GeneratedScenes("train", 3, 10, 0).seeds(99)) == [10, 11, 12]
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(
+        "method: lidar\nstages:\n  - {name: g, iterations: 2, generated: "
+        "{preset: train, count: 4, seed: 999998}}\n"
+    )
+    with pytest.raises(ConfigError, match=r"stages\[0\]\.generated\.seed.*below 1000000"):
+        load_train_config(cfg)
+    cfg.write_text("method: lidar\nstages:\n  - {name: g, iterations: 2, generated: "
+                   "{preset: nope}}\n")  # fmt: skip
+    with pytest.raises(ConfigError, match=r"generated\.preset"):
+        load_train_config(cfg)
+    cfg.write_text("method: lidar\nppo: {label_every: 2}\nstages:\n  - {name: a, iterations: 1, "
+                   "scenarios: [empty]}\n")  # fmt: skip
+    with pytest.raises(ConfigError, match=r"ppo\.label_every.*teacher"):
+        load_train_config(cfg)
+    cfg.write_text("method: lidar\nvalidation: {scenarios: [val-nothing-*]}\nstages:\n"
+                   "  - {name: a, iterations: 1, scenarios: [empty]}\n")  # fmt: skip
+    with pytest.raises(ConfigError, match=r"validation\.scenarios"):
+        load_train_config(cfg)
+    c = load_train_config("crowdsteer-cpu-campaign")
+    assert len(c.validation.scenarios) == 12 and c.stages[0].generated.count == 24
+
+
+def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path):
+    """Two blocks of generated scenes (a new pool at the block change), validation after
+    iteration 2 keeping best.pt, and a resumed run that ends with the same weights."""
+
+    def cfg():
+        return TrainConfig(
+            method="lidar",
+            stages=(StageConfig("g", (), 3, 48, GeneratedScenes("static", 2, 5, 2)),),
+            backend="serial", workers=0, checkpoint_every=1, seed=4,
+            ppo=PPOConfig(epochs=1, minibatch=48, label_every=2, label_coef=1.0,
+                          bc_space="presquash"),
+            pretrain=PretrainConfig(expert="teacher"),
+            validation=ValidationConfig(every=2, scenarios=("val-static-0",), episodes=1),
+        )  # fmt: skip
+
+    straight = Trainer(cfg(), tmp_path / "a", quiet=True)
+    straight.run()
+    run = tmp_path / "a"
+    assert sorted(p.name for p in (run / "scenes").iterdir()) == ["stage0-block0",
+                                                                  "stage0-block1"]  # fmt: skip
+    assert len(list((run / "scenes" / "stage0-block1").glob("*.yaml"))) == 2
+    assert [r["iteration"] for r in straight.validation] == [2]
+    assert (run / "checkpoints" / "best.pt").is_file() and (run / "validation.csv").is_file()
+    assert all(r["labelled_frac"] > 0 for r in straight.history)
+    first = Trainer(cfg(), tmp_path / "b", quiet=True)
+    first.run(stop_after=1)
+    resumed = Trainer(cfg(), tmp_path / "b", resume=True, quiet=True)
+    resumed.run()
+    for k, v in straight.model.state_dict().items():
+        assert torch.equal(v, resumed.model.state_dict()[k]), k
