@@ -136,14 +136,21 @@ def test_config_errors_name_file_field_reason(tmp_path):
     assert main(["train", "--config", str(tmp_path / "missing.yaml"), "--out", str(tmp_path)]) == 2
 
 
-def test_every_shipped_config_loads():
+EXPERIMENTS = Path(__file__).resolve().parents[1] / "experiments" / "configs"
+
+
+def test_every_shipped_and_experiment_config_loads():
     import crowdsteer
 
     names = sorted((Path(crowdsteer.__file__).parent / "configs").glob("*.yaml"))
-    assert len(names) >= 10
+    assert 8 <= len(names) <= 10  # what a user runs; experiments live in experiments/configs
     for path in names:
         assert load_train_config(path.stem).method  # a shipped config that fails raises here
-    seen = load_train_config("crowdsteer-cpu-seen").pretrain
+    old = sorted(EXPERIMENTS.glob("*.yaml"))
+    assert old
+    for path in old:
+        assert load_train_config(path).method
+    seen = load_train_config(EXPERIMENTS / "crowdsteer-cpu-seen.yaml").pretrain
     assert seen.teacher_sensed_only and seen.expert == "mixed"
 
 
@@ -238,7 +245,7 @@ def test_learning_on_empty_reaches_goals(tmp_path):
     """The warm-start path (~3 minutes): DWA demonstrations, behaviour cloning, critic-only and
     then six PPO actor iterations through `crowdsteer train`. The trained mean policy reaches
     >= 80% of goals on held-out episodes from below 50% untrained, and cloning alone already
-    reached 80% (so PPO kept it). Measured (session 5): untrained 0.2, cloned 1.0, after PPO 1.0
+    reached 80% (so PPO kept it). Measured (2026-12-14): untrained 0.2, cloned 1.0, after PPO 1.0
     with this config's seed 0; after PPO 1.0/1.0/0.9 with seeds 1/2/3 (see
     configs/empty-lidar-bc.yaml: with gamma 0.995 instead of 0.999, 0.65/0.60/0.95/1.00)."""
     out = _outcomes_before_after(tmp_path, "empty-lidar-bc")
@@ -254,7 +261,7 @@ def test_learning_on_empty_reaches_goals(tmp_path):
 def test_pure_ppo_on_empty_learns_to_stop_colliding(tmp_path):
     """The paper's path, pure PPO from random weights (~4 minutes): the untrained mean policy
     drives into a wall in most held-out episodes; the trained one does not."""
-    out = _outcomes_before_after(tmp_path, "empty-lidar")
+    out = _outcomes_before_after(tmp_path, str(EXPERIMENTS / "empty-lidar.yaml"))
     rate = {"before": _rate(out["before"], "collision"), "after": _rate(out["after"], "collision")}
     print(json.dumps(rate))
     assert rate["before"] >= 0.5

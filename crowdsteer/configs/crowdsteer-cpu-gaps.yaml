@@ -1,8 +1,8 @@
 # crowdsteer-cpu warm-started by DWA cloning plus DAgger rounds, as crowdsteer-cpu-dagger, with
 # narrow-passage training scenes added (train-gaps-a/b: partitions with 0.70-1.00 m gaps in a
-# 3 m corridor; not the Narrow-Static layout). Session 6 found that no training scene had gaps
+# 3 m corridor; not the Narrow-Static layout). An experiment of 2026-12-14 found that no training scene had gaps
 # as narrow as the test's and that the cloned policy hit the first block of narrow-static.
-# The shipped default's recipe since session 7: warm start only (`--stop-after 0`; 20,000 DART +
+# The shipped default's recipe since 2026-12-15: warm start only (`--stop-after 0`; 20,000 DART +
 # 3 x 8,000 DAgger samples, ~17 min on 2 cores; goal rate of the executed mix per round 0.26 /
 # 0.37 / 0.31 / 0.24). Validation, 16 episodes, seed 7000, success static-random / gaps-a /
 # gaps-b / obstacles / corridor: 0.44 / 0.25 / 0.81 / 0.25 / 0.00 (former default 0.28 / 0.00 /

@@ -1,7 +1,7 @@
-# The 'depth-cpu' ablation's recipe since session 7: exactly the shipped default's
+# The 'depth-cpu' ablation's recipe since 2026-12-15: exactly the shipped default's
 # (crowdsteer-cpu-gaps.yaml) with the lidar branch removed, so that Table 1 compares sensors, not
 # training recipes. Only the warm start is run (--stop-after 0), as for the default.
-# Session 7 (56 min, sharing the CPU with evaluations): goal rate of the executed mix per round
+# 2026-12-15 (56 min, sharing the CPU with evaluations): goal rate of the executed mix per round
 # 0.26 / 0.35 / 0.30 / 0.18. Table 1 (30 episodes, seed 1000): 0.00 / 0.00 / 0.00 / 0.00, every
 # episode a collision (the default with the lidar branch: 1.00 / 0.00 / 0.00 / 0.17).
 method: depth-cpu

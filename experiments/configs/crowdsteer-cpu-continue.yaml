@@ -5,9 +5,9 @@
 # `crowdsteer evaluate --methods policy:RUN/checkpoints/latest.pt --scenarios
 # train-obstacles,train-corridor --episodes 16 --seed 7000`; the shipped checkpoint scores
 # 0.00 (obstacles) / 0.06 (corridor) success there, collisions 0.88 / 0.94.
-# - session 4: gamma 0.995, 60 + 60 iterations (245,794 env steps, 30 min): 0.19 / 0.00 (no clear
+# - 2026-12-14: gamma 0.995, 60 + 60 iterations (245,794 env steps, 30 min): 0.19 / 0.00 (no clear
 #   gain; not shipped).
-# - session 5 (this file): gamma 0.999, the discount that fixed PPO-after-cloning in the `empty`
+# - 2026-12-14 (this file): gamma 0.999, the discount that fixed PPO-after-cloning in the `empty`
 #   learning check, 30 + 30 iterations (122,904 env steps, 11.5 min at ~158 env steps/s):
 #   0.19 / 0.06 success, collisions 0.75 / 0.94. Table 1 of this checkpoint (README's command,
 #   30 episodes, seed 1000): success 0.00 / 0.00 / 0.00 / 0.10 (narrow-static / narrow-ped /

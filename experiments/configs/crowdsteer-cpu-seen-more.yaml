@@ -1,8 +1,8 @@
 # Four more DAgger rounds with the sensed-only teacher, from crowdsteer-cpu-seen's result: first
-# `crowdsteer train --config crowdsteer-cpu-seen --out runs/seen --stop-after 0`, then
-# `crowdsteer train --config crowdsteer-cpu-seen-more --out runs/seen-more --stop-after 0` from the
+# `crowdsteer train --config experiments/configs/crowdsteer-cpu-seen.yaml --out runs/seen --stop-after 0`, then
+# `crowdsteer train --config experiments/configs/crowdsteer-cpu-seen-more.yaml --out runs/seen-more --stop-after 0` from the
 # repository root (the aggregate starts afresh: 8,000 demonstration samples + 4 x 10,000 DAgger).
-# Measured (session 9, 21 min on 2 cores): goal rate of the executed mix per round 0.90 / 0.81 /
+# Measured (2026-12-15, 21 min on 2 cores): goal rate of the executed mix per round 0.90 / 0.81 /
 # 0.51 / 0.68 / 0.44. Validation (16 episodes, seed 7000, as crowdsteer-cpu-teacher's header):
 # 0.59 / 0.88 / 0.88 / 0.44 / 0.44 / 0.12, the best of every student so far (mean 0.56; the
 # default 0.29, crowdsteer-cpu-seen 0.43). Table 1 (30 episodes, seed 1000): 1.00 / 0.00 / 0.00 /

@@ -1,7 +1,7 @@
 # crowdsteer-cpu warm-started by DWA cloning plus DAgger rounds (the cloned policy drives, DWA
 # labels the states it reaches), on the same training scenes as crowdsteer-cpu-bc, then the same
 # PPO curriculum.
-# Session 6, warm start only (`--stop-after 0`, 40,003 samples, 16.6 min): goal rate of the
+# 2026-12-14, warm start only (`--stop-after 0`, 40,003 samples, 16.6 min): goal rate of the
 # executed mix per round 0.31 (DWA + noise) / 0.50 / 0.40 / 0.25 (1/8 DWA). Validation, 16
 # episodes, seed 7000 (`crowdsteer evaluate --methods dwa,crowdsteer-cpu,policy:RUN/checkpoints/
 # pretrained.pt --scenarios train-static-random,train-obstacles,train-corridor --episodes 16

@@ -7,7 +7,7 @@
 # the robot's centre to the lidar's mount (5 cm ahead): on dense-ped seeds 1000-1004 that moved
 # the teacher from 4/5 to 3/5.
 # Warm start only: run with `--stop-after 0`.
-# Measured (session 9, 18 min on 2 cores): goal rate of the executed mix per round 0.85 / 0.71 /
+# Measured (2026-12-15, 18 min on 2 cores): goal rate of the executed mix per round 0.85 / 0.71 /
 # 0.53 / 0.34. Validation (16 episodes, seed 7000, as crowdsteer-cpu-teacher's header): 0.50 /
 # 0.62 / 0.94 / 0.19 / 0.19 / 0.12, the first student to solve any train-crowd episode (2/16; the
 # default 0.44 / 0.25 / 0.81 / 0.25 / 0.00 / 0.00, crowdsteer-cpu-mixed 0.50 / 0.69 / 0.56 / 0.12

@@ -1,4 +1,4 @@
-# The former 'depth-cpu' ablation's recipe (before session 7): the former default's
+# The former 'depth-cpu' ablation's recipe (before 2026-12-15): the former default's
 # (crowdsteer-cpu-bc.yaml) with the lidar branch removed, so that Table 1 compares sensors, not
 # training budgets.
 method: depth-cpu

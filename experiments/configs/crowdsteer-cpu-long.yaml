@@ -1,9 +1,9 @@
 # A long PPO continuation of the former default policy (models/crowdsteer-cpu-ppo.pt) with the
-# settings crowdsteer-cpu-continue validated in session 5 (gamma 0.999, lr 1e-4, KL target 0.005),
+# settings crowdsteer-cpu-continue validated on 2026-12-14 (gamma 0.999, lr 1e-4, KL target 0.005),
 # on all three training scene types at once (obstacles, corridor, random static goals) so that no
 # stage forgets another. Sized for ~75 min of the 2-core CPU (~155 env steps/s); `--resume`
 # continues a killed run exactly.
-# Session 6: stopped by hand after 188 of the 330 iterations (385,106 env steps, ~40 min at
+# 2026-12-14: stopped by hand after 188 of the 330 iterations (385,106 env steps, ~40 min at
 # 155-161 env steps/s) because the training statistics did not improve: goal rate of the
 # stochastic policy per 30 iterations 0.07 / 0.17 / 0.06 / 0.08 / 0.07 / 0.06, collisions
 # 0.65 / 0.60 / 0.59 / 0.58 / 0.61 / 0.66 (the last 8 iterations: 0.06 goal, 0.75 collision).

@@ -3,7 +3,7 @@
 # walkers and 0.05 m from walls instead of 0.02 / 0.01 (a student's small errors then still clear
 # them). The teacher with these margins: dense-ped 4/4, train-crowd 3/4 (1 timeout), seeds 1000 /
 # 7000. Warm start only: run with `--stop-after 0`.
-# Measured (session 8, 22 min on 2 cores): goal rate of the executed mix per round 0.96 / 0.74 /
+# Measured (2026-12-15, 22 min on 2 cores): goal rate of the executed mix per round 0.96 / 0.74 /
 # 0.61 / 0.29. Validation (16 episodes, seed 7000, as crowdsteer-cpu-teacher's header): 0.50 /
 # 0.69 / 0.56 / 0.12 / 0.50 / 0.00 (the default: 0.44 / 0.25 / 0.81 / 0.25 / 0.00 / 0.00).
 # Table 1 (30 episodes, seed 1000): 0.83 (5 timeouts) / 0.00 / 0.00 / 0.00, against the default's

@@ -3,7 +3,7 @@
 # DAgger), then clones the teacher's labels (DART noise 0.1) and runs DAgger rounds with the
 # teacher as the expert, on the default's training scenes plus train-crowd (walkers scattered in
 # a 4.5 m corridor; not a test layout). Warm start only: run with `--stop-after 0`.
-# Measured (session 8, 22 min on 2 cores): goal rate of the executed mix per round 0.98 (teacher +
+# Measured (2026-12-15, 22 min on 2 cores): goal rate of the executed mix per round 0.98 (teacher +
 # noise) / 0.66 / 0.46 / 0.22. Validation (`crowdsteer evaluate --methods policy:RUN/checkpoints/
 # pretrained.pt --scenarios train-static-random,train-gaps-a,train-gaps-b,train-obstacles,
 # train-corridor,train-crowd --episodes 16 --seed 7000`): 0.53 / 0.50 / 0.38 / 0.25 / 0.31 / 0.00
