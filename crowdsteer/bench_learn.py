@@ -20,6 +20,9 @@ BENCH_SCENARIO = {
     "depth-cpu": "train-obstacles",
     "lidar": "train-fan",
 }
+# Whose PPO settings (epochs, minibatch: the update's cost) a method is timed with: the recipe of
+# its shipped checkpoint, else the config of its own name.
+BENCH_CONFIG = {"crowdsteer-cpu": "crowdsteer-cpu-gaps", "depth-cpu": "depth-cpu-gaps"}
 TARGETS = {
     "crowdsteer-cpu": {"env_steps_per_s": 150},
     "lidar": {"env_steps_per_s": 800},
@@ -36,7 +39,8 @@ def bench_train(
     backend: str = "local",
 ) -> dict:
     """Median throughput over ``iterations`` PPO iterations after one warm-up iteration, with the
-    PPO settings of the method's shipped config (``crowdsteer/configs/<method>.yaml``)."""
+    PPO settings of the method's shipped recipe (``BENCH_CONFIG``, else
+    ``crowdsteer/configs/<method>.yaml``)."""
     from crowdsteer.train import Trainer
     from crowdsteer.train_config import (
         ConfigError,
@@ -48,7 +52,7 @@ def bench_train(
 
     scen = scenario or BENCH_SCENARIO.get(method, "train-obstacles")
     try:  # the method's own recipe sets the update's cost (epochs, minibatch)
-        ppo = load_train_config(method).ppo
+        ppo = load_train_config(BENCH_CONFIG.get(method, method)).ppo
     except ConfigError:
         ppo = PPOConfig()
     cfg = TrainConfig(
