@@ -17,12 +17,13 @@ from typing import Any
 
 import torch
 
+from crowdsteer.errors import InputError
 from crowdsteer.networks import ActorCritic, make_network
 
 FORMAT = 1
 
 
-class CheckpointError(ValueError):
+class CheckpointError(InputError):
     """A checkpoint that cannot be used, with the file and the reason."""
 
     def __init__(self, path: str | Path, reason: str):

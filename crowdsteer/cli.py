@@ -8,18 +8,8 @@ import sys
 import time
 from pathlib import Path
 
+from crowdsteer.errors import InputError
 from crowdsteer.scenario import ScenarioError, expand_scenarios
-from crowdsteer.trajectories import TrajectoryError
-
-USER_ERRORS: tuple[type[Exception], ...] = (ScenarioError, TrajectoryError)
-
-
-def _user_errors() -> tuple[type[Exception], ...]:
-    try:  # torch is optional (the "learn" extra)
-        from crowdsteer.checkpoint import CheckpointError
-    except ImportError:
-        return USER_ERRORS
-    return (*USER_ERRORS, CheckpointError)
 
 
 def _cmd_scenarios(args: argparse.Namespace) -> int:
@@ -133,7 +123,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
 def _parse_list(text: str, what: str) -> list[str]:
     items = [t.strip() for t in text.split(",") if t.strip()]
     if not items:
-        raise ValueError(f"--{what} needs at least one name")
+        raise InputError(f"--{what} needs at least one name")
     return items
 
 
@@ -162,11 +152,11 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         )
     scenarios = expand_scenarios(scenarios)
     if args.episodes < 1:
-        raise ValueError("--episodes must be >= 1")
+        raise InputError("--episodes must be >= 1")
     checkpoints = {}
     for item in args.checkpoint or []:
         if "=" not in item:
-            raise ValueError(f"--checkpoint takes METHOD=PATH, got '{item}'")
+            raise InputError(f"--checkpoint takes METHOD=PATH, got '{item}'")
         m, path = item.split("=", 1)
         checkpoints[m] = path
     # Validate everything before any episode runs or any file is written.
@@ -206,7 +196,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from crowdsteer.world import build_world
 
     if args.episodes < 1:
-        raise ValueError("--episodes must be >= 1")
+        raise InputError("--episodes must be >= 1")
     scenario = load_scenario(args.scenario)
     controllers = make_controllers(args.method, scenario, args.checkpoint)
     lidar, depth = sensors_for(controllers)
@@ -394,11 +384,7 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except _user_errors() as exc:
-        print(f"crowdsteer: error: {exc}", file=sys.stderr)
-        return 2
-    except ValueError as exc:
-        # Geometry and controller choices raise ValueError with a message for the user.
+    except InputError as exc:  # bad input; anything else is a bug and keeps its traceback
         print(f"crowdsteer: error: {exc}", file=sys.stderr)
         return 2
 

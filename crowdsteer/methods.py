@@ -15,6 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from crowdsteer.errors import InputError
 from crowdsteer.robots import RobotLimits
 from crowdsteer.scenario import Scenario
 
@@ -58,7 +59,7 @@ class MethodChoice:
 
 
 def parse_method(text: str, checkpoint: str | Path | None = None) -> MethodChoice:
-    """``goal``, ``dwa``, a learned method name, or ``policy:PATH``; errors are ValueErrors."""
+    """``goal``, ``dwa``, a learned method name, or ``policy:PATH``; errors are InputErrors."""
     from crowdsteer.checkpoint import CheckpointError
 
     if text.startswith("policy:"):
@@ -79,7 +80,7 @@ def parse_method(text: str, checkpoint: str | Path | None = None) -> MethodChoic
                 f"or pass --checkpoint {text}=PATH)",
             )
         return MethodChoice(text, "policy", path, ARCHITECTURE[text])
-    raise ValueError(
+    raise InputError(
         f"unknown method '{text}'; available: {', '.join(METHOD_NAMES)}, policy:CHECKPOINT"
     )
 

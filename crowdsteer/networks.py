@@ -15,6 +15,8 @@ from dataclasses import dataclass
 import torch
 from torch import nn
 
+from crowdsteer.errors import InputError
+
 METHODS = ("crowdsteer", "crowdsteer-cpu", "lidar", "depth", "depth-cpu")
 
 
@@ -179,7 +181,7 @@ class ActorCritic(nn.Module):
 
 def make_network(method: str, **kwargs) -> ActorCritic:
     if method not in SPECS:
-        raise ValueError(f"unknown method '{method}'; available: {', '.join(METHODS)}")
+        raise InputError(f"unknown method '{method}'; available: {', '.join(METHODS)}")
     return ActorCritic(SPECS[method], **kwargs)
 
 

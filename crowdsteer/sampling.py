@@ -38,6 +38,11 @@ def _free(xy: np.ndarray, walls: tuple[np.ndarray, np.ndarray], radius: float) -
     return bool(min_distance(xy[None, :], *walls)[0] > radius)
 
 
+class PlacementError(ScenarioError):
+    """A seed whose random draws left no free spot for a robot or walker (a crowded region, not a
+    broken file): ``World.sample`` then draws again from a seed derived from it."""
+
+
 def _draw_free_point(
     rng: np.random.Generator,
     pose: Pose2,
@@ -57,7 +62,7 @@ def _draw_free_point(
             np.linalg.norm(p - o) >= g for o, g in zip(others, gaps, strict=True)
         ):
             return p
-    raise ScenarioError(
+    raise PlacementError(
         scenario.source,
         what,
         f"no free position found in {_MAX_TRIES} draws (region inside walls?)",

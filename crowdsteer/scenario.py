@@ -14,11 +14,12 @@ from typing import Any
 
 import yaml
 
+from crowdsteer.errors import InputError
 from crowdsteer.paths import data_dir, scenarios_dir, sdf_dir
 from crowdsteer.robots import PROFILES
 
 
-class ScenarioError(ValueError):
+class ScenarioError(InputError):
     """A scenario that cannot be used. ``str()`` is '<file>: <field>: <reason>'."""
 
     def __init__(self, source: str, field_path: str, reason: str):

@@ -18,10 +18,12 @@ from pathlib import Path
 
 import numpy as np
 
+from crowdsteer.errors import InputError
+
 MAX_ABS_COORD_M = 1.0e4
 
 
-class TrajectoryError(ValueError):
+class TrajectoryError(InputError):
     """A trajectory file that cannot be used; the message names file, line and reason."""
 
 

@@ -15,6 +15,7 @@ import warnings
 from typing import Any
 
 from crowdsteer.env import EnvConfig
+from crowdsteer.errors import InputError
 from crowdsteer.procs import exit_with_parent
 from crowdsteer.rollout import RolloutWorker, WorkerTask
 
@@ -268,4 +269,4 @@ def make_pool(backend: str, env_cfgs: list[EnvConfig], method: str, num_workers:
         return SerialPool(env_cfgs, method, num_workers)
     if backend == "ray":
         return RayPool(env_cfgs, method, max(1, num_workers), **kw)
-    raise ValueError(f"unknown backend '{backend}'; available: local, serial, ray")
+    raise InputError(f"unknown backend '{backend}'; available: local, serial, ray")

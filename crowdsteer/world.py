@@ -32,8 +32,9 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder, LeafSyst
 from pydrake.systems.primitives import Demultiplexer, MatrixGain, Multiplexer
 from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 
+from crowdsteer.errors import InputError
 from crowdsteer.robots import RobotLimits, get_profile
-from crowdsteer.sampling import EpisodeSpec, sample_episode
+from crowdsteer.sampling import EpisodeSpec, PlacementError, sample_episode
 from crowdsteer.scenario import Scenario, ScenarioError
 from crowdsteer.systems.controllers import CommandGate
 from crowdsteer.systems.depth_camera import DepthCameraConfig, DepthPostprocess, add_depth_camera
@@ -46,6 +47,8 @@ from crowdsteer.systems.recorded_crowd import RecordedCrowd
 from crowdsteer.trajectories import RecordedCrowdData
 
 STATIC_BAND_M = (0.02, 2.5)  # height band whose static shapes are the collision map
+
+RESAMPLE_TRIES = 20  # seeds tried by World.sample before a placement error stands
 
 
 @dataclass
@@ -72,7 +75,19 @@ class World:
         return len(self.bases)
 
     def sample(self, seed: int) -> EpisodeSpec:
-        return sample_episode(self.scenario, seed, self.static_map)
+        """The episode of ``seed``. Where its draws find no free spot (crowded generated scenes),
+        seeds derived from it are tried, up to ``RESAMPLE_TRIES`` in all, before the error
+        stands; a seed that samples is never changed, so frozen scenes keep their episodes."""
+        for k in range(RESAMPLE_TRIES):
+            try:
+                return sample_episode(
+                    self.scenario, seed if k == 0 else (seed * 7919 + k) % (2**31 - 1),
+                    self.static_map,
+                )  # fmt: skip
+            except PlacementError:
+                if k == RESAMPLE_TRIES - 1:
+                    raise
+        raise AssertionError("unreachable")
 
     def _sub(self, system, context: Context) -> Context:
         return self.diagram.GetMutableSubsystemContext(system, context)
@@ -297,11 +312,11 @@ def build_world(
             builder.Connect(targets.get_output_port(i), ctrl.GetInputPort("target"))
             if ctrl.HasInputPort("ranges"):
                 if lidars[i] is None:
-                    raise ValueError("the controller needs the lidar, which is disabled")
+                    raise InputError("the controller needs the lidar, which is disabled")
                 builder.Connect(lidars[i].GetOutputPort("ranges"), ctrl.GetInputPort("ranges"))
             if ctrl.HasInputPort("depth"):
                 if depths[i] is None:
-                    raise ValueError("the controller needs the depth camera, which is disabled")
+                    raise InputError("the controller needs the depth camera, which is disabled")
                 builder.Connect(depths[i].GetOutputPort("depth"), ctrl.GetInputPort("depth"))
             # Robots that reached an outcome stop (and stay as obstacles for the others).
             gate = builder.AddSystem(CommandGate(num_r, i))

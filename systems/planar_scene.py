@@ -25,10 +25,11 @@ from pydrake.geometry import (
 )
 from pydrake.math import RigidTransform
 
+from crowdsteer.errors import InputError
 from crowdsteer.geometry import transform_local_shapes
 
 
-class UnsupportedGeometryError(ValueError):
+class UnsupportedGeometryError(InputError):
     """A shape the planar ray caster cannot represent exactly."""
 
 

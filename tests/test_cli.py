@@ -22,7 +22,7 @@ def test_simulate_json_plot_and_html(tmp_path, capsys):
     )
     assert code == 0
     result = json.loads(capsys.readouterr().out)
-    assert result["outcome"] in ("goal", "collision", "timeout")
+    assert result["outcome"] == "goal"  # go-to-goal in an empty room
     assert result["steps"] > 0 and result["time_s"] > 0 and result["path_length_m"] > 0
     assert png.read_bytes()[:4] == b"\x89PNG"
     assert "<html" in html.read_text()[:2000].lower()
@@ -81,3 +81,26 @@ def test_demo_runs_the_shipped_default_policy(tmp_path, capsys):
     assert "episode 1/1 (seed 0):" in text and "min distance to pedestrians" in text
     assert (out / "dense-ped-crowdsteer-cpu.html").stat().st_size > 10_000
     assert (out / "dense-ped-crowdsteer-cpu.png").is_file()
+
+
+def test_bad_input_exits_2_but_a_bug_keeps_its_traceback(monkeypatch, capsys):
+    """Exit 2 is for InputError (a file, a flag, a name that cannot be used); any other error,
+    a ValueError from a bug included, propagates (traceback, exit 1 from the interpreter)."""
+    import crowdsteer.cli as cli
+    from crowdsteer.errors import InputError
+
+    assert main(["evaluate", "--methods", "nope", "--scenarios", "empty", "--out", "/tmp/x"]) == 2
+    assert "unknown method 'nope'" in capsys.readouterr().err
+
+    def buggy(_args):
+        raise ValueError("an internal bug")
+
+    monkeypatch.setattr(cli, "_cmd_scenarios", buggy)
+    parser = cli.build_parser()
+    monkeypatch.setattr(cli, "build_parser", lambda: parser)
+    for action in parser._subparsers._group_actions[0].choices.values():
+        if action.prog.endswith(" scenarios"):
+            action.set_defaults(func=buggy)
+    with pytest.raises(ValueError, match="an internal bug"):
+        main(["scenarios"])
+    assert issubclass(cli.ScenarioError, InputError)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import gymnasium as gym
 import numpy as np
+import pytest
 from gymnasium.utils.env_checker import check_env
 
 import crowdsteer  # noqa: F401  (registers CrowdSteer-v0)
@@ -19,8 +20,10 @@ def test_registered_env_passes_check_env():
     assert obs["goal"].shape == (2,) and obs["velocity"].shape == (2,)
     _, r, term, trunc, info = env.step(np.array([0.5, 0.0], np.float32))
     assert set(info["reward_terms"]) == set(TERMS)
-    assert r == sum(info["reward_terms"].values())
-    assert info["outcome"] in ("running", "goal", "collision", "timeout")
+    assert info["outcome"] == "running" and not term and not trunc
+    # one step forward toward the goal: progress pays, nothing else does
+    assert info["reward_terms"]["r_g"] > 0 and info["reward_terms"]["r_c"] == 0.0
+    assert r == pytest.approx(sum(info["reward_terms"].values()))
     env.close()
 
 

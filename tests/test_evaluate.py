@@ -48,7 +48,7 @@ def test_outputs_determinism_and_resume(tmp_path):
         (["--episodes", "0"], "--episodes"),
         (["--methods", "policy:/does/not/exist.pt"], "no such checkpoint"),
         (["--methods", "lidar", "--checkpoint", "lidar=/nowhere.pt"], "no such checkpoint"),
-        (["--methods", "crowdsteer"], "crowdsteer"),  # no shipped paper-sized checkpoint
+        (["--methods", "crowdsteer"], "no checkpoint for method"),  # no paper-sized checkpoint
     ],
 )
 def test_bad_input_exits_2_and_writes_nothing(tmp_path, capsys, args, message):

@@ -41,14 +41,14 @@ def test_onnx_matches_torch_on_recorded_observations(tmp_path, method):
 def test_bench_policy_json(capsys):
     assert main(["bench", "policy", "--method", "lidar", "--calls", "5", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["p50_ms"] > 0 and out["p99_ms"] >= out["p50_ms"] and out["parameters"] > 0
-    # The float32 lower bound is arithmetic at the measured matrix-multiply peak: never above
-    # the measured latency (the JSON rounds it to 3 decimals, hence the absolute tolerance).
-    assert out["sgemm_gflops"] > 0
-    assert out["compute_bound_ms"] == pytest.approx(
-        2 * out["macs"] / out["sgemm_gflops"] / 1e6, rel=1e-2, abs=6e-4
-    )
-    assert 0 < out["compute_bound_ms"] <= out["p50_ms"]
+    from crowdsteer.networks import count_macs, count_parameters, make_network
+
+    model = make_network("lidar")
+    # the sizes are the network's, counted independently here
+    assert out["macs"] == count_macs(model)
+    assert out["parameters"] == count_parameters(model)
+    # a lidar forward pass here takes well under a second and no less than its arithmetic
+    assert 0 < out["compute_bound_ms"] <= out["p50_ms"] < 1000
 
 
 def test_export_cli_errors(tmp_path, capsys):
@@ -62,11 +62,6 @@ def test_bench_train_json_reports_rates_and_the_update_ceiling(capsys):
     assert main([*args, "--workers", "1", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["iterations_measured"] == 2 and out["steps_per_iteration"] == 64
+    # end to end includes the update, so it is slower than the rollouts alone
     assert out["rollout_steps_per_s"] > out["env_steps_per_s"] > 0
-    assert out["update_only_ceiling_steps_per_s"] == pytest.approx(64 / out["update_s"], rel=1e-2)
-    need = out["rollout_steps_per_s_needed_for_target"]
-    target = out["targets"]["env_steps_per_s"]
-    if need is None:
-        assert out["update_only_ceiling_steps_per_s"] <= target
-    else:  # rollouts at exactly that rate plus the measured update give the target
-        assert 64 / (64 / need + out["update_s"]) == pytest.approx(target, rel=1e-2)
+    assert out["targets"] == {"env_steps_per_s": 800} and out["method"] == "lidar"

@@ -3,6 +3,7 @@ project's own error naming file, field and reason — never another exception.""
 
 from __future__ import annotations
 
+import numpy as np
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -106,4 +107,11 @@ def test_trajectory_files_load_or_fail_cleanly(tmp_path, rows, junk):
     except TrajectoryError as exc:
         assert str(f) in str(exc)
         return
-    assert data is not None
+    # It loaded: every appearance is a pedestrian id of the file with finite, time-ordered samples,
+    # and sampling anywhere in the recording gives finite states.
+    ids = {pid for _, pid, _, _ in rows}
+    assert data.appearances and {a.ped_id for a in data.appearances} <= ids
+    for a in data.appearances:
+        assert np.all(np.isfinite(a.xy)) and np.all(np.diff(a.t) > 0)
+    pos, vel, present = data.sample(0.5 * data.duration_s)
+    assert np.all(np.isfinite(pos[present])) and np.all(np.isfinite(vel[present]))

@@ -50,7 +50,8 @@ def test_observation_in_diagram_matches_environment_builder():
 @pytest.mark.parametrize("method", ["crowdsteer-cpu", "lidar", "depth", "depth-cpu"])
 def test_faulty_sensors_give_finite_commands_in_limits(method):
     torch.manual_seed(1)
-    ctrl = PolicyController(make_network(method), LIMITS)
+    model = make_network(method).eval()
+    ctrl = PolicyController(model, LIMITS)
     ctx = ctrl.CreateDefaultContext()
     ctrl.GetInputPort("state").FixValue(ctx, [0, 0, 0, np.nan, np.inf])
     ctrl.GetInputPort("target").FixValue(ctx, [np.nan, 1e9])
@@ -67,8 +68,17 @@ def test_faulty_sensors_give_finite_commands_in_limits(method):
     obs = ctrl.observation(ctx)
     assert all(np.all(np.isfinite(v)) for v in obs.values())
     cmd = ctrl.GetOutputPort("command").Eval(ctx)
-    assert np.all(np.isfinite(cmd))
-    assert LIMITS.v_min <= cmd[0] <= LIMITS.v_max and abs(cmd[1]) <= LIMITS.w_max
+    # the command is the network's mean action on the cleaned observation (a faulty reading
+    # must not turn into NaN or a fallback), within the limits
+    with torch.no_grad():
+        x = {k: torch.from_numpy(np.asarray(v, np.float32))[None] for k, v in obs.items()}
+        mean = model.mean(x)[0].numpy()
+    np.testing.assert_allclose(
+        cmd,
+        np.clip(mean, [LIMITS.v_min, -LIMITS.w_max], [LIMITS.v_max, LIMITS.w_max]),
+        rtol=1e-5,
+        atol=1e-6,
+    )
 
 
 def test_dwa_survives_faulty_scan():

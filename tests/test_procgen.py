@@ -88,3 +88,19 @@ def test_the_shipped_validation_suite_is_what_the_generator_writes(tmp_path):
         assert (tmp_path / "worlds" / f"{name}.sdf").read_text() == (
             sdf_dir() / "worlds" / f"{name}.sdf"
         ).read_text()
+
+
+def test_a_seed_without_room_for_a_walker_is_resampled_and_good_seeds_are_kept(tmp_path):
+    """Generator seed 21 has a walker spawn region that some episode seeds crowd out (72 among
+    them): World.sample draws again from derived seeds, and a seed that samples keeps its
+    episode exactly."""
+    from crowdsteer.sampling import PlacementError, sample_episode
+
+    sc = load_scenario(generate(21, GenConfig(), name="crowded").write(tmp_path))
+    world = build_world(sc, lidar=False, depth=False)
+    with pytest.raises(PlacementError, match="no free position"):
+        sample_episode(sc, 72, world.static_map)
+    ep = world.sample(72)
+    assert ep.pedestrians.start.shape[0] == sc.num_pedestrians
+    same = sample_episode(sc, 5, world.static_map)
+    assert np.array_equal(world.sample(5).pedestrians.start, same.pedestrians.start)
