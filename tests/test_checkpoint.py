@@ -89,52 +89,58 @@ def test_pickle_that_would_run_code_is_refused(tmp_path):
 
 
 _WRITER = """
-import sys, torch
-from crowdsteer.checkpoint import save_checkpoint
+import io, sys, time, torch
+import crowdsteer.checkpoint as ck
 path = sys.argv[1]
-save_checkpoint(path, {"method": "lidar", "model": {}, "version": 0})
-k = 1
-while True:  # big payloads so that each write takes long enough to be caught in the middle
-    save_checkpoint(path, {"method": "lidar", "model": {"w": torch.full((12_500_000,), float(k))},
-                           "version": k})
-    k += 1
+ck.save_checkpoint(path, {"method": "lidar", "model": {"w": torch.full((1000,), 1.0)},
+                          "version": 1})
+real_save = torch.save
+
+def half_then_hold(obj, f):
+    # The second write stops half-way through its temporary file and says so: the test kills
+    # the process at exactly that point, so the kill always lands mid-write.
+    buf = io.BytesIO()
+    real_save(obj, buf)
+    data = buf.getvalue()
+    f.write(data[: len(data) // 2])
+    f.flush()
+    print("MID", flush=True)
+    time.sleep(600)
+
+ck.torch.save = half_then_hold
+ck.save_checkpoint(path, {"method": "lidar", "model": {"w": torch.full((1000,), 2.0)},
+                          "version": 2})
 """
 
 
 def test_sigkill_in_the_middle_of_a_checkpoint_write(tmp_path):
-    """Kill -9 a process while its temporary file is being written: the checkpoint it replaces
-    still loads whole, and the partial file is recognized as stale and removed."""
+    """Kill -9 a process while its temporary file is half written (a handshake holds the writer
+    there until the kill): the checkpoint it replaces still loads whole, and the partial file is
+    recognized as stale and removed."""
     import signal
     import subprocess
     import sys
-    import time
 
     from crowdsteer.checkpoint import remove_stale_temps
 
     path = tmp_path / "latest.pt"
-    proc = subprocess.Popen([sys.executable, "-c", _WRITER, str(path)], cwd=os.getcwd())
+    proc = subprocess.Popen([sys.executable, "-c", _WRITER, str(path)], cwd=os.getcwd(),
+                            stdout=subprocess.PIPE, text=True)  # fmt: skip
     try:
-        deadline = time.monotonic() + 120
-        caught = []
-        while time.monotonic() < deadline and proc.poll() is None:
-            caught = list(tmp_path.glob(".latest.pt.*.tmp"))
-            if path.exists() and caught:
-                proc.send_signal(signal.SIGKILL)
-                break
-            time.sleep(0.001)
+        line = proc.stdout.readline()  # blocks until the writer is mid-write (or dies)
+        assert line.strip() == "MID", f"the writer never got to the middle of a write: {line!r}"
+        assert len(list(tmp_path.glob(".latest.pt.*.tmp"))) == 1
+        proc.send_signal(signal.SIGKILL)
     finally:
         if proc.poll() is None:
             proc.kill()
         proc.wait()
-    assert caught, "the writer never got to a temporary file"
     assert proc.returncode == -signal.SIGKILL
     data = load_checkpoint(path)
-    k = data["version"]
-    if k:  # a complete earlier write: every element of its tensor is intact
-        assert torch.equal(data["model"]["w"], torch.full((12_500_000,), float(k)))
+    assert data["version"] == 1 and torch.equal(data["model"]["w"], torch.full((1000,), 1.0))
     assert len(remove_stale_temps(tmp_path)) == 1  # the write that was cut short
     assert not list(tmp_path.glob(".*.tmp"))
-    assert load_checkpoint(path)["version"] == k
+    assert load_checkpoint(path)["version"] == 1
 
 
 @pytest.mark.parametrize(
