@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 
 import pytest
@@ -127,3 +128,38 @@ def test_an_error_in_a_worker_reaches_the_command_instead_of_hanging(tmp_path):
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
     assert res.returncode == 2, res.stderr[-2000:]
     assert "no free position" in res.stderr
+
+
+def test_dwa_crosses_empty_every_time_through_two_workers(tmp_path):
+    """The multiprocessing pool with chunks of two episodes per job (each job's world is reused
+    across its seeds): DWA in an empty room reaches the goal in every episode."""
+    out = tmp_path / "dwa"
+    args = ["evaluate", "--methods", "dwa", "--scenarios", "empty", "--episodes", "8",
+            "--workers", "2", "--seed", "11", "--no-replays", "--out", str(out)]  # fmt: skip
+    assert main(args) == 0
+    summary = json.loads((out / "summary.json").read_text())["dwa"]["empty"]
+    assert summary["success_rate"]["n"] == 8 and summary["success_rate"]["mean"] == 1.0
+    rows = list(csv.DictReader(open(out / "results.csv")))
+    assert sorted(int(r["seed"]) for r in rows) == list(range(11, 19))
+
+
+def test_a_shipped_checkpoint_reproduces_its_committed_table1_row(tmp_path):
+    """models/crowdsteer-cpu.pt on Narrow-Static episode 0 (seed 1000) gives the row committed in
+    results/table1/results.csv: same outcome and time, path length within 1% (closed-loop
+    episodes repeat exactly on one machine; the tolerance absorbs floating-point differences
+    between CPUs, not a changed policy, sensor or world)."""
+    from pathlib import Path
+
+    committed = Path(__file__).resolve().parents[1] / "results" / "table1" / "results.csv"
+    ref = next(r for r in csv.DictReader(open(committed))
+               if r["method"] == "crowdsteer-cpu" and r["scenario"] == "narrow-static"
+               and r["episode"] == "0")  # fmt: skip
+    out = tmp_path / "t1"
+    args = ["evaluate", "--methods", "crowdsteer-cpu", "--scenarios", "narrow-static",
+            "--episodes", "1", "--workers", "1", "--seed", "1000", "--no-replays",
+            "--out", str(out)]  # fmt: skip
+    assert main(args) == 0
+    got = next(csv.DictReader(open(out / "results.csv")))
+    assert got["outcome"] == ref["outcome"] == "goal"
+    assert float(got["time_s"]) == pytest.approx(float(ref["time_s"]), abs=0.05)
+    assert float(got["path_length_m"]) == pytest.approx(float(ref["path_length_m"]), rel=0.01)

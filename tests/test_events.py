@@ -63,3 +63,41 @@ def test_same_seed_same_trajectories():
     np.testing.assert_array_equal(a.agents, b.agents)
     c = run_episode(world, 4)
     assert not np.array_equal(a.agents, c.agents)
+
+
+def test_circle_robots_meet_in_the_centre_in_the_full_diagram():
+    """Four go-to-goal robots on the circle drive straight at the centre and collide with each
+    other there, all four, at the same moment (robot-robot contact in the running diagram)."""
+    from crowdsteer.episode import simulate
+    from crowdsteer.scenario import load_scenario
+
+    _, res = simulate(load_scenario("circle"), seed=0, controller="goal", depth=False)
+    assert res.robot_states.shape[1] == 4 and res.outcomes == ["collision"] * 4
+    assert len(set(np.round(res.outcome_times_s, 6))) == 1
+    end = res.robot_states[-1, :, :2]
+    assert np.all(np.linalg.norm(end, axis=1) < 0.6)  # near the centre, not at their goals
+
+
+def test_waypoints_switch_the_target_in_the_full_diagram(tmp_path):
+    """A go-to-goal robot in an open room with a waypoint beside its straight line: it turns to
+    the waypoint, passes within the waypoint tolerance, then reaches the goal."""
+    from crowdsteer.episode import simulate
+    from crowdsteer.paths import scenarios_dir
+    from crowdsteer.scenario import load_scenario
+
+    text = (scenarios_dir() / "empty.yaml").read_text()
+    text = text.replace("yaw: [-1.0, 1.0]}", "yaw: 0.0}").replace(
+        "goal: {x: [3.0, 5.0], y: [-2.0, 2.0]}",
+        "goal: {x: 4.0, y: 0.0}\n    waypoints: [[2.0, 1.5]]",
+    )
+    # worlds/open.sdf is found in the package data (the folder of the file has none)
+    path = tmp_path / "wp.yaml"
+    path.write_text(text)
+    sc = load_scenario(path)
+    _, res = simulate(sc, seed=0, controller="goal", lidar=False, depth=False)
+    xy = res.robot_states[:, 0, :2]
+    d_wp = np.linalg.norm(xy - [2.0, 1.5], axis=1)
+    tol = sc.events.waypoint_tolerance_m
+    assert res.outcomes == ["goal"]
+    assert d_wp.min() <= tol + 0.05  # it went to the waypoint first
+    assert xy[:, 1].max() > 1.0  # a straight line to the goal would keep y = 0
