@@ -266,3 +266,35 @@ def test_pure_ppo_on_empty_learns_to_stop_colliding(tmp_path):
     print(json.dumps(rate))
     assert rate["before"] >= 0.5
     assert rate["after"] <= 0.2
+
+
+def test_two_process_workers_collect_what_serial_collection_does():
+    """The same tasks give the same samples in two worker processes as in this process."""
+    from crowdsteer.networks import make_network
+
+    cfgs = [EnvConfig("static-obstacle", depth=False)]
+    state = make_network("lidar").state_dict()
+    tasks = [WorkerTask(3, w, 40, 7, 0.99, 0.95) for w in range(2)]
+    ref = SerialPool(cfgs, "lidar").run(state, tasks)
+    pool = ProcessPool(cfgs, "lidar", num_workers=2)
+    try:
+        got = pool.run(state, tasks)
+    finally:
+        pool.close()
+    for a, b in zip(got, ref, strict=True):
+        for key in ("actions", "log_probs", "advantages", "returns"):
+            np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+        np.testing.assert_array_equal(a["obs"]["lidar"], b["obs"]["lidar"])
+    assert not np.array_equal(got[0]["actions"], got[1]["actions"])  # two different streams
+
+
+def test_two_worker_run_resumes_bit_exactly(tmp_path):
+    straight = Trainer(tiny(3, backend="local", workers=2), tmp_path / "a", quiet=True)
+    straight.run()
+    first = Trainer(tiny(3, backend="local", workers=2), tmp_path / "b", quiet=True)
+    first.run(stop_after=2)
+    resumed = Trainer(tiny(3, backend="local", workers=2), tmp_path / "b", resume=True, quiet=True)
+    resumed.run()
+    assert resumed.counters == straight.counters
+    for k, v in straight.model.state_dict().items():
+        assert torch.equal(v, resumed.model.state_dict()[k]), k
