@@ -298,3 +298,37 @@ def test_two_worker_run_resumes_bit_exactly(tmp_path):
     assert resumed.counters == straight.counters
     for k, v in straight.model.state_dict().items():
         assert torch.equal(v, resumed.model.state_dict()[k]), k
+
+
+TOY_AHEAD = """name: toy-ahead
+description: Open floor, goal 6-8 m straight ahead, 8 s (the fast learning test).
+world: worlds/open.sdf
+time_limit_s: 8
+robots:
+  - profile: turtlebot2
+    start: {x: 0.0, y: 0.0, yaw: 0.0}
+    goal: {x: [6.0, 8.0], y: 0.0}
+"""
+
+
+def test_ppo_learns_to_drive_at_the_goal_faster_in_seconds(tmp_path):
+    """The fast learning check (default suite): PPO from random weights through the real env,
+    reward, rollouts and update on a toy scene where the goal lies straight ahead, so the paper's
+    progress reward pays for speed. The reward per step rises by at least 20% within 10
+    iterations of 256 samples (measured: 0.110 -> 0.160 and 0.116 -> 0.155 mean of the first two
+    and last three iterations, seeds 0 and 1). A sign error in the reward or the policy gradient
+    makes it fall instead."""
+    from crowdsteer.ppo import PPOConfig
+
+    scene = tmp_path / "toy-ahead.yaml"
+    scene.write_text(TOY_AHEAD)
+    cfg = TrainConfig(
+        method="lidar", stages=(StageConfig("a", (str(scene),), 10, 256),), backend="serial",
+        workers=0, checkpoint_every=100, seed=0,
+        ppo=PPOConfig(objective="clip", epochs=4, minibatch=64, lr=3e-3, entropy_coef=0.0),
+    )  # fmt: skip
+    trainer = Trainer(cfg, tmp_path / "run", quiet=True)
+    trainer.run()
+    per_step = [h["ep_return"] / h["ep_length"] for h in trainer.history]
+    early, late = np.mean(per_step[:2]), np.mean(per_step[-3:])
+    assert late >= 1.2 * early > 0, per_step
