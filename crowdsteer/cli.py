@@ -47,8 +47,9 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         print(f"Meshcat (localhost only): {meshcat.web_url()}", file=sys.stderr)
     t0 = time.perf_counter()
     world, result = simulate(
-        scenario, args.seed, args.controller, meshcat=meshcat, checkpoint=args.checkpoint
-    )
+        scenario, args.seed, args.controller, meshcat=meshcat, checkpoint=args.checkpoint,
+        mcap=args.mcap,
+    )  # fmt: skip
     wall = time.perf_counter() - t0
     summary = result.summary()
     summary["controller"] = args.controller
@@ -61,6 +62,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         )
     if args.html:
         summary["html"] = str(write_meshcat_html(meshcat, args.html))
+    if args.mcap:
+        summary["mcap"] = str(args.mcap)
     if args.json:
         print(json.dumps(summary))
     else:
@@ -174,7 +177,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     summary = evaluate(
         methods, scenarios, args.episodes, args.seed, out, args.workers, checkpoints,
         str(args.trajectories) if args.trajectories else None, args.resume, not args.no_replays,
-        ablation=args.ablation,
+        ablation=args.ablation, mcap_dir=args.mcap,
     )  # fmt: skip
     for m in methods:
         for s in scenarios:
@@ -307,6 +310,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     s.add_argument("--checkpoint", help="checkpoint for a learned --controller (default models/)")
     s.add_argument("--html", type=Path, help="write a self-contained Meshcat HTML replay")
+    s.add_argument("--mcap", type=Path, help="write the episode as MCAP (ROS 2 messages)")
     s.add_argument("--plot", type=Path, help="write a top-down trajectory PNG")
     s.add_argument("--json", action="store_true", help="print one JSON object")
     s.add_argument(
@@ -352,6 +356,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--trajectories", type=Path, help="ETH/UCY file for the replay scenario")
     s.add_argument("--resume", action="store_true", help="run only the missing episodes")
     s.add_argument("--no-replays", action="store_true", help="skip the Meshcat HTML replays")
+    s.add_argument("--mcap", type=Path, help="also write every episode as MCAP into this folder")
     s.set_defaults(func=_cmd_evaluate)
 
     s = sub.add_parser("export", help="write a policy's mean-action network as ONNX")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -80,14 +81,24 @@ def make_commander(kind: str, world: World):
     return TeacherCommander(world)
 
 
+def _command(world: World, ctx, robot: int, commanded: np.ndarray | None) -> np.ndarray:
+    """The command robot ``robot`` sends at this step: the commander's, or its controller's."""
+    if commanded is not None:
+        return np.asarray(commanded[robot], float)
+    ctrl = world.controllers[robot]
+    return np.asarray(ctrl.GetOutputPort("command").Eval(world._sub(ctrl, ctx)), float)
+
+
 def run_episode(
-    world: World, seed: int, record_meshcat: bool = False, commander=None
+    world: World, seed: int, record_meshcat: bool = False, commander=None, recorder=None
 ) -> EpisodeResult:
     """Reset ``world`` to episode ``seed`` and simulate until every robot has an outcome.
 
     ``commander`` drives a world built without controllers: ``commander.reset(ctx, episode)``
     once, then ``commander.commands()`` (R, 2) is fixed on the ``robot{i}_command`` inputs before
-    every step (the privileged teacher runs this way)."""
+    every step (the privileged teacher runs this way). ``recorder`` (``mcap_log.McapRecorder``)
+    gets ``start(ctx, episode)`` after the reset and ``record(ctx, command)`` before every step:
+    the readings the robot acts on and the command it sends."""
     sim = world.make_simulator()
     ctx = sim.get_mutable_context()
     episode = world.sample(seed)
@@ -121,12 +132,18 @@ def run_episode(
     outcome = record()
     times = np.where(outcome != Outcome.RUNNING, 0.0, np.nan)
     max_steps = int(np.ceil(world.scenario.time_limit_s / dt))
+    if recorder is not None:
+        recorder.start(ctx, episode)
     for _ in range(max_steps):
         if np.all(outcome != Outcome.RUNNING):
             break
+        cmds = None
         if commander is not None:
-            for port, cmd in zip(cmd_ports, commander.commands(), strict=True):
+            cmds = commander.commands()
+            for port, cmd in zip(cmd_ports, cmds, strict=True):
                 port.FixValue(ctx, np.asarray(cmd, float))
+        if recorder is not None:
+            recorder.record(ctx, _command(world, ctx, recorder.robot, cmds))
         advance_one_step(sim, dt)
         outcome = record()
         newly = (outcome != Outcome.RUNNING) & np.isnan(times)
@@ -156,8 +173,10 @@ def simulate(
     lidar: bool | None = None,
     depth: bool | None = None,
     checkpoint: str | None = None,
+    mcap: str | Path | None = None,
 ) -> tuple[World, EpisodeResult]:
-    """Build ``scenario`` with ``controller`` in the loop and run episode ``seed``."""
+    """Build ``scenario`` with ``controller`` in the loop and run episode ``seed``; ``mcap``:
+    also write the episode there as MCAP (both sensors on; see crowdsteer/mcap_log.py)."""
     from crowdsteer.methods import sensors_for
 
     controllers = make_controllers(controller, scenario, checkpoint)
@@ -166,8 +185,17 @@ def simulate(
         scenario,
         controllers=controllers or None,
         meshcat=meshcat,
-        lidar=need_lidar or bool(lidar),
-        depth=need_depth or bool(depth),
+        lidar=need_lidar or bool(lidar) or mcap is not None,
+        depth=need_depth or bool(depth) or mcap is not None,
     )
     commander = make_commander(controller, world)
-    return world, run_episode(world, seed, meshcat is not None, commander)
+    recorder = None
+    if mcap is not None:
+        from crowdsteer.mcap_log import McapRecorder
+
+        recorder = McapRecorder(mcap, world)
+    try:
+        return world, run_episode(world, seed, meshcat is not None, commander, recorder)
+    finally:
+        if recorder is not None:
+            recorder.close()

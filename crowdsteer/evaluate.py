@@ -54,6 +54,7 @@ class Job:
     checkpoint: str | None
     trajectories: str | None
     replay_dir: str | None  # write the Meshcat replay of episode index 0 here
+    mcap_dir: str | None = None  # write every episode as MCAP here
 
 
 def _load(scenario: str, trajectories: str | None):
@@ -93,6 +94,8 @@ def run_job(job: Job) -> list[dict]:
     def build(meshcat=None):
         ctrls = make_controllers(job.method, scenario, job.checkpoint)
         lidar, depth = sensors_for(ctrls)
+        if job.mcap_dir is not None:  # the log carries both sensors whatever the method uses
+            lidar = depth = True
         return build_world(
             scenario, lidar=lidar, depth=depth, controllers=ctrls or None, meshcat=meshcat
         )
@@ -101,7 +104,17 @@ def run_job(job: Job) -> list[dict]:
     for seed, idx in zip(job.seeds, job.indices, strict=True):
         replay = job.replay_dir is not None and idx == 0
         w = build(make_meshcat()) if replay else world
-        res = run_episode(w, seed, replay, make_commander(job.method, w))
+        recorder = None
+        if job.mcap_dir is not None:
+            from crowdsteer.mcap_log import McapRecorder
+
+            recorder = McapRecorder(Path(job.mcap_dir) / f"{_safe(job.method)}__"
+                                    f"{_safe(scenario.name)}__{idx}.mcap", w)  # fmt: skip
+        try:
+            res = run_episode(w, seed, replay, make_commander(job.method, w), recorder)
+        finally:
+            if recorder is not None:
+                recorder.close()
         if replay:
             name = f"{job.method.replace(':', '_').replace('/', '_')}__{job.scenario}.html"
             write_meshcat_html(w.meshcat, Path(job.replay_dir) / name)
@@ -120,6 +133,11 @@ def run_job(job: Job) -> list[dict]:
                  else None}
             )  # fmt: skip
     return rows
+
+
+def _safe(name: str) -> str:
+    """A file-name part from a method or scenario name (no folders, no '..')."""
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name).strip(".") or "_"
 
 
 def _episode_file(out: Path, method: str, scenario: str, idx: int) -> Path:
@@ -147,6 +165,7 @@ def evaluate(
     replays: bool = True,
     progress: bool = True,
     ablation: str | None = None,
+    mcap_dir: str | Path | None = None,
 ) -> dict:
     """Run (or resume) the evaluation and write every output file; returns the summary."""
     from tqdm import tqdm
@@ -163,7 +182,8 @@ def evaluate(
                 idx = tuple(todo[c : c + chunk])
                 jobs.append(
                     Job(m, s, tuple(seed + k for k in idx), idx, checkpoints.get(m), trajectories,
-                        str(out / "replays") if replays and 0 in idx else None)
+                        str(out / "replays") if replays and 0 in idx else None,
+                        str(mcap_dir) if mcap_dir is not None else None)
                 )  # fmt: skip
     bar = tqdm(total=sum(len(j.indices) for j in jobs), unit="ep", disable=not progress)
 
