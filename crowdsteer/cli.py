@@ -258,6 +258,29 @@ def _cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_drive_log(args: argparse.Namespace) -> int:
+    from crowdsteer.checkpoint import load_policy
+    from crowdsteer.drive_log import drive, write_outputs
+    from crowdsteer.methods import parse_method
+
+    try:
+        goal = [float(x) for x in args.goal.split(",")]
+    except ValueError:
+        goal = []
+    if len(goal) != 2:
+        raise InputError(
+            f"--goal takes X,Y in metres (the log's odometry frame), got {args.goal!r}"
+        )
+    choice = parse_method(args.method, args.checkpoint)
+    if choice.kind != "policy":
+        raise InputError(f"--method {args.method}: drive-log runs a learned policy")
+    model = load_policy(choice.checkpoint, choice.architecture)
+    rows = drive(args.log, args.scan, args.depth, args.odom, goal, model, dt_s=args.dt)
+    files = write_outputs(rows, args.out, goal, f"{args.log.name}: {args.method}")
+    print(f"{len(rows)} control steps; wrote {files['csv']}, {files['plot']}")
+    return 0
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     if args.what == "train":
         from crowdsteer.bench_learn import bench_train
@@ -364,6 +387,18 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--checkpoint", help="checkpoint (default models/METHOD.pt)")
     s.add_argument("--onnx", required=True, type=Path)
     s.set_defaults(func=_cmd_export)
+
+    s = sub.add_parser("drive-log", help="run a policy over a recorded robot log (bag or MCAP)")
+    s.add_argument("log", type=Path, help="ROS 1 bag, ROS 2 bag folder or MCAP file")
+    s.add_argument("--scan", help="sensor_msgs/LaserScan topic")
+    s.add_argument("--depth", help="depth sensor_msgs/Image topic (32FC1 m or 16UC1 mm)")
+    s.add_argument("--odom", required=True, help="nav_msgs/Odometry topic")
+    s.add_argument("--goal", required=True, help="X,Y of the goal in the odometry frame (m)")
+    s.add_argument("--method", default="crowdsteer-cpu")
+    s.add_argument("--checkpoint", help="checkpoint (default models/METHOD.pt)")
+    s.add_argument("--dt", type=float, default=0.1, help="control period (s)")
+    s.add_argument("--out", required=True, type=Path)
+    s.set_defaults(func=_cmd_drive_log)
 
     s = sub.add_parser("bench", help="speed benchmarks (JSON with --json)")
     s.add_argument("what", choices=["sim", "train", "policy", "soak"])

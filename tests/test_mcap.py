@@ -113,3 +113,92 @@ def test_simulate_and_evaluate_write_mcap_through_the_cli(tmp_path, capsys):
     assert main(args) == 0
     assert sorted(p.name for p in (tmp_path / "m").iterdir()) == [
         "goal__empty__0.mcap", "goal__empty__1.mcap"]  # fmt: skip
+
+
+def _episode_mcap(path: Path, method: str = "crowdsteer-cpu", scenario: str = "narrow-ped",
+                  seed: int = 3):  # fmt: skip
+    """A simulated episode written as MCAP; returns (goal, commands (T, 2) the policy sent)."""
+    from crowdsteer.episode import simulate
+    from crowdsteer.scenario import load_scenario
+
+    world, _ = simulate(load_scenario(scenario), seed, method, mcap=path)
+    got = _read(path)
+    goal = got["/goal"][0][1].markers[0].pose.position
+    cmds = np.array([[c.linear.x, c.angular.z] for _, c in got["/cmd_vel"]])
+    return (goal.x, goal.y), cmds
+
+
+def test_drive_log_reproduces_the_simulated_actions_from_mcap_and_a_ros1_bag(tmp_path):
+    from rosbags.convert import convert
+    from rosbags.typesys import Stores, get_typestore
+
+    from crowdsteer.checkpoint import load_policy
+    from crowdsteer.drive_log import drive
+    from crowdsteer.methods import default_checkpoint
+
+    mcap = tmp_path / "ep.mcap"
+    goal, sent = _episode_mcap(mcap)
+    model = load_policy(default_checkpoint("crowdsteer-cpu"), "crowdsteer-cpu")
+    topics = ("/scan", "/camera/depth/image_raw", "/odom")
+    rows = drive(mcap, *topics, goal, model)
+    got = np.array([[r["v_cmd"], r["w_cmd"]] for r in rows])
+    assert got.shape == sent.shape and len(got) > 10
+    np.testing.assert_allclose(got, sent, atol=1e-5)  # float32 network, same inputs
+    bag = tmp_path / "ep.bag"  # ROS 1 (headers gain a seq; stamps and data are kept)
+    convert([mcap], bag, "sqlite3", 8, None, "file", get_typestore(Stores.ROS2_HUMBLE), None,
+            [], [], [], [])  # fmt: skip
+    rows1 = drive(bag, *topics, goal, model)
+    np.testing.assert_allclose(np.array([[r["v_cmd"], r["w_cmd"]] for r in rows1]), sent,
+                               atol=1e-5)  # fmt: skip
+
+
+def test_drive_log_cli_writes_commands_and_refuses_bad_logs(tmp_path, capsys):
+    from crowdsteer.cli import main
+
+    mcap = tmp_path / "ep.mcap"
+    goal, sent = _episode_mcap(mcap, "lidar", "empty", 1)
+    base = ["drive-log", str(mcap), "--scan", "/scan", "--odom", "/odom", "--method", "lidar",
+            "--goal", f"{goal[0]},{goal[1]}"]  # fmt: skip
+    assert main([*base, "--out", str(tmp_path / "d")]) == 0
+    lines = (tmp_path / "d" / "commands.csv").read_text().splitlines()
+    assert len(lines) == 1 + len(sent) and (tmp_path / "d" / "drive-log.png").is_file()
+    capsys.readouterr()
+    assert main([*base, "--scan", "/nope", "--out", str(tmp_path / "e")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "--scan: no topic /nope" in err and "/odom" in err and "\n" not in err
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(mcap.read_bytes()[: mcap.stat().st_size // 3])
+    assert main(["drive-log", str(cut), *base[2:], "--out", str(tmp_path / "f")]) == 2
+    assert "cannot read it" in capsys.readouterr().err
+    assert main([*base[:-1], "15", "--out", str(tmp_path / "g")]) == 2
+    assert "--goal takes X,Y" in capsys.readouterr().err
+
+
+def test_scan_and_depth_conversion_rules():
+    from types import SimpleNamespace as NS
+
+    from crowdsteer.drive_log import LogError, depth_to_image, scan_to_beams
+
+    hdr = NS(frame_id="laser")
+    n = 1081  # a 270 deg Hokuyo-like scan at 0.25 deg
+    r = np.linspace(1.0, 2.0, n).astype(np.float32)
+    r[540] = np.inf
+    scan = NS(header=hdr, ranges=r, angle_min=-np.deg2rad(135), angle_increment=np.deg2rad(0.25),
+              range_min=0.1, range_max=30.0)  # fmt: skip
+    out = scan_to_beams(scan, "log", 512, 240.0, 4.0)
+    assert out.shape == (512,)
+    assert out[0] == pytest.approx(r[60], abs=1e-6) and out[-1] == pytest.approx(r[1020], abs=1e-6)
+    narrow = NS(**{**vars(scan), "ranges": r[:400], "angle_min": -np.deg2rad(50)})
+    with pytest.raises(LogError, match="narrower than the policy's 240 deg"):
+        scan_to_beams(narrow, "log", 512, 240.0, 4.0)
+    with pytest.raises(LogError, match="frame_id is empty"):
+        scan_to_beams(NS(**{**vars(scan), "header": NS(frame_id="")}), "log", 512, 240.0, 4.0)
+    mm = np.array([[0, 1500], [2500, 65535]], "<u2")
+    img = NS(height=2, width=2, encoding="16UC1", is_bigendian=0, data=mm.tobytes())
+    d = depth_to_image(img, "log", (2, 2))
+    assert np.isnan(d[0, 0]) and d[0, 1] == pytest.approx(1.5) and d[1, 0] == pytest.approx(2.5)
+    with pytest.raises(LogError, match="unknown encoding 'rgb8'"):
+        depth_to_image(NS(**{**vars(img), "encoding": "rgb8"}), "log", (2, 2))
+    big = NS(height=240, width=300, encoding="32FC1", is_bigendian=0,
+             data=np.arange(72000, dtype="<f4").tobytes())  # fmt: skip
+    assert depth_to_image(big, "log", (120, 150)).shape == (120, 150)

@@ -1,15 +1,19 @@
 # The multi-hour training campaign for crowdsteer-cpu (started 2026-12-16; progress in
-# docs/training-log.md, resumable state in campaign/crowdsteer-cpu-campaign/):
-#   crowdsteer train --config crowdsteer-cpu-campaign --out campaign/crowdsteer-cpu-campaign --resume
+# docs/training-log.md, resumable state in experiments/campaign/crowdsteer-cpu-campaign/):
+#   crowdsteer train --config crowdsteer-cpu-campaign --out experiments/campaign/crowdsteer-cpu-campaign --resume
 # Recipe:
 # - Worlds: procedurally generated scenes (crowdsteer/procgen.py, preset "train": corridors and
 #   rooms 1.2-6 m wide, 0-3 turns, junctions, pinch points, boxes, standing people, six crowd
 #   patterns at 0.5-1.5 m/s), 24 per block, a new block of 24 seeds every 25 iterations. No
 #   Table 1 or validation layout is used.
 # - Warm start: cloning the teacher (crowdsteer/teacher.py) on the first block. The teacher plans
-#   only against walkers the lidar sees now (so labels rest on what a student can sense), keeps
-#   5 cm from walkers, and breaks left/right ties toward the turn it has started (labels that
-#   flip sides from one step to the next average to a head-on course).
+#   only against walkers the lidar sees now (so labels rest on what a student can sense), and
+#   breaks left/right ties toward the turn it has started (labels that flip sides from one step
+#   to the next average to a head-on course). It keeps 15 cm from walkers and 13 cm from walls:
+#   PPO episodes end where the paper's r_c fires (robot centre within 0.3 m of a surface, i.e.
+#   12 cm of clearance), so labels closer than that would steer the student into terminations.
+#   (The run's first 5 iterations and its warm start were labelled with 5 cm / 1 cm; in those
+#   iterations every PPO episode ended at r_c. See docs/training-log.md.)
 # - PPO with the paper's reward and adaptive-KL objective plus online teacher labels on every
 #   third step of the states the policy itself visits (DAgger inside PPO), weighted 2.0 and
 #   decaying by 0.997 per iteration. Imitation in pre-squash space: the teacher's many v = v_max
@@ -30,7 +34,8 @@ pretrain:
   minibatch: 256
   action_noise: 0.1
   expert: teacher
-  teacher_margin_m: 0.05
+  teacher_margin_m: 0.15
+  teacher_wall_margin_m: 0.13
   teacher_sensed_only: true
   teacher_turn_change_weight: 0.05
   log_std: -1.6
