@@ -141,7 +141,7 @@ def _check_teacher(method: str, scenarios: list) -> None:
 
 def _cmd_evaluate(args: argparse.Namespace) -> int:
     from crowdsteer.checkpoint import load_policy
-    from crowdsteer.evaluate import evaluate
+    from crowdsteer.evaluate import evaluate, scenario_names
     from crowdsteer.methods import parse_method
     from crowdsteer.scenario import load_scenario
 
@@ -165,6 +165,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     # Validate everything before any episode runs or any file is written.
     for s in scenarios:
         load_scenario(s)
+    names = scenario_names(scenarios)  # results are keyed by name: two of one name are refused
     for m in methods:
         choice = parse_method(m, checkpoints.get(m))
         if choice.kind == "policy":
@@ -180,7 +181,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         ablation=args.ablation, mcap_dir=args.mcap,
     )  # fmt: skip
     for m in methods:
-        for s in scenarios:
+        for s in names:
             c = summary[m][s]
             print(
                 f"{m:>18} {s:<16} success {c['success_rate']['mean']:.2f} "

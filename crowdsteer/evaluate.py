@@ -116,7 +116,7 @@ def run_job(job: Job) -> list[dict]:
             if recorder is not None:
                 recorder.close()
         if replay:
-            name = f"{job.method.replace(':', '_').replace('/', '_')}__{job.scenario}.html"
+            name = f"{_safe(job.method)}__{_safe(scenario.name)}.html"
             write_meshcat_html(w.meshcat, Path(job.replay_dir) / name)
         ep = world.sample(seed)
         for i in range(world.num_robots):
@@ -126,7 +126,7 @@ def run_job(job: Job) -> list[dict]:
                 res.dt, res.goals[i], shortest,
             )  # fmt: skip
             rows.append(
-                {"method": job.method, "scenario": job.scenario, "episode": idx, "seed": seed,
+                {"method": job.method, "scenario": scenario.name, "episode": idx, "seed": seed,
                  "robot": i, "outcome": res.outcomes[i], "shortest_path_m": shortest, **m,
                  "trajectory": res.robot_states[:, i, :3].round(4).tolist(),
                  "agents": res.agents[:, :, [0, 1, 4]].round(3).tolist() if idx == 0 and i == 0
@@ -141,8 +141,20 @@ def _safe(name: str) -> str:
 
 
 def _episode_file(out: Path, method: str, scenario: str, idx: int) -> Path:
-    safe = method.replace(":", "_").replace("/", "_")
-    return out / "episodes" / f"{safe}__{scenario}__{idx}.json"
+    """``scenario`` is a scenario's name; no part of the path comes from user text unsanitized."""
+    return out / "episodes" / f"{_safe(method)}__{_safe(scenario)}__{idx}.json"
+
+
+def scenario_names(scenarios: list[str], trajectories: str | None = None) -> list[str]:
+    """The ``name`` of each scenario (shipped name or file): results are keyed by it. Two
+    scenarios of one name in a run would overwrite each other's results, so that is refused."""
+    from crowdsteer.scenario import ScenarioError
+
+    names = [_load(s, trajectories).name for s in scenarios]
+    for s, n in zip(scenarios, names, strict=True):
+        if names.count(n) > 1:
+            raise ScenarioError(s, "name", f"another scenario of this run is also named {n!r}")
+    return names
 
 
 def _write_atomic(path: Path, text: str) -> None:
@@ -172,12 +184,14 @@ def evaluate(
 
     checkpoints = checkpoints or {}
     out = Path(out)
+    names = scenario_names(scenarios, trajectories)
+    key = dict(zip(scenarios, names, strict=True))
     jobs = []
     chunk = max(1, math.ceil(episodes / max(1, 2 * workers)))
     for m in methods:
         for s in scenarios:
             todo = [k for k in range(episodes)
-                    if not (resume and _episode_file(out, m, s, k).is_file())]  # fmt: skip
+                    if not (resume and _episode_file(out, m, key[s], k).is_file())]  # fmt: skip
             for c in range(0, len(todo), chunk):
                 idx = tuple(todo[c : c + chunk])
                 jobs.append(
@@ -205,7 +219,7 @@ def evaluate(
             for rows in pool.imap_unordered(run_job, jobs):
                 save(rows)
     bar.close()
-    return write_outputs(out, methods, scenarios, episodes, trajectories, ablation)
+    return write_outputs(out, methods, names, episodes, trajectories, ablation, sources=scenarios)
 
 
 def load_rows(out: Path, methods, scenarios, episodes) -> list[dict]:
@@ -228,8 +242,16 @@ METRIC_ORDER = [
 
 
 def write_outputs(
-    out: Path, methods, scenarios, episodes, trajectories=None, ablation: str | None = None
+    out: Path,
+    methods,
+    scenarios,
+    episodes,
+    trajectories=None,
+    ablation: str | None = None,
+    sources: list[str] | None = None,
 ) -> dict:
+    """Summary, tables and plots from the episode files; ``scenarios`` are names, ``sources``
+    the shipped names or files they were loaded from (default: the names)."""
     rows = load_rows(out, methods, scenarios, episodes)
     summary: dict = {}
     for m in methods:
@@ -249,7 +271,7 @@ def write_outputs(
     _write_atomic(out / "table1.md", table1(summary, methods, scenarios))
     if ablation == "oscillation" or "crowdsteer-no-osc" in methods:
         _write_atomic(out / "table2.md", table2(summary, methods, scenarios))
-    plot_all(out, rows, methods, scenarios, trajectories)
+    plot_all(out, rows, methods, scenarios, trajectories, sources)
     return summary
 
 
@@ -316,7 +338,9 @@ def table2(summary: dict, methods, scenarios) -> str:
     return "\n".join(lines) + "\n"
 
 
-def plot_all(out: Path, rows: list[dict], methods, scenarios, trajectories=None) -> None:
+def plot_all(
+    out: Path, rows: list[dict], methods, scenarios, trajectories=None, sources=None
+) -> None:
     """One PNG per scenario: every method's episode-0 path(s) over the map, pedestrians faded."""
     import matplotlib
 
@@ -327,8 +351,8 @@ def plot_all(out: Path, rows: list[dict], methods, scenarios, trajectories=None)
     from crowdsteer.world import build_world
 
     (out / "plots").mkdir(parents=True, exist_ok=True)
-    for s in scenarios:
-        world = build_world(_load(s, trajectories), lidar=False, depth=False)
+    for s, src in zip(scenarios, sources or scenarios, strict=True):
+        world = build_world(_load(src, trajectories), lidar=False, depth=False)
         fig, ax = plt.subplots(figsize=(8, 6), dpi=110)
         draw_static_map(ax, world.static_map)
         ep0 = [r for r in rows if r["scenario"] == s and r["episode"] == 0]
@@ -347,5 +371,5 @@ def plot_all(out: Path, rows: list[dict], methods, scenarios, trajectories=None)
         ax.set_title(f"{s}, episode 0")
         ax.legend(loc="best", fontsize=8)
         fig.tight_layout()
-        fig.savefig(out / "plots" / f"{s}.png")
+        fig.savefig(out / "plots" / f"{_safe(s)}.png")
         plt.close(fig)

@@ -163,3 +163,32 @@ def test_a_shipped_checkpoint_reproduces_its_committed_table1_row(tmp_path):
     assert got["outcome"] == ref["outcome"] == "goal"
     assert float(got["time_s"]) == pytest.approx(float(ref["time_s"]), abs=0.05)
     assert float(got["path_length_m"]) == pytest.approx(float(ref["path_length_m"]), rel=0.01)
+
+
+def test_outputs_are_keyed_by_scenario_name_and_stay_inside_the_folder(tmp_path, capsys):
+    """A scenario given as a path (with '..' in it) is keyed by its name: episode files, plots
+    and the summary live inside DIR; two scenarios of one name in a run are refused."""
+    from crowdsteer.paths import scenarios_dir
+
+    deep = tmp_path / "a" / "b"
+    deep.mkdir(parents=True)
+    text = (scenarios_dir() / "empty.yaml").read_text().replace("name: empty", "name: my-room")
+    (tmp_path / "mine.yaml").write_text(text)
+    twisted = deep / ".." / ".." / "mine.yaml"
+    out = tmp_path / "out"
+    args = ["evaluate", "--methods", "goal", "--scenarios", str(twisted), "--episodes", "1",
+            "--workers", "1", "--out", str(out)]  # fmt: skip
+    assert main(args) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert list(summary["goal"]) == ["my-room"]
+    files = [p.relative_to(out) for p in out.rglob("*") if p.is_file()]
+    assert all(".." not in p.parts for p in files)
+    assert (out / "episodes" / "goal__my-room__0.json").is_file()
+    assert (out / "plots" / "my-room.png").is_file()
+    assert not any(p.is_file() for p in tmp_path.glob("*.json"))  # nothing written outside
+    capsys.readouterr()
+    dup = ["evaluate", "--methods", "goal", "--scenarios", f"{twisted},{tmp_path / 'mine.yaml'}",
+           "--episodes", "1", "--out", str(tmp_path / "dup")]  # fmt: skip
+    assert main(dup) == 2
+    assert "also named 'my-room'" in capsys.readouterr().err
+    assert not (tmp_path / "dup").exists()
