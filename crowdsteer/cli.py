@@ -259,19 +259,42 @@ def _cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _goal_arg(text: str) -> list[float]:
+    try:
+        goal = [float(x) for x in text.split(",")]
+    except ValueError:
+        goal = []
+    if len(goal) != 2:
+        raise InputError(f"--goal takes X,Y in metres (the odometry frame): {text!r}")
+    return goal
+
+
+def _cmd_ros_bridge(args: argparse.Namespace) -> int:
+    from crowdsteer.checkpoint import load_policy
+    from crowdsteer.methods import parse_method
+    from crowdsteer.ros_bridge import run_bridge
+
+    goal = _goal_arg(args.goal)
+    choice = parse_method(args.method, args.checkpoint)
+    if choice.kind != "policy":
+        raise InputError(f"--method {args.method}: ros-bridge runs a learned policy")
+    model = load_policy(choice.checkpoint, choice.architecture)
+    topics = {"scan": args.scan, "depth": args.depth, "odom": args.odom}
+    counts = run_bridge(args.url, topics, goal, model, cmd_topic=args.cmd_vel,
+                        dry_run=args.dry_run, duration_s=args.duration)  # fmt: skip
+    print(
+        f"stopped: {counts['ticks']} control steps, {counts['sent']} commands sent, "
+        f"{counts['stale_ticks']} steps held at zero by the watchdog"
+    )
+    return 0
+
+
 def _cmd_drive_log(args: argparse.Namespace) -> int:
     from crowdsteer.checkpoint import load_policy
     from crowdsteer.drive_log import drive, write_outputs
     from crowdsteer.methods import parse_method
 
-    try:
-        goal = [float(x) for x in args.goal.split(",")]
-    except ValueError:
-        goal = []
-    if len(goal) != 2:
-        raise InputError(
-            f"--goal takes X,Y in metres (the log's odometry frame), got {args.goal!r}"
-        )
+    goal = _goal_arg(args.goal)
     choice = parse_method(args.method, args.checkpoint)
     if choice.kind != "policy":
         raise InputError(f"--method {args.method}: drive-log runs a learned policy")
@@ -400,6 +423,19 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--dt", type=float, default=0.1, help="control period (s)")
     s.add_argument("--out", required=True, type=Path)
     s.set_defaults(func=_cmd_drive_log)
+
+    s = sub.add_parser("ros-bridge", help="drive a live robot through rosbridge (ROS 1 or 2)")
+    s.add_argument("--url", required=True, help="rosbridge websocket, ws://HOST:9090")
+    s.add_argument("--scan", help="sensor_msgs/LaserScan topic")
+    s.add_argument("--depth", help="depth sensor_msgs/Image topic (32FC1 m or 16UC1 mm)")
+    s.add_argument("--odom", required=True, help="nav_msgs/Odometry topic")
+    s.add_argument("--goal", required=True, help="X,Y of the goal in the odometry frame (m)")
+    s.add_argument("--cmd-vel", default="/cmd_vel", help="geometry_msgs/Twist topic to publish")
+    s.add_argument("--method", default="crowdsteer-cpu")
+    s.add_argument("--checkpoint", help="checkpoint (default models/METHOD.pt)")
+    s.add_argument("--dry-run", action="store_true", help="compute and log, publish nothing")
+    s.add_argument("--duration", type=float, help="stop after this many seconds")
+    s.set_defaults(func=_cmd_ros_bridge)
 
     s = sub.add_parser("bench", help="speed benchmarks (JSON with --json)")
     s.add_argument("what", choices=["sim", "train", "policy", "soak"])
