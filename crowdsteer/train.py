@@ -181,6 +181,8 @@ class Trainer:
         save_checkpoint(self.latest, self.payload())
         if stage_end is not None:
             copy_atomic(self.latest, self.ckpt_dir / f"{stage_end}.pt")
+        if self.history:  # the tables and the curve stay current for a long, watched run
+            self._write_tables()
 
     # -- one iteration ------------------------------------------------------------------------
     def iteration(self, pool, stage_idx: int) -> dict:
