@@ -269,16 +269,22 @@ def _goal_arg(text: str) -> list[float]:
     return goal
 
 
-def _cmd_ros_bridge(args: argparse.Namespace) -> int:
+def _robot_inputs(args: argparse.Namespace, command: str):
+    """The goal (X,Y) and the learned policy a robot-facing command runs."""
     from crowdsteer.checkpoint import load_policy
     from crowdsteer.methods import parse_method
-    from crowdsteer.ros_bridge import run_bridge
 
     goal = _goal_arg(args.goal)
     choice = parse_method(args.method, args.checkpoint)
     if choice.kind != "policy":
-        raise InputError(f"--method {args.method}: ros-bridge runs a learned policy")
-    model = load_policy(choice.checkpoint, choice.architecture)
+        raise InputError(f"--method {args.method}: {command} runs a learned policy")
+    return goal, load_policy(choice.checkpoint, choice.architecture)
+
+
+def _cmd_ros_bridge(args: argparse.Namespace) -> int:
+    from crowdsteer.ros_bridge import run_bridge
+
+    goal, model = _robot_inputs(args, "ros-bridge")
     topics = {"scan": args.scan, "depth": args.depth, "odom": args.odom}
     counts = run_bridge(args.url, topics, goal, model, cmd_topic=args.cmd_vel,
                         dry_run=args.dry_run, duration_s=args.duration)  # fmt: skip
@@ -290,15 +296,9 @@ def _cmd_ros_bridge(args: argparse.Namespace) -> int:
 
 
 def _cmd_drive_log(args: argparse.Namespace) -> int:
-    from crowdsteer.checkpoint import load_policy
     from crowdsteer.drive_log import drive, write_outputs
-    from crowdsteer.methods import parse_method
 
-    goal = _goal_arg(args.goal)
-    choice = parse_method(args.method, args.checkpoint)
-    if choice.kind != "policy":
-        raise InputError(f"--method {args.method}: drive-log runs a learned policy")
-    model = load_policy(choice.checkpoint, choice.architecture)
+    goal, model = _robot_inputs(args, "drive-log")
     rows = drive(args.log, args.scan, args.depth, args.odom, goal, model, dt_s=args.dt)
     files = write_outputs(rows, args.out, goal, f"{args.log.name}: {args.method}")
     print(f"{len(rows)} control steps; wrote {files['csv']}, {files['plot']}")
@@ -337,6 +337,16 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                 print(f"{k:>24}: {v}")
         return 0
     raise SystemExit(f"unknown benchmark {args.what}")
+
+
+def _add_robot_arguments(s: argparse.ArgumentParser) -> None:
+    """The topics, goal and policy of the robot-facing commands (drive-log, ros-bridge)."""
+    s.add_argument("--scan", help="sensor_msgs/LaserScan topic")
+    s.add_argument("--depth", help="depth sensor_msgs/Image topic (32FC1 m or 16UC1 mm)")
+    s.add_argument("--odom", required=True, help="nav_msgs/Odometry topic")
+    s.add_argument("--goal", required=True, help="X,Y of the goal in the odometry frame (m)")
+    s.add_argument("--method", default="crowdsteer-cpu")
+    s.add_argument("--checkpoint", help="checkpoint (default models/METHOD.pt)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -414,25 +424,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("drive-log", help="run a policy over a recorded robot log (bag or MCAP)")
     s.add_argument("log", type=Path, help="ROS 1 bag, ROS 2 bag folder or MCAP file")
-    s.add_argument("--scan", help="sensor_msgs/LaserScan topic")
-    s.add_argument("--depth", help="depth sensor_msgs/Image topic (32FC1 m or 16UC1 mm)")
-    s.add_argument("--odom", required=True, help="nav_msgs/Odometry topic")
-    s.add_argument("--goal", required=True, help="X,Y of the goal in the odometry frame (m)")
-    s.add_argument("--method", default="crowdsteer-cpu")
-    s.add_argument("--checkpoint", help="checkpoint (default models/METHOD.pt)")
+    _add_robot_arguments(s)
     s.add_argument("--dt", type=float, default=0.1, help="control period (s)")
     s.add_argument("--out", required=True, type=Path)
     s.set_defaults(func=_cmd_drive_log)
 
     s = sub.add_parser("ros-bridge", help="drive a live robot through rosbridge (ROS 1 or 2)")
     s.add_argument("--url", required=True, help="rosbridge websocket, ws://HOST:9090")
-    s.add_argument("--scan", help="sensor_msgs/LaserScan topic")
-    s.add_argument("--depth", help="depth sensor_msgs/Image topic (32FC1 m or 16UC1 mm)")
-    s.add_argument("--odom", required=True, help="nav_msgs/Odometry topic")
-    s.add_argument("--goal", required=True, help="X,Y of the goal in the odometry frame (m)")
+    _add_robot_arguments(s)
     s.add_argument("--cmd-vel", default="/cmd_vel", help="geometry_msgs/Twist topic to publish")
-    s.add_argument("--method", default="crowdsteer-cpu")
-    s.add_argument("--checkpoint", help="checkpoint (default models/METHOD.pt)")
     s.add_argument("--dry-run", action="store_true", help="compute and log, publish nothing")
     s.add_argument("--duration", type=float, help="stop after this many seconds")
     s.set_defaults(func=_cmd_ros_bridge)

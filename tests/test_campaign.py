@@ -115,24 +115,20 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
     assert list(g.seeds(4)) == [13, 14, 15]
     assert list(GeneratedScenes("train", 3, 10, 0).seeds(99)) == [10, 11, 12]
     cfg = tmp_path / "c.yaml"
-    cfg.write_text(
-        "method: lidar\nstages:\n  - {name: g, iterations: 2, generated: "
-        "{preset: train, count: 4, seed: 999998}}\n"
-    )
-    with pytest.raises(ConfigError, match=r"stages\[0\]\.generated\.seed.*below 1000000"):
-        load_train_config(cfg)
-    cfg.write_text("method: lidar\nstages:\n  - {name: g, iterations: 2, generated: "
-                   "{preset: nope}}\n")  # fmt: skip
-    with pytest.raises(ConfigError, match=r"generated\.preset"):
-        load_train_config(cfg)
-    cfg.write_text("method: lidar\nppo: {label_every: 2}\nstages:\n  - {name: a, iterations: 1, "
-                   "scenarios: [empty]}\n")  # fmt: skip
-    with pytest.raises(ConfigError, match=r"ppo\.label_every.*teacher"):
-        load_train_config(cfg)
-    cfg.write_text("method: lidar\nvalidation: {scenarios: [val-nothing-*]}\nstages:\n"
-                   "  - {name: a, iterations: 1, scenarios: [empty]}\n")  # fmt: skip
-    with pytest.raises(ConfigError, match=r"validation\.scenarios"):
-        load_train_config(cfg)
+    cases = [
+        ("stages:\n  - {name: g, iterations: 2, generated: {preset: train, count: 4, "
+         "seed: 999998}}\n", r"stages\[0\]\.generated\.seed.*below 1000000"),
+        ("stages:\n  - {name: g, iterations: 2, generated: {preset: nope}}\n",
+         r"generated\.preset"),
+        ("ppo: {label_every: 2}\nstages:\n  - {name: a, iterations: 1, scenarios: [empty]}\n",
+         r"ppo\.label_every.*teacher"),
+        ("validation: {scenarios: [val-nothing-*]}\nstages:\n  - {name: a, iterations: 1, "
+         "scenarios: [empty]}\n", r"validation\.scenarios"),
+    ]  # fmt: skip
+    for body, match in cases:
+        cfg.write_text("method: lidar\n" + body)
+        with pytest.raises(ConfigError, match=match):
+            load_train_config(cfg)
     c = load_train_config("crowdsteer-cpu-campaign")
     assert len(c.validation.scenarios) == 12 and c.stages[0].generated.count == 24
 
