@@ -71,13 +71,14 @@ def shortest_path_m(world, robot: int, start: np.ndarray, targets: np.ndarray) -
     """Geometric shortest collision-free path (m) for SPL: A* without inflation cost."""
     from crowdsteer.planning import occupancy_grid, path_length_astar
     from crowdsteer.robots import get_profile
-    from crowdsteer.systems.dwa import _bounds
+    from crowdsteer.systems.dwa import _bounds, robot_extent
 
     rects, circles = world.static_map
     r = get_profile(world.scenario.robots[robot].profile).footprint_radius_m
     key = (world.scenario.source, r)
     if key not in _GRIDS:  # one grid per scene and robot size in this process
-        _GRIDS[key] = occupancy_grid(rects, circles, _bounds(rects, circles), r, 0.05, 0.0)
+        bounds = _bounds(rects, circles, points=robot_extent(world.scenario))
+        _GRIDS[key] = occupancy_grid(rects, circles, bounds, r, 0.05, 0.0)
     return path_length_astar(_GRIDS[key], start, targets)
 
 

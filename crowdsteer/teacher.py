@@ -293,13 +293,13 @@ class Teacher:
 
     def __init__(self, core, cfg: TeacherConfig = TeacherConfig()):
         from crowdsteer.robots import get_profile
-        from crowdsteer.systems.dwa import _bounds
+        from crowdsteer.systems.dwa import _bounds, robot_extent
         from crowdsteer.systems.pedestrians import Pedestrians
 
         self.core, self.cfg = core, cfg
         sc = core.scenario
         rects, circles = core.world.static_map
-        bounds = _bounds(rects, circles)
+        bounds = _bounds(rects, circles, points=robot_extent(sc))
         by_radius = {float(r): StaticField(rects, circles, bounds, float(r)) for r in core.radii}
         self.fields = [by_radius[float(r)] for r in core.radii]
         self.profiles = [get_profile(r.profile) for r in sc.robots]

@@ -19,8 +19,23 @@ PLAN_INFLATION_M = 0.03  # beyond the robot radius: narrow-static leaves 0.65 m 
 PLAN_RESOLUTION_M = 0.05
 
 
-def _bounds(rects: np.ndarray, circles: np.ndarray, pad: float = 1.0):
+def robot_extent(scenario) -> np.ndarray:
+    """Corners (K, 2) of every robot's start and goal ranges and its waypoints (W, m): a plan
+    must cover them even where no wall bounds the floor."""
+    pts = []
+    for r in scenario.robots:
+        for pose in (r.start, r.goal):
+            pts += [(pose.x.lo, pose.y.lo), (pose.x.hi, pose.y.hi)]
+        pts += list(r.waypoints)
+    return np.array(pts, float).reshape(-1, 2)
+
+
+def _bounds(rects: np.ndarray, circles: np.ndarray, pad: float = 1.0, points=None):
+    """Planning-grid bounds (x0, x1, y0, y1): the shapes, ``points`` (K, 2) and the origin,
+    padded by ``pad``. An open floor (no walls) is bounded by the points alone."""
     pts = [np.zeros((1, 2))]
+    if points is not None and len(points):
+        pts.append(np.asarray(points, float).reshape(-1, 2))
     if rects.shape[0]:
         r = np.hypot(rects[:, 3], rects[:, 4])
         pts += [rects[:, :2] - r[:, None], rects[:, :2] + r[:, None]]
@@ -40,7 +55,7 @@ def dwa_params(scenario, robot: int, static_map) -> DwaParams:
     grid = occupancy_grid(
         rects,
         circles,
-        _bounds(rects, circles),
+        _bounds(rects, circles, points=robot_extent(scenario)),
         prof.footprint_radius_m + PLAN_INFLATION_M,
         PLAN_RESOLUTION_M,
     )

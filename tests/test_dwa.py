@@ -47,3 +47,19 @@ def test_shortest_path_is_smoothed_to_the_straight_line_in_the_open():
     # The 8-connected grid path to (4, 1) is 3 + sqrt(2) = 4.41 m; the straight line is 4.12 m.
     length = path_length_astar(grid, np.array([0.0, 0.0]), np.array([[4.0, 1.0]]))
     assert length == pytest.approx(np.hypot(4.0, 1.0), abs=1e-6)
+
+
+def test_dwa_crosses_an_open_plaza_and_the_recorded_crowd(tmp_path):
+    """No wall bounds the plaza: the plan's grid must still cover the start and the goal (it
+    used to be a 2 m square round the origin, so DWA found no path and never moved)."""
+    from crowdsteer.episode import simulate
+    from crowdsteer.paths import scenarios_dir
+    from crowdsteer.scenario import load_scenario
+
+    text = (scenarios_dir() / "replay.yaml").read_text()
+    empty = text[: text.index("recorded_crowd:")].replace("name: replay", "name: empty-plaza")
+    (tmp_path / "plaza.yaml").write_text(empty)
+    _, res = simulate(load_scenario(tmp_path / "plaza.yaml"), 0, "dwa")
+    assert res.outcome == "goal" and res.path_length_m() > 11.0
+    _, crowd = simulate(load_scenario("replay"), 700, "dwa")  # a seed where it never moved
+    assert crowd.path_length_m() > 5.0
