@@ -115,3 +115,61 @@ def behaviour_cloning(
         losses.append(total / n)
     model.eval()
     return losses
+
+
+class LabelBuffer:
+    """The last ``capacity`` teacher-labelled samples of PPO's rollouts (DAgger's aggregate,
+    bounded): imitation minibatches are drawn from it, so each label is fitted over many
+    iterations instead of only the one that collected it. A ring of preallocated tensors, images
+    channels-last (what ``ppo.take_obs`` gathers fastest)."""
+
+    def __init__(self, capacity: int):
+        self.capacity = int(capacity)
+        self.obs: dict[str, torch.Tensor] = {}
+        self.actions = torch.zeros((self.capacity, 2))
+        self.pos = 0
+        self.count = 0
+
+    def __len__(self) -> int:
+        return self.count
+
+    def _alloc(self, obs: dict[str, torch.Tensor]) -> None:
+        for k, v in obs.items():
+            t = torch.zeros((self.capacity, *v.shape[1:]), dtype=v.dtype)
+            self.obs[k] = t.contiguous(memory_format=torch.channels_last) if t.dim() == 4 else t
+
+    def add(self, obs: dict[str, torch.Tensor], actions: torch.Tensor) -> None:
+        """Append samples (oldest overwritten once full)."""
+        n = int(actions.shape[0])
+        if n == 0:
+            return
+        if not self.obs:
+            self._alloc(obs)
+        if n > self.capacity:
+            obs, actions, n = (
+                {k: v[-self.capacity :] for k, v in obs.items()},
+                actions[-self.capacity :],
+                self.capacity,
+            )
+        idx = (self.pos + torch.arange(n)) % self.capacity
+        for k, v in obs.items():
+            self.obs[k][idx] = v.to(self.obs[k].dtype)
+        self.actions[idx] = actions.to(self.actions.dtype)
+        self.pos = int((self.pos + n) % self.capacity)
+        self.count = min(self.capacity, self.count + n)
+
+    def view(self) -> tuple[dict[str, torch.Tensor], torch.Tensor]:
+        """(observations, labels) of the filled part."""
+        return {k: v[: self.count] for k, v in self.obs.items()}, self.actions[: self.count]
+
+    def state(self) -> dict:
+        obs, act = self.view()
+        return {"obs": obs, "actions": act, "pos": self.pos, "capacity": self.capacity}
+
+    @classmethod
+    def from_state(cls, data: dict, capacity: int) -> LabelBuffer:
+        buf = cls(capacity)
+        if int(data["actions"].shape[0]):
+            buf.add(data["obs"], data["actions"])
+            buf.pos = int(data["pos"]) % buf.capacity if buf.count == buf.capacity else buf.count
+        return buf

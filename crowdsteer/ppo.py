@@ -49,6 +49,10 @@ class PPOConfig:
     label_every: int = 0
     label_coef: float = 0.0
     label_decay: float = 1.0
+    # > 0: the labelled samples of the last label_buffer rollout samples are kept (a bounded
+    # DAgger aggregate, crowdsteer.imitation.LabelBuffer) and the label term draws its
+    # minibatches from them instead of from the current batch alone.
+    label_buffer: int = 0
     # Where imitation losses compare: "action" (MSE in units of the limits) or "presquash" (Huber
     # on the head's output against logit / atanh of the label clipped inside the range: labels at
     # v_max, which the sigmoid never reaches, otherwise saturate the head and starve the rare
@@ -232,6 +236,7 @@ def ppo_update(
     demos: tuple[dict[str, torch.Tensor], torch.Tensor] | None = None,
     bc_weight: float = 0.0,
     label_weight: float = 0.0,
+    label_buffer: tuple[dict[str, torch.Tensor], torch.Tensor] | None = None,
 ) -> tuple[dict[str, float], float]:
     """``cfg.epochs`` passes of minibatch SGD; returns (statistics, new beta).
 
@@ -241,7 +246,8 @@ def ppo_update(
     value weights. ``demos`` (observations, expert actions) with ``bc_weight`` > 0 add
     ``bc_weight`` x :func:`bc_loss` on a random demonstration minibatch to every actor step;
     ``label_weight`` > 0 adds ``label_weight`` x :func:`bc_loss` on the minibatch's samples that
-    carry an online expert label (``batch.expert``).
+    carry an online expert label (``batch.expert``), or, with ``label_buffer`` (observations,
+    labels), on a random minibatch of the buffer.
     """
     n = len(batch)
     adv = batch.advantages
@@ -285,7 +291,13 @@ def ppo_update(
                 bc = bc_loss(model, take_obs(d_obs, j), d_act[j], cfg.bc_space)
                 loss = loss + bc_weight * bc
                 stats["bc_loss"] += bc.item()
-            if labelled is not None:
+            if labelled is not None and label_buffer is not None and len(label_buffer[1]):
+                b_obs, b_act = label_buffer
+                j = torch.randint(len(b_act), (len(idx),), generator=generator)
+                lb = bc_loss(model, take_obs(b_obs, j), b_act[j], cfg.bc_space)
+                loss = loss + label_weight * lb
+                stats["label_loss"] += lb.item()
+            elif labelled is not None:
                 lab = idx[labelled[idx]]
                 if len(lab):
                     lb = bc_loss(model, take_obs(all_obs, lab), batch.expert[lab], cfg.bc_space)

@@ -30,6 +30,7 @@ from crowdsteer.checkpoint import (
     save_checkpoint,
 )
 from crowdsteer.env import EnvConfig
+from crowdsteer.imitation import LabelBuffer
 from crowdsteer.networks import make_network
 from crowdsteer.ppo import Batch, ppo_update
 from crowdsteer.reward import TERMS
@@ -128,6 +129,8 @@ class Trainer:
         self.demos_path = self.ckpt_dir / "demos.pt"
         self.pretrain_info: dict = {}  # per cloning/DAgger round: samples, goal rate, losses
         self.validation: list[dict] = []  # one row per validation run
+        self.labels_path = self.ckpt_dir / "labels.pt"
+        self.labels = LabelBuffer(cfg.ppo.label_buffer) if cfg.ppo.label_buffer else None
         if resume:
             self._resume()
         elif cfg.init_checkpoint:
@@ -172,12 +175,21 @@ class Trainer:
         self.worker_restarts = int(data.get("worker_restarts", 0))
         self.pretrain_info = dict(data.get("pretrain_info", {}))
         self.validation = list(data.get("validation", []))
+        if self.labels is not None:
+            if self.labels_path.is_file():
+                self.labels = LabelBuffer.from_state(
+                    load_tensors(self.labels_path), self.cfg.ppo.label_buffer
+                )
+            elif not self.quiet:  # a fresh checkout: the bulky aggregate is not committed
+                print(f"no {self.labels_path.name}: the label buffer starts empty")
         torch.set_rng_state(data["torch_rng"])
         if self.cfg.ppo.bc_coef > 0 and self.counters.get("pretrained"):
             d = load_tensors(self.demos_path)
             self.demos = (d["obs"], d["actions"])
 
     def save(self, stage_end: str | None = None) -> None:
+        if self.labels is not None:  # first, so that latest.pt never runs ahead of it
+            save_checkpoint(self.labels_path, self.labels.state())
         save_checkpoint(self.latest, self.payload())
         if stage_end is not None:
             copy_atomic(self.latest, self.ckpt_dir / f"{stage_end}.pt")
@@ -207,12 +219,18 @@ class Trainer:
         use_bc = self.demos is not None and not critic_only
         bc_weight = cfg.ppo.bc_coef * cfg.ppo.bc_decay**it if use_bc else 0.0
         label_weight = cfg.ppo.label_coef * cfg.ppo.label_decay**it if cfg.ppo.label_every else 0.0
+        buffer = None
+        if self.labels is not None and batch.expert is not None:
+            lab = torch.isfinite(batch.expert).all(dim=1)
+            self.labels.add({k: v[lab] for k, v in batch.obs.items()}, batch.expert[lab])
+            buffer = self.labels.view()
         self.model.train()
         stats, self.beta = ppo_update(
             self.model, self.optimizer, batch, cfg.ppo, self.beta, gen,
             train_actor=not critic_only, demos=self.demos, bc_weight=bc_weight,
-            label_weight=label_weight,
+            label_weight=label_weight, label_buffer=buffer,
         )  # fmt: skip
+        stats["label_buffer"] = float(len(self.labels)) if self.labels is not None else 0.0
         stats["bc_weight"] = bc_weight
         stats["label_weight"] = label_weight
         self.model.eval()
@@ -529,7 +547,7 @@ def teacher_config(cfg: TrainConfig):
 
 
 PPO_STATS = ("policy_loss", "value_loss", "entropy", "kl", "beta", "clip_frac", "bc_loss",
-             "bc_weight", "log_std_v", "log_std_w", "label_loss", "label_weight",
+             "bc_weight", "log_std_v", "log_std_w", "label_loss", "label_weight", "label_buffer",
              "labelled_frac")  # fmt: skip
 
 

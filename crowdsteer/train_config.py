@@ -137,7 +137,15 @@ def resolve_config(name_or_path: str | Path) -> Path:
 
 EXPERTS = ("dwa", "teacher", "mixed")
 # integer fields for which 0 (off) is valid
-_ZERO_OK = {"value_iterations", "dagger_rounds", "label_every", "refresh_every", "every", "seed"}
+_ZERO_OK = {
+    "value_iterations",
+    "dagger_rounds",
+    "label_every",
+    "refresh_every",
+    "every",
+    "seed",
+    "label_buffer",
+}
 
 
 def _flat(ld: _Loader, cls, v: Any, f: str):

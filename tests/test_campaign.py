@@ -143,7 +143,7 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path):
             stages=(StageConfig("g", (), 3, 48, GeneratedScenes("static", 2, 5, 2)),),
             backend="serial", workers=0, checkpoint_every=1, seed=4,
             ppo=PPOConfig(epochs=1, minibatch=48, label_every=2, label_coef=1.0,
-                          bc_space="presquash"),
+                          bc_space="presquash", label_buffer=40),
             pretrain=PretrainConfig(expert="teacher"),
             validation=ValidationConfig(every=2, scenarios=("val-static-0",), episodes=1),
         )  # fmt: skip
@@ -157,9 +157,33 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path):
     assert [r["iteration"] for r in straight.validation] == [2]
     assert (run / "checkpoints" / "best.pt").is_file() and (run / "validation.csv").is_file()
     assert all(r["labelled_frac"] > 0 for r in straight.history)
+    assert [r["label_buffer"] for r in straight.history] == [24.0, 40.0, 40.0]  # ring of 40
+    assert (run / "checkpoints" / "labels.pt").is_file()
     first = Trainer(cfg(), tmp_path / "b", quiet=True)
     first.run(stop_after=1)
     resumed = Trainer(cfg(), tmp_path / "b", resume=True, quiet=True)
     resumed.run()
     for k, v in straight.model.state_dict().items():
         assert torch.equal(v, resumed.model.state_dict()[k]), k
+
+
+def test_label_buffer_is_a_ring_that_survives_a_checkpoint():
+    from crowdsteer.imitation import LabelBuffer
+
+    def batch(start, n):
+        x = torch.arange(start, start + n, dtype=torch.float32)
+        obs = {"depth": x.view(-1, 1, 1, 1).repeat(1, 3, 4, 5).to(torch.uint8),
+               "goal": x.view(-1, 1).repeat(1, 2)}  # fmt: skip
+        return obs, x.view(-1, 1).repeat(1, 2)
+
+    buf = LabelBuffer(5)
+    buf.add(*batch(0, 3))
+    assert len(buf) == 3 and buf.view()[1][:, 0].tolist() == [0, 1, 2]
+    buf.add(*batch(3, 4))  # 3, 4 fill the ring; 5, 6 overwrite the oldest (0, 1)
+    assert len(buf) == 5 and sorted(buf.view()[1][:, 0].tolist()) == [2, 3, 4, 5, 6]
+    assert buf.view()[0]["depth"].is_contiguous(memory_format=torch.channels_last)
+    again = LabelBuffer.from_state(buf.state(), 5)
+    again.add(*batch(7, 1))
+    buf.add(*batch(7, 1))
+    assert torch.equal(again.view()[1], buf.view()[1])
+    assert torch.equal(again.view()[0]["depth"], buf.view()[0]["depth"])

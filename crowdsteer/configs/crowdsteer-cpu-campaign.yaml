@@ -16,8 +16,10 @@
 #   iterations every PPO episode ended at r_c. See docs/training-log.md.)
 # - PPO with the paper's reward and adaptive-KL objective plus online teacher labels on every
 #   third step of the states the policy itself visits (DAgger inside PPO), weighted 2.0 and
-#   decaying by 0.997 per iteration. Imitation in pre-squash space: the teacher's many v = v_max
-#   labels no longer saturate the sigmoid.
+#   decaying by 0.997 per iteration, the imitation minibatches drawn from the last 30,000 labels
+#   (a bounded DAgger aggregate, ~1.8 GB in memory; from iteration 20 on, before that from the
+#   current batch only). Imitation in pre-squash space: the teacher's many v = v_max labels no
+#   longer saturate the sigmoid.
 # - After cloning: log-std -1.6 (w spread ~20% of its range, was -1.0, ~37%) and 3 critic-only
 #   iterations so the first policy steps follow a fitted value.
 # - Model selection: the validation suite (val-*, 2 episodes per scene, seed 7000) every 20
@@ -49,6 +51,7 @@ ppo:
   label_every: 3
   label_coef: 2.0
   label_decay: 0.997
+  label_buffer: 30000
   bc_space: presquash
 validation: {every: 20, scenarios: [val-*], episodes: 2, seed: 7000}
 stages:
