@@ -348,7 +348,7 @@ def plot_all(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from crowdsteer.viz import ROBOT_COLORS, draw_static_map
+    from crowdsteer.viz import ROBOT_COLORS, draw_static_map, present_runs
     from crowdsteer.world import build_world
 
     (out / "plots").mkdir(parents=True, exist_ok=True)
@@ -360,8 +360,8 @@ def plot_all(
         if ep0 and ep0[0].get("agents") is not None:
             agents = np.array(ep0[0]["agents"])
             for j in range(agents.shape[1]):
-                a = agents[:, j][agents[:, j, 2] > 0.5]
-                ax.plot(a[:, 0], a[:, 1], color="#999999", alpha=0.35, lw=0.8)
+                for a in present_runs(agents[:, j, :2], agents[:, j, 2] > 0.5):
+                    ax.plot(a[:, 0], a[:, 1], color="#999999", alpha=0.35, lw=0.8)
         for mi, m in enumerate(methods):
             for r in (r for r in ep0 if r["method"] == m):
                 t = np.array(r["trajectory"])

@@ -9,6 +9,15 @@ import numpy as np
 ROBOT_COLORS = ("#1f5fbf", "#d9822b", "#2a9d4b", "#9b3fbf", "#c0392b", "#16a0a0")
 
 
+def present_runs(xy: np.ndarray, present: np.ndarray) -> list[np.ndarray]:
+    """The unbroken runs (each (n, 2)) of an agent's positions while present: a recorded-crowd
+    slot serves several people one after another, and one line through all of them would draw
+    someone walking from the end of one track to the start of the next."""
+    present = np.asarray(present, bool)
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], present.astype(int), [0]])))
+    return [np.asarray(xy)[a:b] for a, b in zip(edges[::2], edges[1::2], strict=True)]
+
+
 def draw_static_map(ax, static_map: tuple[np.ndarray, np.ndarray]) -> None:
     """Walls and obstacles (grey) of a static footprint onto matplotlib axes."""
     from matplotlib.patches import Circle, Polygon
@@ -42,9 +51,7 @@ def plot_trajectories(
     xs, ys = [], []
     for e_i, ep in enumerate(episodes):
         for j in range(ep.agents.shape[1]):
-            a = ep.agents[:, j]
-            a = a[a[:, 4] > 0.5]
-            if len(a):
+            for a in present_runs(ep.agents[:, j, :2], ep.agents[:, j, 4] > 0.5):
                 ax.plot(a[:, 0], a[:, 1], color="#cc4444", alpha=0.25, lw=1)
                 xs += list(a[:, 0])
                 ys += list(a[:, 1])

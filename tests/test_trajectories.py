@@ -110,3 +110,26 @@ def test_busiest_cell_and_replacing_the_recording_recentres_it():
     eth = sc.recorded_crowd.file.parent / "biwi_eth.txt"
     new = replace_recorded_file(sc, eth)
     assert new.recorded_crowd.offset == (-11.0, -5.0)  # same file: the shipped placement
+
+
+def test_a_slot_body_is_parked_between_two_people_and_plots_break_there():
+    """A recorded-crowd slot that serves two people in turn: between their tracks the body is
+    parked (not present, zero velocity, at its parking spot), and the trajectory plots draw the
+    two tracks as separate lines, not one walk from the end of the first to the start of the
+    second."""
+    from crowdsteer.episode import simulate
+    from crowdsteer.scenario import load_scenario
+    from crowdsteer.viz import present_runs
+
+    _, res = simulate(load_scenario("replay"), 0, "goal")
+    a = res.agents  # (T+1, S, 5): x, y, vx, vy, present
+    gaps = [(s, k) for s in range(a.shape[1]) for k in range(1, a.shape[0] - 1)
+            if a[k - 1, s, 4] > 0.5 and a[k, s, 4] < 0.5 and (a[k:, s, 4] > 0.5).any()]  # fmt: skip
+    assert gaps, "no slot hands over from one person to another in this episode"
+    s, k = gaps[0]
+    parked = a[k, s]
+    assert parked[4] == 0.0 and parked[2] == 0.0 and parked[3] == 0.0
+    back = k + int(np.argmax(a[k:, s, 4] > 0.5))
+    assert np.allclose(a[k:back, s, :2], parked[:2])  # it stays parked until the next person
+    runs = present_runs(a[:, s, :2], a[:, s, 4] > 0.5)
+    assert len(runs) >= 2 and sum(len(r) for r in runs) == int((a[:, s, 4] > 0.5).sum())
