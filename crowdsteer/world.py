@@ -15,7 +15,7 @@ controller systems are given, in which case they close the loop inside the diagr
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from pydrake.geometry import (
@@ -49,6 +49,7 @@ from crowdsteer.trajectories import RecordedCrowdData
 STATIC_BAND_M = (0.02, 2.5)  # height band whose static shapes are the collision map
 
 RESAMPLE_TRIES = 20  # seeds tried by World.sample before a placement error stands
+START_CLEARANCE_M = 1.0  # least distance from a robot's start to a recorded person at t = 0
 
 
 @dataclass
@@ -75,6 +76,35 @@ class World:
         return len(self.bases)
 
     def sample(self, seed: int) -> EpisodeSpec:
+        """The episode of ``seed``: robots, walkers and, for a recorded crowd, a time offset
+        that leaves every robot's start clear (see ``_free_start``)."""
+        episode = self._sample_placed(seed)
+        if isinstance(self.crowd, RecordedCrowd):
+            episode = self._free_start(episode)
+        return episode
+
+    def _free_start(self, episode: EpisodeSpec) -> EpisodeSpec:
+        """A recorded crowd ignores the robot, so a robot placed on a person collides at t = 0:
+        the recording's time offset is redrawn (from a stream of the episode's seed) until no
+        person is within ``START_CLEARANCE_M`` of any robot's start; after ``RESAMPLE_TRIES``
+        draws the offset with the most room is used."""
+        rc = self.scenario.recorded_crowd
+        rng = np.random.default_rng([episode.seed, 0x5A4E])
+        starts = episode.robot_poses[:, :2]
+        best, offset = (-np.inf, episode.recorded_time_offset_s), episode.recorded_time_offset_s
+        for _ in range(RESAMPLE_TRIES):
+            pos, _, present = self.crowd.placed_sample(offset, rc.offset, np.deg2rad(rc.yaw_deg))
+            p = pos[present]
+            room = (np.linalg.norm(p[:, None] - starts[None], axis=-1).min() if len(p)
+                    else np.inf)  # fmt: skip
+            if room >= START_CLEARANCE_M:
+                return replace(episode, recorded_time_offset_s=float(offset))
+            best = max(best, (room, offset))
+            lo, hi = rc.time_offset_s.lo, rc.time_offset_s.hi
+            offset = float(rng.uniform(lo, hi)) if hi > lo else lo
+        return replace(episode, recorded_time_offset_s=float(best[1]))
+
+    def _sample_placed(self, seed: int) -> EpisodeSpec:
         """The episode of ``seed``. Where its draws find no free spot (crowded generated scenes),
         seeds derived from it are tried, up to ``RESAMPLE_TRIES`` in all, before the error
         stands; a seed that samples is never changed, so frozen scenes keep their episodes."""

@@ -84,7 +84,15 @@ class RecordedCrowd(LeafSystem):
 
     def _compute(self, context: Context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         t0, ox, oy, yaw = context.get_numeric_parameter(self._param_index).get_value()
-        pos, vel, present = self._data.sample(context.get_time() + t0)
+        return self.placed_sample(context.get_time() + t0, (ox, oy), yaw)
+
+    def placed_sample(
+        self, t_rec: float, offset_xy, yaw: float
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """World positions, velocities and presence at recording time ``t_rec`` (s) for a
+        placement (offset (m), yaw (rad)); absent slots at their parking spots."""
+        pos, vel, present = self._data.sample(t_rec)
+        ox, oy = offset_xy
         c, s = np.cos(yaw), np.sin(yaw)
         R = np.array([[c, -s], [s, c]])
         pos = pos @ R.T + np.array([ox, oy])

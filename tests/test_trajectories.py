@@ -133,3 +133,28 @@ def test_a_slot_body_is_parked_between_two_people_and_plots_break_there():
     assert np.allclose(a[k:back, s, :2], parked[:2])  # it stays parked until the next person
     runs = present_runs(a[:, s, :2], a[:, s, 4] > 0.5)
     assert len(runs) >= 2 and sum(len(r) for r in runs) == int((a[:, s, 4] > 0.5).sum())
+
+
+def test_the_robot_never_starts_on_a_recorded_person():
+    """13 of replay's seeds 0-99 drew a time offset with a person within 1 m of the robot's start
+    (seed 8 among them); the world redraws the offset until the start is clear."""
+    from crowdsteer.sampling import sample_episode
+    from crowdsteer.scenario import load_scenario
+    from crowdsteer.world import START_CLEARANCE_M, build_world
+
+    sc = load_scenario("replay")
+    world = build_world(sc, lidar=False, depth=False)
+    rc = sc.recorded_crowd
+
+    def room(ep):
+        pos, _, present = world.crowd.placed_sample(
+            ep.recorded_time_offset_s, rc.offset, np.deg2rad(rc.yaw_deg)
+        )
+        d = np.linalg.norm(pos[present] - ep.robot_poses[0, :2], axis=1)
+        return d.min() if len(d) else np.inf
+
+    assert room(sample_episode(sc, 8, world.static_map)) < START_CLEARANCE_M
+    for seed in (8, 12, 17, 0, 1):
+        ep = world.sample(seed)
+        assert room(ep) >= START_CLEARANCE_M, seed
+        assert world.sample(seed).recorded_time_offset_s == ep.recorded_time_offset_s
