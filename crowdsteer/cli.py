@@ -259,6 +259,22 @@ def _cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_diagram(args: argparse.Namespace) -> int:
+    from crowdsteer.diagram_plot import draw_diagram
+    from crowdsteer.episode import make_controllers
+    from crowdsteer.methods import sensors_for
+    from crowdsteer.scenario import load_scenario
+    from crowdsteer.world import build_world
+
+    scenario = load_scenario(args.scenario)
+    controllers = make_controllers(args.method, scenario, args.checkpoint)
+    lidar, depth = sensors_for(controllers)
+    world = build_world(scenario, lidar=lidar, depth=depth, controllers=controllers or None)
+    path = draw_diagram(world.diagram, args.out, f"{scenario.name}: {args.method}")
+    print(f"wrote {path}")
+    return 0
+
+
 def _goal_arg(text: str) -> list[float]:
     try:
         goal = [float(x) for x in text.split(",")]
@@ -436,6 +452,13 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--dry-run", action="store_true", help="compute and log, publish nothing")
     s.add_argument("--duration", type=float, help="stop after this many seconds")
     s.set_defaults(func=_cmd_ros_bridge)
+
+    s = sub.add_parser("diagram", help="draw a scenario's Drake Diagram (SVG, PNG or .dot)")
+    s.add_argument("scenario", help="shipped scenario name or path to a scenario YAML file")
+    s.add_argument("--out", required=True, type=Path, help="FILE.svg, FILE.png or FILE.dot")
+    s.add_argument("--method", default="crowdsteer-cpu", help="the controller in the loop")
+    s.add_argument("--checkpoint", help="checkpoint for a learned --method (default models/)")
+    s.set_defaults(func=_cmd_diagram)
 
     s = sub.add_parser("bench", help="speed benchmarks (JSON with --json)")
     s.add_argument("what", choices=["sim", "train", "policy", "soak"])

@@ -1,0 +1,28 @@
+"""``crowdsteer diagram``: the drawn Diagram names every system of the built scene."""
+
+from __future__ import annotations
+
+from crowdsteer.cli import main
+
+
+def test_diagram_svg_names_every_system_and_dot_is_drakes(tmp_path, capsys):
+    from crowdsteer.diagram_plot import diagram_graph
+    from crowdsteer.episode import make_controllers
+    from crowdsteer.scenario import load_scenario
+    from crowdsteer.world import build_world
+
+    svg = tmp_path / "d.svg"
+    assert main(["diagram", "dense-ped", "--out", str(svg)]) == 0
+    text = svg.read_text()
+    sc = load_scenario("dense-ped")
+    world = build_world(sc, controllers=make_controllers("crowdsteer-cpu", sc))
+    nodes, edges = diagram_graph(world.diagram)
+    assert len(nodes) == len(list(world.diagram.GetSystems())) >= 10
+    for name in nodes:
+        assert f">{name}<" in text, name
+    for must in ("robot0_lidar", "robot0_rgbd", "crowd", "robot0_controller"):
+        assert must in nodes  # the lidar, the depth camera, the pedestrians, the policy
+    assert ("robot0_controller", "CommandGate", "command -> command") in edges
+    dot = tmp_path / "d.dot"
+    assert main(["diagram", "dense-ped", "--out", str(dot)]) == 0
+    assert dot.read_text().startswith("digraph") and "robot0_lidar" in dot.read_text()
