@@ -32,6 +32,11 @@ def draw_static_map(ax, static_map: tuple[np.ndarray, np.ndarray]) -> None:
         ax.add_patch(Circle((cx, cy), r, color="#888888"))
 
 
+OUTCOME_MARK = {"goal": ("*", "reached the goal"), "collision": ("X", "collision"),
+                "timeout": ("s", "timeout")}  # fmt: skip
+RECENT_S = 3.0  # walkers' last seconds drawn before the outcome
+
+
 def plot_trajectories(
     static_map: tuple[np.ndarray, np.ndarray],
     episodes: list,
@@ -39,29 +44,67 @@ def plot_trajectories(
     title: str = "",
     labels: list[str] | None = None,
 ) -> Path:
-    """Top-down PNG: walls (grey), robot paths (colour per robot or per episode label),
-    pedestrian paths (faded), starts (o) and goals (*)."""
+    """Top-down PNG that explains an outcome: walls (grey); every walker where it stood when
+    robot 0's episode ended (a red disc of the leg contact radius), its last ``RECENT_S``
+    seconds before that (red) and its whole path (faint); each robot's path, coloured by time for
+    a single robot in a single episode (else one colour per robot or episode label), its start
+    (o), goal (green ring) and outcome where it ended (X collision, * goal, square timeout)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
+    from matplotlib.patches import Circle
+
+    from crowdsteer.systems.pedestrian_body import CONTACT_RADIUS_M
 
     fig, ax = plt.subplots(figsize=(8, 6), dpi=110)
     draw_static_map(ax, static_map)
     xs, ys = [], []
+    by_time = len(episodes) == 1 and episodes[0].robot_states.shape[1] == 1 and not labels
     for e_i, ep in enumerate(episodes):
+        k_end = min(ep.robot_states.shape[0] - 1, int(round(ep.outcome_times_s[0] / ep.dt)))
+        recent = max(0, k_end - int(round(RECENT_S / ep.dt)))
         for j in range(ep.agents.shape[1]):
-            for a in present_runs(ep.agents[:, j, :2], ep.agents[:, j, 4] > 0.5):
-                ax.plot(a[:, 0], a[:, 1], color="#cc4444", alpha=0.25, lw=1)
+            present = ep.agents[:, j, 4] > 0.5
+            for a in present_runs(ep.agents[:, j, :2], present):
+                ax.plot(a[:, 0], a[:, 1], color="#cc4444", alpha=0.12, lw=0.8)
                 xs += list(a[:, 0])
                 ys += list(a[:, 1])
+            for a in present_runs(ep.agents[recent : k_end + 1, j, :2],
+                                  present[recent : k_end + 1]):  # fmt: skip
+                ax.plot(a[:, 0], a[:, 1], color="#cc4444", alpha=0.6, lw=1.4)
+            if present[k_end]:
+                ax.add_patch(Circle(ep.agents[k_end, j, :2], CONTACT_RADIUS_M, color="#cc4444",
+                                    alpha=0.8, zorder=3))  # fmt: skip
         for r in range(ep.robot_states.shape[1]):
             traj = ep.robot_states[:, r, :2]
             color = ROBOT_COLORS[(e_i if labels else r) % len(ROBOT_COLORS)]
             label = (labels[e_i] if labels else f"robot {r}") if r == 0 or not labels else None
-            ax.plot(traj[:, 0], traj[:, 1], color=color, lw=2, label=label)
-            ax.plot(*traj[0], "o", color=color)
-            ax.plot(*ep.goals[r], "*", color=color, ms=14, mec="k")
+            if by_time:
+                t = np.arange(len(traj)) * ep.dt
+                seg = np.stack([traj[:-1], traj[1:]], axis=1)
+                lc = LineCollection(seg, cmap="viridis", lw=2.5, zorder=4)
+                lc.set_array(t[:-1])
+                ax.add_collection(lc)
+                fig.colorbar(lc, ax=ax, label="time (s)", shrink=0.8)
+                color = "#1f1f1f"
+            else:
+                ax.plot(traj[:, 0], traj[:, 1], color=color, lw=2, label=label, zorder=4)
+            ax.plot(*traj[0], "o", color=color, zorder=5)
+            ax.plot(*ep.goals[r], "o", ms=14, mfc="none", mec="#2a9d4b", mew=2.5, zorder=5)
+            mark, what = OUTCOME_MARK.get(ep.outcomes[r], ("d", ep.outcomes[r]))
+            end = ep.robot_states[min(len(traj) - 1, int(round(ep.outcome_times_s[r] / ep.dt))),
+                                  r, :2]  # fmt: skip
+            ax.plot(
+                *end,
+                mark,
+                ms=13,
+                color=color,
+                mec="k",
+                zorder=6,
+                label=f"{what} at {ep.outcome_times_s[r]:.1f} s" if by_time else None,
+            )
             xs += list(traj[:, 0]) + [ep.goals[r][0]]
             ys += list(traj[:, 1]) + [ep.goals[r][1]]
     if xs:

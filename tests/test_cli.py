@@ -104,3 +104,35 @@ def test_bad_input_exits_2_but_a_bug_keeps_its_traceback(monkeypatch, capsys):
     with pytest.raises(ValueError, match="an internal bug"):
         main(["scenarios"])
     assert issubclass(cli.ScenarioError, InputError)
+
+
+def test_trajectory_plot_marks_the_outcome_and_where_the_walkers_stood(tmp_path):
+    """The plot draws one disc per walker present at the outcome, the robot's path coloured by
+    time (a colour bar) and the outcome marker."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+
+    from crowdsteer.episode import simulate
+    from crowdsteer.scenario import load_scenario
+    from crowdsteer.viz import plot_trajectories
+
+    world, res = simulate(load_scenario("narrow-ped"), 3, "dwa")
+    k = int(round(res.outcome_times_s[0] / res.dt))
+    present = int((res.agents[k, :, 4] > 0.5).sum())
+    figs = []
+    real_close = plt.close
+    plt.close = lambda fig=None: figs.append(fig)  # keep the figure to inspect it
+    try:
+        plot_trajectories(world.static_map, [res], tmp_path / "p.png", "t")
+    finally:
+        plt.close = real_close
+    fig = figs[0]
+    ax = fig.axes[0]
+    discs = [p for p in ax.patches if type(p).__name__ == "Circle"]
+    assert res.outcome == "collision" and len(discs) == present > 0
+    assert len(fig.axes) == 2 and fig.axes[1].get_ylabel() == "time (s)"
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert labels == [f"collision at {res.outcome_times_s[0]:.1f} s"]
+    real_close(fig)
