@@ -163,8 +163,10 @@ class LabelBuffer:
         return {k: v[: self.count] for k, v in self.obs.items()}, self.actions[: self.count]
 
     def state(self) -> dict:
+        """The filled part as copies (saving a view would write the whole preallocated ring)."""
         obs, act = self.view()
-        return {"obs": obs, "actions": act, "pos": self.pos, "capacity": self.capacity}
+        return {"obs": {k: v.clone() for k, v in obs.items()}, "actions": act.clone(),
+                "pos": self.pos, "capacity": self.capacity}  # fmt: skip
 
     @classmethod
     def from_state(cls, data: dict, capacity: int) -> LabelBuffer:
