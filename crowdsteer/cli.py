@@ -290,7 +290,7 @@ def _robot_inputs(args: argparse.Namespace, command: str):
     from crowdsteer.checkpoint import load_policy
     from crowdsteer.methods import parse_method
 
-    goal = _goal_arg(args.goal)
+    goal = _goal_arg(args.goal) if args.goal is not None else None
     choice = parse_method(args.method, args.checkpoint)
     if choice.kind != "policy":
         raise InputError(f"--method {args.method}: {command} runs a learned policy")
@@ -301,6 +301,8 @@ def _cmd_ros_bridge(args: argparse.Namespace) -> int:
     from crowdsteer.ros_bridge import run_bridge
 
     goal, model = _robot_inputs(args, "ros-bridge")
+    if goal is None:
+        raise InputError("--goal X,Y is required for a live robot")
     topics = {"scan": args.scan, "depth": args.depth, "odom": args.odom}
     counts = run_bridge(args.url, topics, goal, model, cmd_topic=args.cmd_vel,
                         dry_run=args.dry_run, duration_s=args.duration)  # fmt: skip
@@ -312,9 +314,11 @@ def _cmd_ros_bridge(args: argparse.Namespace) -> int:
 
 
 def _cmd_drive_log(args: argparse.Namespace) -> int:
-    from crowdsteer.drive_log import drive, write_outputs
+    from crowdsteer.drive_log import drive, log_goal, write_outputs
 
     goal, model = _robot_inputs(args, "drive-log")
+    if goal is None:  # the goal the log recorded (simulate --mcap writes /goal)
+        goal = log_goal(args.log, args.goal_topic)
     rows = drive(args.log, args.scan, args.depth, args.odom, goal, model, dt_s=args.dt)
     files = write_outputs(rows, args.out, goal, f"{args.log.name}: {args.method}")
     print(f"{len(rows)} control steps; wrote {files['csv']}, {files['plot']}")
@@ -360,7 +364,7 @@ def _add_robot_arguments(s: argparse.ArgumentParser) -> None:
     s.add_argument("--scan", help="sensor_msgs/LaserScan topic")
     s.add_argument("--depth", help="depth sensor_msgs/Image topic (32FC1 m or 16UC1 mm)")
     s.add_argument("--odom", required=True, help="nav_msgs/Odometry topic")
-    s.add_argument("--goal", required=True, help="X,Y of the goal in the odometry frame (m)")
+    s.add_argument("--goal", help="X,Y of the goal in the odometry frame (m)")
     s.add_argument("--method", default="crowdsteer-cpu")
     s.add_argument("--checkpoint", help="checkpoint (default models/METHOD.pt)")
 
@@ -441,6 +445,8 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("drive-log", help="run a policy over a recorded robot log (bag or MCAP)")
     s.add_argument("log", type=Path, help="ROS 1 bag, ROS 2 bag folder or MCAP file")
     _add_robot_arguments(s)
+    s.add_argument("--goal-topic", default="/goal",
+                   help="MarkerArray topic holding the goal, used without --goal")  # fmt: skip
     s.add_argument("--dt", type=float, default=0.1, help="control period (s)")
     s.add_argument("--out", required=True, type=Path)
     s.set_defaults(func=_cmd_drive_log)

@@ -77,6 +77,17 @@ def read_streams(log: Path, topics: dict[str, str]) -> dict[str, list[tuple[int,
     return out
 
 
+def log_goal(log: str | Path, topic: str = "/goal") -> tuple[float, float]:
+    """The goal recorded in a log: the first marker of its first ``visualization_msgs/
+    MarkerArray`` on ``topic`` (what ``crowdsteer simulate --mcap`` writes)."""
+    msgs = read_streams(Path(log), {"goal": topic})["goal"]
+    markers = msgs[0][1].markers
+    if not markers:
+        raise LogError(log, "--goal", f"the first message on {topic} has no marker")
+    p = markers[0].pose.position
+    return float(p.x), float(p.y)
+
+
 def scan_to_beams(msg, log, num_beams: int, fov_deg: float, max_range_m: float) -> np.ndarray:
     """A LaserScan -> ranges (num_beams,) over ``fov_deg`` centred ahead, rightmost first (m).
     Readings outside the scan's [range_min, range_max] or non-finite read as ``max_range_m``."""

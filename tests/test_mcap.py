@@ -162,6 +162,9 @@ def test_drive_log_cli_writes_commands_and_refuses_bad_logs(tmp_path, capsys):
     assert main([*base, "--out", str(tmp_path / "d")]) == 0
     lines = (tmp_path / "d" / "commands.csv").read_text().splitlines()
     assert len(lines) == 1 + len(sent) and (tmp_path / "d" / "drive-log.png").is_file()
+    # without --goal: the goal the log recorded on /goal, the same commands
+    assert main([*base[:-2], "--out", str(tmp_path / "d2")]) == 0
+    assert (tmp_path / "d2" / "commands.csv").read_text().splitlines() == lines
     capsys.readouterr()
     assert main([*base, "--scan", "/nope", "--out", str(tmp_path / "e")]) == 2
     err = capsys.readouterr().err.strip()
