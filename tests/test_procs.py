@@ -10,21 +10,35 @@ import time
 from pathlib import Path
 
 _PARENT = """
-import multiprocessing as mp, os, sys, time
+import sys
 from crowdsteer.env import EnvConfig
-from crowdsteer.procs import exit_with_parent
+from crowdsteer.evaluate import evaluate
 from crowdsteer.workers import ProcessPool
 
 if __name__ == "__main__":
     pool = ProcessPool([EnvConfig("empty", depth=False)], "lidar", num_workers=1)
-    ev = mp.get_context("spawn").Pool(1, initializer=exit_with_parent,
-                                     initargs=(os.getpid(),))  # as crowdsteer evaluate
-    busy = ev.apply_async(time.sleep, (120,))
-    print(pool._procs[0].pid, flush=True)
-    time.sleep(2)  # let the evaluation worker pick up its long job
-    print(" ".join(str(p.pid) for p in ev._pool), flush=True)
-    time.sleep(600)
+    print("ready", flush=True)
+    # the real evaluation, with its own pool of two workers: DWA episodes of ~50 s of
+    # simulated time each (well over the 5 s the test gives the workers to exit)
+    evaluate(["dwa"], ["occluded-ped"], 4, 1000, sys.argv[1], workers=2, replays=False,
+             progress=False)
 """
+
+
+def _spawned_children(parent: int) -> list[int]:
+    """PIDs of the multiprocessing workers (not the resource tracker) whose parent is ``parent``."""
+    out = []
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            ppid = int((d / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            cmd = (d / "cmdline").read_bytes().replace(b"\0", b" ").decode()
+        except (FileNotFoundError, ProcessLookupError, IndexError, ValueError):
+            continue
+        if ppid == parent and "spawn_main" in cmd:
+            out.append(int(d.name))
+    return sorted(out)
 
 
 def _alive(pid: int) -> bool:
@@ -36,17 +50,27 @@ def _alive(pid: int) -> bool:
 
 
 def test_workers_exit_when_their_parent_is_killed(tmp_path):
+    """A training pool and the real ``evaluate`` pool (two workers) in one parent: SIGKILL the
+    parent mid-evaluation and every worker exits (removing evaluate's initializer fails this)."""
     script = tmp_path / "parent.py"
     script.write_text(_PARENT)
-    proc = subprocess.Popen(
-        [sys.executable, str(script)], stdout=subprocess.PIPE, text=True, cwd=os.getcwd()
-    )
+    proc = subprocess.Popen([sys.executable, str(script), str(tmp_path / "ev")],
+                            stdout=subprocess.PIPE, text=True, cwd=os.getcwd())  # fmt: skip
+    children: list[int] = []
     try:
-        children = [int(proc.stdout.readline()), *map(int, proc.stdout.readline().split())]
-        assert len(children) == 2 and all(_alive(p) for p in children)
+        assert proc.stdout.readline().strip() == "ready"
+        deadline = time.monotonic() + 90
+        while time.monotonic() < deadline:  # the training worker and both evaluation workers
+            children = _spawned_children(proc.pid)
+            if len(children) >= 3:
+                break
+            time.sleep(0.2)
+        assert len(children) == 3 and all(_alive(p) for p in children), children
+        time.sleep(2)  # the evaluation workers are inside their episodes
         proc.send_signal(signal.SIGKILL)
         proc.wait()
-        deadline = time.monotonic() + 20
+        # exit_with_parent polls every 0.5 s; without it a worker would finish its episode first
+        deadline = time.monotonic() + 5
         while any(_alive(p) for p in children) and time.monotonic() < deadline:
             time.sleep(0.1)
         left = [(p, Path(f"/proc/{p}/stat").read_text()[:80]) for p in children if _alive(p)]
@@ -54,6 +78,6 @@ def test_workers_exit_when_their_parent_is_killed(tmp_path):
     finally:
         if proc.poll() is None:
             proc.kill()
-        for p in children if "children" in locals() else []:
+        for p in children:
             if _alive(p):
                 os.kill(p, signal.SIGKILL)
