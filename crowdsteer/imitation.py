@@ -26,7 +26,7 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
     layout. Each robot-step executes the expert's action with probability ``task.expert_prob``,
     else ``learner``'s (a batched mean-action callable; required when expert_prob < 1), plus
     Gaussian noise of ``task.action_noise`` times the action limits."""
-    from crowdsteer.rollout import _compact, _pack, stack_obs, task_seed
+    from crowdsteer.samples import _compact, _pack, stack_obs, task_seed
 
     if task.expert_prob < 1.0 and learner is None:
         raise ValueError("a DAgger task (expert_prob < 1) needs the learner's policy")

@@ -18,49 +18,17 @@ fraction of what batch-1 calls at every step did.
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 import torch
 
 from crowdsteer.env import CrowdCore, EnvConfig
 from crowdsteer.networks import make_network, traced_mean
-from crowdsteer.observation import DEPTH_LEVELS
 from crowdsteer.ppo import gae, gaussian_log_prob, obs_to_float
 from crowdsteer.reward import TERMS
+from crowdsteer.samples import WorkerTask, _compact, _pack, stack_obs, task_seed
 
-if TYPE_CHECKING:
-    from crowdsteer.teacher import TeacherConfig
-
-SEED_STRIDE = 1_000_003
 VALUE_BATCH = 512  # critic minibatch when a trajectory is flushed
-
-
-@dataclass(frozen=True)
-class WorkerTask:
-    """What one worker must do in one iteration."""
-
-    iteration: int
-    worker: int
-    steps: int  # samples to collect (robot-steps)
-    seed: int
-    gamma: float
-    gae_lambda: float
-    kind: str = "ppo"  # "ppo": policy samples; "demo": expert (DWA) labels (DART / DAgger)
-    action_noise: float = 0.3  # demo: executed = expert + noise (fraction of limits); labels clean
-    expert_prob: float = 1.0  # demo: chance a robot-step executes the expert, else the policy
-    expert: str = "dwa"  # demo: "dwa", "teacher" (crowdsteer/teacher.py) or "mixed"
-    teacher: TeacherConfig | None = None  # demo: the teacher's settings (None: its defaults)
-    label_every: int = 0  # ppo: every k-th step of an episode also gets the teacher's label
-
-
-def task_seed(task: WorkerTask) -> int:
-    return (task.seed * 7919 + task.iteration * SEED_STRIDE + task.worker * 104_729) % (2**31 - 1)
-
-
-def stack_obs(obs_list: list[dict[str, np.ndarray]], keys) -> dict[str, torch.Tensor]:
-    return {k: torch.from_numpy(np.stack([o[k] for o in obs_list])) for k in keys}
 
 
 def per_step_actor(model, threads: int = 1):
@@ -233,26 +201,3 @@ class RolloutWorker:
                 x = obs_to_float(stack_obs(obs[a : a + VALUE_BATCH], self.keys))
                 out.append(self.model.value(x).double().numpy())
         return np.concatenate(out)
-
-
-def _compact(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Depth as uint8 levels (lossless: observations are quantized to 1/255 already)."""
-    if "depth" not in obs:
-        return obs
-    out = dict(obs)
-    out["depth"] = np.round(obs["depth"] * DEPTH_LEVELS).astype(np.uint8)
-    return out
-
-
-def _pack(out: dict, keys) -> dict:
-    n = len(out["actions"])
-    obs = {k: np.stack([o[k] for o in out["obs"]]) for k in keys} if n else {}
-    return {
-        "obs": obs,
-        "actions": np.array(out["actions"], np.float32).reshape(n, 2),
-        "log_probs": np.array(out["log_probs"], np.float32),
-        "means": np.array(out["means"], np.float32).reshape(n, 2),
-        "advantages": np.array(out["advantages"], np.float32),
-        "returns": np.array(out["returns"], np.float32),
-        "expert": np.array(out.get("expert") or np.full((n, 2), np.nan), np.float32).reshape(n, 2),
-    }
