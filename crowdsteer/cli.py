@@ -37,7 +37,7 @@ def _wait_for_meshcat(serving: bool, what: str) -> None:
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from crowdsteer.episode import simulate
     from crowdsteer.scenario import load_scenario, replace_recorded_file
-    from crowdsteer.viz import make_meshcat, plot_trajectories, write_meshcat_html
+    from crowdsteer.viz import decorate_replay, make_meshcat, plot_trajectories, write_meshcat_html
 
     scenario = load_scenario(args.scenario)
     if args.trajectories:
@@ -61,6 +61,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             )
         )
     if args.html:
+        decorate_replay(world, result)
         summary["html"] = str(write_meshcat_html(meshcat, args.html))
     if args.mcap:
         summary["mcap"] = str(args.mcap)
@@ -196,7 +197,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from crowdsteer.episode import make_commander, make_controllers, run_episode
     from crowdsteer.methods import sensors_for
     from crowdsteer.scenario import load_scenario
-    from crowdsteer.viz import make_meshcat, plot_trajectories, write_meshcat_html
+    from crowdsteer.viz import decorate_replay, make_meshcat, plot_trajectories, write_meshcat_html
     from crowdsteer.world import build_world
 
     if args.episodes < 1:
@@ -226,6 +227,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         t0 = time.perf_counter()
         res = run_episode(world, seed, k == 0, commander)
         if k == 0:
+            decorate_replay(world, res)
             html = write_meshcat_html(meshcat, out / f"{scenario.name}-{tag}.html")
         results.append(res)
         mpd = res.min_pedestrian_distance_m()

@@ -86,7 +86,7 @@ def run_job(job: Job) -> list[dict]:
     """Episodes of one (method, scenario) pair; returns one row per robot-episode."""
     from crowdsteer.episode import make_commander, make_controllers, run_episode
     from crowdsteer.methods import sensors_for
-    from crowdsteer.viz import make_meshcat, write_meshcat_html
+    from crowdsteer.viz import decorate_replay, make_meshcat, write_meshcat_html
     from crowdsteer.world import build_world
 
     scenario = _load(job.scenario, job.trajectories)
@@ -117,6 +117,7 @@ def run_job(job: Job) -> list[dict]:
             if recorder is not None:
                 recorder.close()
         if replay:
+            decorate_replay(w, res)
             name = f"{_safe(job.method)}__{_safe(scenario.name)}.html"
             write_meshcat_html(w.meshcat, Path(job.replay_dir) / name)
         ep = world.sample(seed)

@@ -125,6 +125,49 @@ def plot_trajectories(
     return path
 
 
+GOAL_RGBA = (0.9, 0.1, 0.8, 1.0)  # magenta: no robot, wall or walker has it
+TRAIL_RGBA = (0.0, 0.85, 0.9, 1.0)  # cyan dots: the robot's path so far
+
+
+def decorate_replay(world, result, robot: int = 0, every: int = 2) -> None:
+    """Make the recorded replay readable: the goal marked (a magenta disc and post), the robot's
+    path drawn as it goes (cyan dots that appear at their time in the animation), and a camera
+    that frames the whole scene from above at an angle instead of Meshcat's default view from
+    inside it. Call after ``run_episode(..., record_meshcat=True)``, before writing the HTML."""
+    from pydrake.geometry import Cylinder, Rgba, Sphere
+    from pydrake.math import RigidTransform
+
+    meshcat, vis = world.meshcat, world.visualizer
+    if meshcat is None or vis is None:
+        return
+    meshcat.Delete("/replay")
+    g = result.goals[robot]
+    meshcat.SetObject("/replay/goal", Cylinder(0.3, 0.03), Rgba(*GOAL_RGBA))
+    meshcat.SetTransform("/replay/goal", RigidTransform([g[0], g[1], 0.015]))
+    meshcat.SetObject("/replay/goal_post", Cylinder(0.06, 1.6), Rgba(*GOAL_RGBA))
+    meshcat.SetTransform("/replay/goal_post", RigidTransform([g[0], g[1], 0.8]))
+    anim = vis.get_mutable_recording()
+    fps = anim.frames_per_second()
+    xy = result.robot_states[:, robot, :2]
+    for k in range(0, len(xy), every):
+        path = f"/replay/trail/{k}"
+        meshcat.SetObject(path, Sphere(0.09), Rgba(*TRAIL_RGBA))
+        meshcat.SetTransform(path, RigidTransform([xy[k, 0], xy[k, 1], 0.09]))
+        anim.SetProperty(0, path, "visible", False)
+        anim.SetProperty(max(1, int(round(k * result.dt * fps))), path, "visible", True)
+    vis.PublishRecording()
+    rects, circles = world.static_map
+    pts = [xy, result.goals]
+    if len(rects):
+        r = np.hypot(rects[:, 3], rects[:, 4])[:, None]
+        pts += [rects[:, :2] - r, rects[:, :2] + r]
+    pts = np.vstack(pts)
+    lo, hi = np.percentile(pts, 2, axis=0), np.percentile(pts, 98, axis=0)
+    c, span = (lo + hi) / 2, float(max(hi - lo).max()) + 2.0
+    meshcat.SetCameraPose(np.array([c[0], c[1] - 0.45 * span, 0.6 * span]),
+                          np.array([c[0], c[1], 0.0]))  # fmt: skip
+
+
 def make_meshcat():
     """A Meshcat server bound to localhost only (never all interfaces)."""
     from pydrake.geometry import Meshcat, MeshcatParams
