@@ -158,3 +158,23 @@ def test_the_robot_never_starts_on_a_recorded_person():
         ep = world.sample(seed)
         assert room(ep) >= START_CLEARANCE_M, seed
         assert world.sample(seed).recorded_time_offset_s == ep.recorded_time_offset_s
+
+
+def test_recorded_passing_distance_of_two_crossing_people_and_not_of_a_pair(tmp_path):
+    """Two people walking towards each other 0.8 m apart sideways pass at 0.8 m; two walking
+    side by side (a group) are not a passing."""
+    from crowdsteer.calibration import recorded_passing_distances
+
+    rows = []
+    for frame in range(0, 100, 4):  # 0.4 s frames (ETH/UCY), 1 m/s
+        t = frame / 10
+        rows += [
+            (frame, 1, -5 + t, 0.0),
+            (frame, 2, 5 - t, 0.8),  # towards each other
+            (frame, 3, -5 + t, 10.0),
+            (frame, 4, -5 + t, 10.6),
+        ]  # side by side
+    f = tmp_path / "pass.txt"
+    f.write_text("\n".join(f"{fr} {pid} {x} {y}" for fr, pid, x, y in rows))
+    d = recorded_passing_distances(RecordedCrowdData.load(f))
+    assert len(d) == 1 and d[0] == pytest.approx(0.8, abs=0.02)
