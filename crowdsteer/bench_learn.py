@@ -37,10 +37,14 @@ def bench_train(
     workers: int = 2,
     scenario: str | None = None,
     backend: str = "local",
+    critic: str | None = None,
 ) -> dict:
     """Median throughput over ``iterations`` PPO iterations after one warm-up iteration, with the
     PPO settings of the method's shipped recipe (``BENCH_CONFIG``, else
-    ``crowdsteer/configs/<method>.yaml``)."""
+    ``crowdsteer/configs/<method>.yaml``); ``critic`` overrides its critic (``sensors`` or
+    ``privileged``)."""
+    from dataclasses import replace
+
     from crowdsteer.train import Trainer
     from crowdsteer.train_config import (
         ConfigError,
@@ -55,6 +59,8 @@ def bench_train(
         ppo = load_train_config(BENCH_CONFIG.get(method, method)).ppo
     except ConfigError:
         ppo = PPOConfig()
+    if critic is not None:
+        ppo = replace(ppo, critic=critic)
     cfg = TrainConfig(
         method=method,
         stages=(StageConfig("bench", (scen,), iterations + 1, steps_per_iteration),),
@@ -85,7 +91,12 @@ def bench_train(
         "workers": workers,
         "backend": backend,
         "steps_per_iteration": steps_per_iteration,
-        "ppo": {"objective": ppo.objective, "epochs": ppo.epochs, "minibatch": ppo.minibatch},
+        "ppo": {
+            "objective": ppo.objective,
+            "epochs": ppo.epochs,
+            "minibatch": ppo.minibatch,
+            "critic": ppo.critic,
+        },
         "iterations_measured": len(rows),
         "rollout_steps_per_s": med("rollout_steps_per_s"),
         "env_steps_per_s": med("env_steps_per_s"),

@@ -123,6 +123,7 @@ def net_kwargs(data: dict) -> dict:
         "depth_shape": tuple(net.get("depth_shape", (120, 150))),
         "v_max": float(net.get("v_max", 1.0)),
         "w_max": float(net.get("w_max", 0.4)),
+        "privileged_dim": int(net.get("privileged_dim", 0)),
     }
 
 

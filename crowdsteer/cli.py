@@ -331,7 +331,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     if args.what == "train":
         from crowdsteer.bench_learn import bench_train
 
-        out = bench_train(args.method, args.iterations, args.steps or 2048, args.workers)
+        out = bench_train(args.method, args.iterations, args.steps or 2048, args.workers,
+                          critic=args.critic)  # fmt: skip
         _print(out, args.json)
         return 0
     if args.what == "soak":
@@ -474,6 +475,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--method", default="crowdsteer-cpu", help="network (train, policy)")
     s.add_argument("--iterations", type=int, default=3, help="measured iterations (train)")
     s.add_argument("--workers", type=int, default=2, help="rollout workers (train)")
+    s.add_argument("--critic", choices=["sensors", "privileged"], help="critic (train)")
     s.add_argument("--calls", type=int, default=300, help="inference calls (policy)")
     s.add_argument("--threads", type=int, default=2, help="torch/onnx threads (policy)")
     s.add_argument("--onnx", type=Path, help="time this ONNX file with onnxruntime (policy)")

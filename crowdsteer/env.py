@@ -52,6 +52,7 @@ class EnvConfig:
     reward: RewardConfig = field(default_factory=RewardConfig)
     terminate_on_r_c: bool = True
     overrides: dict | None = None
+    privileged: bool = False  # also an asymmetric critic's "privileged" key (privileged.py)
 
 
 def scenario_limits(scenario: Scenario) -> RobotLimits:
@@ -92,6 +93,7 @@ class CrowdCore:
         self._targets = d.GetOutputPort("target")
         self._outcome = d.GetOutputPort("outcome")
         self._clearance = d.GetOutputPort("clearance")
+        self._agents = d.GetOutputPort("agents") if d.HasOutputPort("agents") else None
         self._builders: list[ObservationBuilder] = []
         self.done = np.ones(self.num_robots, bool)
         self.goals = np.zeros((self.num_robots, 2))
@@ -112,10 +114,29 @@ class CrowdCore:
     def _observe(self, reset: bool) -> list[dict[str, np.ndarray]]:
         states, targets, ranges, depth = self._read()
         self._last = (states, targets, ranges)
-        return [
+        obs = [
             self._builders[i].observe(states[i], targets[i], ranges[i], depth[i], reset=reset)
             for i in range(self.num_robots)
         ]
+        if self.cfg.privileged:
+            self._add_privileged(obs, states, targets, ranges)
+        return obs
+
+    def _add_privileged(self, obs, states, targets, ranges) -> None:
+        from crowdsteer.privileged import privileged_features
+
+        walkers = np.zeros((0, 4))
+        if self._agents is not None:
+            a = self._agents.Eval(self.ctx).reshape(-1, 5)
+            walkers = a[a[:, 4] > 0.5, :4]
+        vel = states[:, 3:4] * np.column_stack([np.cos(states[:, 2]), np.sin(states[:, 2])])
+        robots = np.column_stack([states[:, :2], vel])
+        lim, max_r = self.limits, self.spec.lidar_max_range_m
+        for i in range(self.num_robots):
+            others = np.vstack([walkers, np.delete(robots, i, axis=0)])
+            obs[i]["privileged"] = privileged_features(
+                states[i], targets[i], ranges[i], others, lim.v_max, lim.w_max, max_r
+            )
 
     # -- episode API --------------------------------------------------------------------------
     def reset(self, seed: int) -> list[dict[str, np.ndarray]]:

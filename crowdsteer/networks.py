@@ -120,13 +120,22 @@ class ActorCritic(nn.Module):
         v_max: float = 1.0,
         w_max: float = 0.4,
         frames: int = 3,
+        privileged_dim: int = 0,
     ):
         super().__init__()
         self.spec = spec
         self.num_beams, self.depth_shape = num_beams, tuple(depth_shape)
+        self.privileged_dim = int(privileged_dim)
         self.register_buffer("action_scale", torch.tensor([v_max, w_max], dtype=torch.float32))
         self.actor = Body(spec, num_beams, self.depth_shape, frames)
-        self.critic = Body(spec, num_beams, self.depth_shape, frames)
+        if self.privileged_dim:  # asymmetric: the critic sees the simulator's state (privileged.py)
+            self.critic = nn.Sequential(
+                nn.Linear(self.privileged_dim, 256), nn.ReLU(),
+                nn.Linear(256, 256), nn.ReLU(),
+                nn.Linear(256, spec.fusion), nn.ReLU(),
+            )  # fmt: skip
+        else:
+            self.critic = Body(spec, num_beams, self.depth_shape, frames)
         self.mean_head = nn.Linear(spec.fusion, 2)
         self.value_head = nn.Linear(spec.fusion, 1)
         self.log_std = nn.Parameter(torch.full((2,), spec.init_log_std))
@@ -147,7 +156,8 @@ class ActorCritic(nn.Module):
         return mean * self.action_scale
 
     def value(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
-        return self.value_head(self.critic(obs)).squeeze(-1)
+        x = obs["privileged"] if self.privileged_dim else obs
+        return self.value_head(self.critic(x)).squeeze(-1)
 
     def heads(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
         """Action mean (B, 2) and value (B,)."""
@@ -165,6 +175,11 @@ class ActorCritic(nn.Module):
 
     def critic_parameters(self) -> list[nn.Parameter]:
         return [*self.critic.parameters(), *self.value_head.parameters()]
+
+    @property
+    def stored_keys(self) -> tuple[str, ...]:
+        """What rollouts keep per sample: the actor's inputs, and the critic's if it differs."""
+        return self.input_keys + (("privileged",) if self.privileged_dim else ())
 
     @property
     def input_keys(self) -> tuple[str, ...]:

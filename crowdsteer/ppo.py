@@ -58,6 +58,10 @@ class PPOConfig:
     # v_max, which the sigmoid never reaches, otherwise saturate the head and starve the rare
     # slow-down labels of gradient).
     bc_space: str = "action"
+    # "sensors" (the paper: the critic has the actor's architecture on the same observation) or
+    # "privileged" (asymmetric actor-critic: an MLP critic on the simulator's state of the goal,
+    # the nearby walkers and robots and a pooled scan, crowdsteer/privileged.py).
+    critic: str = "sensors"
 
 
 def gae(

@@ -25,6 +25,7 @@ import torch
 from crowdsteer.env import CrowdCore, EnvConfig
 from crowdsteer.networks import make_network, traced_mean
 from crowdsteer.ppo import gae, gaussian_log_prob, obs_to_float
+from crowdsteer.privileged import PRIVILEGED_DIM
 from crowdsteer.reward import TERMS
 from crowdsteer.samples import WorkerTask, _compact, _pack, stack_obs, task_seed
 
@@ -72,9 +73,10 @@ class RolloutWorker:
             depth_shape=core.spec.depth_shape,
             v_max=lim.v_max,
             w_max=lim.w_max,
+            privileged_dim=PRIVILEGED_DIM if env_cfgs[0].privileged else 0,
         )
         self.model.eval()
-        self.keys = self.model.input_keys
+        self.keys = self.model.stored_keys  # the actor reads its own keys among them
         self._mean = per_step_actor(self.model, torch_threads)
         self._teachers: dict[int, object] = {}  # core index -> Teacher, for online labels
 

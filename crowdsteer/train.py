@@ -33,6 +33,7 @@ from crowdsteer.env import EnvConfig
 from crowdsteer.imitation import LabelBuffer
 from crowdsteer.networks import make_network
 from crowdsteer.ppo import Batch, ppo_update
+from crowdsteer.privileged import PRIVILEGED_DIM
 from crowdsteer.reward import TERMS
 from crowdsteer.rollout import WorkerTask
 from crowdsteer.scenario import load_scenario
@@ -106,11 +107,13 @@ class Trainer:
         torch.manual_seed(cfg.seed)
         first = _first_scenario(cfg)
         ls, ds, lim = first.sensors.lidar, first.sensors.depth, first.limits
+        self.privileged = cfg.ppo.critic == "privileged"
         self.net_info = {
             "num_beams": ls.num_beams,
             "depth_shape": [ds.height, ds.width],
             "v_max": lim.v_max,
             "w_max": lim.w_max,
+            "privileged_dim": PRIVILEGED_DIM if self.privileged else 0,
         }
         self.model = make_network(
             cfg.method,
@@ -118,6 +121,7 @@ class Trainer:
             depth_shape=(ds.height, ds.width),
             v_max=lim.v_max,
             w_max=lim.w_max,
+            privileged_dim=self.net_info["privileged_dim"],
         )
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=cfg.ppo.lr)
         self.beta = cfg.ppo.beta_init
@@ -135,7 +139,12 @@ class Trainer:
             self._resume()
         elif cfg.init_checkpoint:
             init = load_policy(cfg.init_checkpoint, cfg.method)
-            self.model.load_state_dict(init.state_dict())
+            if init.privileged_dim == self.model.privileged_dim:
+                self.model.load_state_dict(init.state_dict())
+            else:  # another kind of critic: the actor is taken, the critic starts fresh
+                actor = {k: v for k, v in init.state_dict().items()
+                         if not k.startswith(("critic.", "value_head."))}  # fmt: skip
+                self.model.load_state_dict(actor, strict=False)
 
     # -- checkpoints --------------------------------------------------------------------------
     def payload(self) -> dict:
@@ -292,7 +301,13 @@ class Trainer:
                     continue
                 block = self._block(stage)
                 env_cfgs = [
-                    EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=cfg.reward)
+                    EnvConfig(
+                        s,
+                        lidar=spec.lidar,
+                        depth=spec.depth,
+                        reward=cfg.reward,
+                        privileged=self.privileged,
+                    )
                     for s in [*stage.scenarios, *self._generated_scenes(k, stage)]
                 ]
                 pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
@@ -349,7 +364,7 @@ class Trainer:
         # its episodes run on to the monitor's outcome so its samples cover the whole pass.
         env_cfgs = [
             EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=cfg.reward,
-                      terminate_on_r_c=pre.expert == "dwa")
+                      terminate_on_r_c=pre.expert == "dwa", privileged=self.privileged)
             for s in scenarios
         ]  # fmt: skip
         teacher = teacher_config(cfg)

@@ -1,0 +1,75 @@
+"""The asymmetric critic: privileged features as pure maths, a critic that reads only them, and
+a training run (with resume) whose checkpoint deploys like any other."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from crowdsteer.privileged import AGENTS, BEAMS, PRIVILEGED_DIM, RANGE_M, privileged_features
+
+
+def test_privileged_features_put_the_nearest_agents_in_the_robot_frame():
+    state = np.array([1.0, 2.0, np.pi / 2, 0.5, 0.2])  # facing +y
+    ranges = np.full(512, 4.0)
+    ranges[:8] = 1.0  # the rightmost beams
+    others = np.array([[1.0, 4.0, 0.0, -1.5],  # 2 m ahead, coming at the robot
+                       [0.0, 2.0, 0.0, 0.0],  # 1 m to the left, standing
+                       [1.0, 2.0 + RANGE_M + 1, 0.0, 0.0]])  # out of range  # fmt: skip
+    f = privileged_features(state, [1.0, 7.0], ranges, others, 1.0, 0.4, 4.0)
+    assert f.shape == (PRIVILEGED_DIM,) and f.dtype == np.float32
+    np.testing.assert_allclose(f[:2], [1.0, 0.0], atol=1e-6)  # goal 5 m ahead, /5
+    np.testing.assert_allclose(f[2:4], [0.5, 0.5], atol=1e-6)
+    lidar = f[4 : 4 + BEAMS]
+    assert lidar[0] == pytest.approx(0.25) and np.all(lidar[1:] == 1.0)
+    agents = f[4 + BEAMS :].reshape(AGENTS, 5)
+    np.testing.assert_allclose(agents[0], [0.0, 0.2, 0.0, 0.0, 1.0], atol=1e-6)  # 1 m left
+    np.testing.assert_allclose(agents[1], [0.4, 0.0, -1.0, 0.0, 1.0], atol=1e-6)  # 2 m ahead
+    assert np.all(agents[2:] == 0.0)  # the far one is left out, the rest are empty
+
+
+def test_the_privileged_critic_reads_only_the_privileged_key():
+    from crowdsteer.networks import example_observation, make_network
+
+    torch.manual_seed(0)
+    model = make_network("crowdsteer-cpu", privileged_dim=PRIVILEGED_DIM)
+    obs = example_observation(model, 4)
+    obs["privileged"] = torch.rand(4, PRIVILEGED_DIM)
+    v = model.value(obs)
+    noisy = {**obs, "lidar": torch.rand_like(obs["lidar"]), "depth": torch.rand_like(obs["depth"])}
+    assert torch.equal(model.value(noisy), v)
+    assert not torch.equal(model.value({**obs, "privileged": torch.rand(4, PRIVILEGED_DIM)}), v)
+    assert model.stored_keys == (*model.input_keys, "privileged")
+    assert "privileged" not in model.input_keys  # the actor, and what is deployed, never see it
+
+
+def test_training_with_a_privileged_critic_resumes_and_deploys(tmp_path):
+    from crowdsteer.checkpoint import load_policy
+    from crowdsteer.cli import main
+    from crowdsteer.ppo import PPOConfig
+    from crowdsteer.train import Trainer
+    from crowdsteer.train_config import StageConfig, TrainConfig
+
+    def cfg():
+        return TrainConfig(
+            method="lidar", stages=(StageConfig("a", ("narrow-ped",), 3, 64),),
+            backend="serial", workers=0, checkpoint_every=1, seed=2,
+            ppo=PPOConfig(epochs=1, minibatch=32, critic="privileged"),
+        )  # fmt: skip
+
+    straight = Trainer(cfg(), tmp_path / "a", quiet=True)
+    straight.run()
+    first = Trainer(cfg(), tmp_path / "b", quiet=True)
+    first.run(stop_after=2)
+    resumed = Trainer(cfg(), tmp_path / "b", resume=True, quiet=True)
+    resumed.run()
+    for k, v in straight.model.state_dict().items():
+        assert torch.equal(v, resumed.model.state_dict()[k]), k
+    assert all(np.isfinite(h["value_loss"]) for h in straight.history)
+    ckpt = tmp_path / "a" / "checkpoints" / "latest.pt"
+    model = load_policy(ckpt, "lidar")
+    assert model.privileged_dim == PRIVILEGED_DIM
+    assert main(["export", "--method", "lidar", "--checkpoint", str(ckpt),
+                 "--onnx", str(tmp_path / "p.onnx")]) == 0  # fmt: skip
+    assert main(["simulate", "narrow-ped", "--controller", f"policy:{ckpt}", "--seed", "1"]) == 0
