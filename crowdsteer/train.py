@@ -271,7 +271,7 @@ class Trainer:
     # -- the run ------------------------------------------------------------------------------
     def run(self, stop_after: int | None = None) -> dict:
         """Train to the end of the last stage, or stop (checkpointed) after ``stop_after``
-        iterations of this call — for splitting a long run across working periods."""
+        iterations of this call — for splitting a long run into pieces."""
         from torch.utils.tensorboard import SummaryWriter
         from tqdm import tqdm
 
