@@ -55,7 +55,11 @@ def recorded_passing_distances(
 
 
 def simulated_passing_distances(
-    scenario: str = "dense-ped", seeds=range(8), speed: float = 0.5, max_m: float = 3.0
+    scenario: str = "dense-ped",
+    seeds=range(8),
+    speed: float = 0.5,
+    max_m: float = 3.0,
+    params=None,
 ) -> np.ndarray:
     """Closest approach (m, centre to centre) of each robot-aware walker to a robot driving
     straight at ``speed`` through ``scenario`` (its walkers all made robot-aware)."""
@@ -66,6 +70,8 @@ def simulated_passing_distances(
     overrides = {"pedestrians": [{**g, "robot_aware": True} for g in _raw_groups(sc.source)]}
     core = CrowdCore(EnvConfig(scenario, lidar=True, depth=False, terminate_on_r_c=False,
                                overrides=overrides))  # fmt: skip
+    if params is not None:  # another social-force parameter set for the walkers
+        core.world.crowd._params = params
     agents_port = core.world.diagram.GetOutputPort("agents")
     out = []
     for seed in seeds:

@@ -24,9 +24,14 @@ class SocialForceParams:
     anisotropy: float = 0.35  # lambda: weight of interactions from behind
     wall_strength: float = 10.0
     wall_range_m: float = 0.1
-    robot_strength: float = 3.0
-    robot_range_m: float = 0.4
+    # Robot-aware walkers only: repulsion from a robot and a sidestep when it is ahead, set so
+    # that their closest approaches to a robot driving straight at them match how close people
+    # pass each other in the ETH/UCY recordings (10th percentile ~0.8 m; docs/experiments.md,
+    # python -m crowdsteer.calibration). They were 3.0 / 0.4 / no sidestep: a mode at contact.
+    robot_strength: float = 5.0
+    robot_range_m: float = 0.6
     robot_radius_m: float = 0.25
+    robot_evasion_gain: float = 0.75
     evasion_gain: float = 1.5  # sidestep strength for people ahead (keeps right when head-on)
     group_spacing_m: float = 0.7
     group_strength: float = 2.0
@@ -101,7 +106,10 @@ def social_acceleration(
             p.radius_m + p.robot_radius_m - rdist, p.robot_strength, p.robot_range_m
         )
         rmag *= _anisotropic_weight(e, rn, p.anisotropy)
-        acc += np.sum(np.where(robot_aware[:, None, None], rmag[..., None] * rn, 0.0), axis=1)
+        rmag = np.where(robot_aware[:, None], rmag, 0.0)
+        acc += np.einsum("ij,ijk->ik", rmag, rn)
+        if p.robot_evasion_gain:
+            acc += _evasion(e, rn, rmag, p.robot_evasion_gain)
     return np.where(active[:, None], acc, 0.0)
 
 

@@ -102,3 +102,16 @@ def test_system_state_lives_in_context():
     sim.AdvanceTo(2.0)
     agents = dut.GetOutputPort("agents").Eval(dut.GetMyContextFromRoot(ctx)).reshape(2, 5)
     assert np.all(agents[:, 0] > 1.5) and np.all(agents[:, 4] == 1.0)
+
+
+def test_robot_aware_walkers_pass_a_robot_about_as_close_as_people_pass_each_other():
+    """Dense-Ped's walkers made robot-aware against a robot driving straight at 0.5 m/s: the
+    10th percentile of their closest approaches is near the recorded people's (0.70-0.80 m in
+    the ETH/UCY files; measured 0.82 m for seeds 0-3) and few of them touch the robot. With the
+    former robot interaction it was 0.54 m with a mode at contact."""
+    from crowdsteer.calibration import simulated_passing_distances
+
+    d = simulated_passing_distances("dense-ped", range(4))
+    assert len(d) >= 40
+    assert 0.65 <= np.percentile(d, 10) <= 1.0
+    assert np.mean(d < 0.45) < 0.04
