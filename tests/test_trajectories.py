@@ -178,3 +178,25 @@ def test_recorded_passing_distance_of_two_crossing_people_and_not_of_a_pair(tmp_
     f.write_text("\n".join(f"{fr} {pid} {x} {y}" for fr, pid, x, y in rows))
     d = recorded_passing_distances(RecordedCrowdData.load(f))
     assert len(d) == 1 and d[0] == pytest.approx(0.8, abs=0.02)
+
+
+def test_a_users_recording_is_placed_with_its_busiest_cell_across_the_route(tmp_path):
+    """--trajectories with another recording (the shipped one moved 30 m away and mirrored, as
+    a user's file in its own coordinates): its busiest 2 m cell lands on the middle of the
+    robot's route, not at one end of it."""
+    from crowdsteer.paths import data_dir
+    from crowdsteer.scenario import load_scenario, replace_recorded_file
+    from crowdsteer.trajectories import busiest_cell
+
+    rows = parse_eth_ucy(data_dir() / "eth_ucy" / "biwi_eth.txt")
+    mine = tmp_path / "mine.txt"
+    mine.write_text("\n".join(f"{f:.0f} {p:.0f} {30 - x:.3f} {y + 30:.3f}" for f, p, x, y in rows))
+    sc = replace_recorded_file(load_scenario("replay"), mine)
+    data = RecordedCrowdData.load(mine, sc.recorded_crowd.frame_period_s)
+    cell = busiest_cell(data.all_points()) + np.array(sc.recorded_crowd.offset)
+    r = sc.robots[0]
+    start = np.array([r.start.x.mid, r.start.y.mid])
+    goal = np.array([r.goal.x.mid, r.goal.y.mid])
+    mid = (start + goal) / 2
+    assert np.linalg.norm(cell - mid) < 1.0
+    assert np.linalg.norm(goal - start) > 8.0  # the crowd is crossed, with room on both sides
