@@ -52,6 +52,10 @@ ppo:
   label_coef: 2.0
   label_decay: 0.997
   label_buffer: 30000
+  # From iteration 45 (was the default 0.015): the adaptive-KL trust region held every
+  # iteration's change at the target while the label loss fell only 0.60 -> 0.57 in 20
+  # iterations; a wider one lets the imitation term move the policy faster.
+  kl_target: 0.05
   bc_space: presquash
 validation: {every: 20, scenarios: [val-*], episodes: 2, seed: 7000}
 stages:
