@@ -184,6 +184,199 @@ def _static_frame_poses(plant: MultibodyPlant) -> dict:
     return out
 
 
+@dataclass
+class _Build:
+    """What the steps of ``build_world`` share while the diagram is being assembled."""
+
+    scenario: Scenario
+    builder: DiagramBuilder
+    scene_graph: SceneGraph
+    plant: MultibodyPlant
+    robot_frames: list
+    static_poses: dict
+    static_map: tuple[np.ndarray, np.ndarray]
+    dt: float
+
+    @property
+    def num_robots(self) -> int:
+        return len(self.scenario.robots)
+
+
+def _add_plant(scenario: Scenario) -> _Build:
+    """SceneGraph, the MultibodyPlant with the world SDF and one model per robot, and the static
+    footprint (walls and obstacles) every planner and the monitor use."""
+    builder = DiagramBuilder()
+    scene_graph = builder.AddSystem(SceneGraph())
+    scene_graph.set_name("scene_graph")
+    plant = MultibodyPlant(0.0)
+    plant.RegisterAsSourceForSceneGraph(scene_graph)
+    Parser(plant, "world").AddModels(file_name=str(scenario.world))
+    robot_bodies = []
+    for i, rs in enumerate(scenario.robots):
+        _, body, _ = add_robot_model(plant, get_profile(rs.profile), f"robot{i}")
+        robot_bodies.append(body)
+    plant.Finalize()
+    static_poses = _static_frame_poses(plant)
+    robot_frames = [plant.GetBodyFrameIdOrThrow(b.index()) for b in robot_bodies]
+    static_scene = build_planar_scene(
+        scene_graph.model_inspector(), robot_frames, static_poses, Role.kProximity
+    )
+    fp = static_scene.footprint(*STATIC_BAND_M)
+    static_map = (fp.static_rects, fp.static_circles)
+    check_positions_free(scenario, static_map)
+    return _Build(scenario, builder, scene_graph, plant, robot_frames, static_poses, static_map,
+                  scenario.dt_s)  # fmt: skip
+
+
+def _add_crowd(b: _Build) -> Pedestrians | RecordedCrowd | None:
+    """The simulated or recorded pedestrians, posing their bodies in SceneGraph."""
+    sc = b.scenario
+    crowd: Pedestrians | RecordedCrowd | None = None
+    if sc.recorded_crowd is not None:
+        data = RecordedCrowdData.load(sc.recorded_crowd.file, sc.recorded_crowd.frame_period_s)
+        crowd = b.builder.AddSystem(RecordedCrowd(b.scene_graph, data))
+    elif sc.num_pedestrians > 0:
+        crowd = b.builder.AddSystem(
+            Pedestrians(b.scene_graph, sc.num_pedestrians, b.num_robots, b.static_map, dt=b.dt)
+        )
+    if crowd is not None:
+        crowd.set_name("crowd")
+        b.builder.Connect(
+            crowd.GetOutputPort("geometry_pose"),
+            b.scene_graph.get_source_pose_port(crowd.source_id),
+        )
+    return crowd
+
+
+def _add_bases(b: _Build):
+    """One DiffDriveBase per robot; their (x, y, yaw) pose the plant's robots in SceneGraph, and
+    their states are gathered in one ``robot_states`` vector."""
+    sc, builder, plant, num_r = b.scenario, b.builder, b.plant, b.num_robots
+    limits = RobotLimits(sc.limits.v_min, sc.limits.v_max, sc.limits.w_max)
+    bases = []
+    for i, rs in enumerate(sc.robots):
+        base = builder.AddSystem(DiffDriveBase(get_profile(rs.profile), limits, b.dt))
+        base.set_name(f"robot{i}_base")
+        bases.append(base)
+    mux = builder.AddSystem(Multiplexer([3] * num_r))
+    mux.set_name("robot_positions")
+    gather = np.zeros((plant.num_positions(), 3 * num_r))
+    for i in range(num_r):
+        joint = plant.GetJointByName(f"robot{i}_planar")
+        for k in range(3):
+            gather[joint.position_start() + k, 3 * i + k] = 1.0
+        builder.Connect(bases[i].GetOutputPort("positions"), mux.get_input_port(i))
+    gain = builder.AddSystem(MatrixGain(gather))
+    gain.set_name("plant_positions")
+    to_pose = builder.AddSystem(MultibodyPositionToGeometryPose(plant))
+    to_pose.set_name("plant_pose")
+    builder.Connect(mux.get_output_port(), gain.get_input_port())
+    builder.Connect(gain.get_output_port(), to_pose.get_input_port())
+    builder.Connect(
+        to_pose.get_output_port(), b.scene_graph.get_source_pose_port(plant.get_source_id())
+    )
+    states = builder.AddSystem(Multiplexer([5] * num_r))
+    states.set_name("robot_states")
+    for i, base in enumerate(bases):
+        builder.Connect(base.GetOutputPort("state"), states.get_input_port(i))
+    return bases, states
+
+
+def _add_monitor(b: _Build, crowd, states) -> EpisodeMonitor:
+    """The episode monitor (outcomes, clearance, current targets) and the exported outputs."""
+    sc, builder = b.scenario, b.builder
+    radii = np.array([get_profile(r.profile).footprint_radius_m for r in sc.robots])
+    ev = sc.events
+    monitor = builder.AddSystem(
+        EpisodeMonitor(
+            b.num_robots, crowd.count if crowd is not None else 0, radii, b.static_map,
+            MonitorConfig(sc.time_limit_s, ev.goal_tolerance_m, ev.waypoint_tolerance_m,
+                          ev.collision_clearance_m),
+            b.dt,
+        )
+    )  # fmt: skip
+    monitor.set_name("monitor")
+    builder.Connect(states.get_output_port(), monitor.GetInputPort("robot_states"))
+    if crowd is not None:
+        builder.Connect(crowd.GetOutputPort("agents"), monitor.GetInputPort("agents"))
+        builder.ExportOutput(crowd.GetOutputPort("agents"), "agents")
+    builder.ExportOutput(monitor.GetOutputPort("outcome"), "outcome")
+    builder.ExportOutput(monitor.GetOutputPort("clearance"), "clearance")
+    builder.ExportOutput(monitor.GetOutputPort("target"), "target")
+    builder.ExportOutput(states.get_output_port(), "robot_states")
+    return monitor
+
+
+def _add_sensors(b: _Build, planar: PlanarScene, bases, use_lidar: bool, use_depth: bool):
+    """Per robot: the geometry-query lidar and the VTK depth camera (each optional)."""
+    sc, builder = b.scenario, b.builder
+    ls, ds = sc.sensors.lidar, sc.sensors.depth
+    lidars: list[Lidar2D | None] = []
+    depths: list[DepthPostprocess | None] = []
+    for i, rs in enumerate(sc.robots):
+        prof = get_profile(rs.profile)
+        lid = None
+        if use_lidar:
+            lid = builder.AddSystem(
+                Lidar2D(planar, i, prof.lidar_xyz_m,
+                        LidarConfig(ls.num_beams, ls.fov_deg, ls.max_range_m, ls.noise_std_m),
+                        b.dt)
+            )  # fmt: skip
+            lid.set_name(f"robot{i}_lidar")
+            builder.Connect(
+                b.scene_graph.get_query_output_port(), lid.GetInputPort("geometry_query")
+            )
+            builder.ExportOutput(lid.GetOutputPort("ranges"), f"robot{i}_ranges")
+        lidars.append(lid)
+        dep = None
+        if use_depth:
+            cfg = DepthCameraConfig(
+                ds.width, ds.height, ds.fov_y_deg, ds.min_range_m, ds.max_range_m, ds.noise_std_m
+            )
+            _, dep = add_depth_camera(
+                builder, b.scene_graph, b.robot_frames[i], prof.camera_xyz_m, cfg, f"robot{i}",
+                b.dt,
+            )  # fmt: skip
+            builder.ExportOutput(dep.GetOutputPort("depth"), f"robot{i}_depth")
+        depths.append(dep)
+        builder.ExportOutput(bases[i].GetOutputPort("state"), f"robot{i}_state")
+    return lidars, depths
+
+
+def _add_controllers(b: _Build, controllers, bases, monitor, lidars, depths) -> None:
+    """Each robot's controller in the loop behind a CommandGate (a robot with an outcome stops
+    and stays as an obstacle for the others), or ``robot{i}_command`` exported for a driver
+    outside the diagram (the training environment, the teacher)."""
+    builder, num_r = b.builder, b.num_robots
+    if controllers is None:
+        for i, base in enumerate(bases):
+            builder.ExportInput(base.GetInputPort("command"), f"robot{i}_command")
+        return
+    if len(controllers) != num_r:
+        raise ValueError(f"{len(controllers)} controllers for {num_r} robots")
+    targets = builder.AddSystem(Demultiplexer([2] * num_r))
+    targets.set_name("targets")
+    builder.Connect(monitor.GetOutputPort("target"), targets.get_input_port())
+    for i, ctrl in enumerate(controllers):
+        builder.AddSystem(ctrl)
+        ctrl.set_name(f"robot{i}_controller")
+        builder.Connect(bases[i].GetOutputPort("state"), ctrl.GetInputPort("state"))
+        builder.Connect(targets.get_output_port(i), ctrl.GetInputPort("target"))
+        if ctrl.HasInputPort("ranges"):
+            if lidars[i] is None:
+                raise InputError("the controller needs the lidar, which is disabled")
+            builder.Connect(lidars[i].GetOutputPort("ranges"), ctrl.GetInputPort("ranges"))
+        if ctrl.HasInputPort("depth"):
+            if depths[i] is None:
+                raise InputError("the controller needs the depth camera, which is disabled")
+            builder.Connect(depths[i].GetOutputPort("depth"), ctrl.GetInputPort("depth"))
+        gate = builder.AddSystem(CommandGate(num_r, i))
+        gate.set_name(f"robot{i}_gate")
+        builder.Connect(ctrl.GetOutputPort("command"), gate.GetInputPort("command"))
+        builder.Connect(monitor.GetOutputPort("outcome"), gate.GetInputPort("outcome"))
+        builder.Connect(gate.GetOutputPort("command"), bases[i].GetInputPort("command"))
+
+
 def build_world(
     scenario: Scenario,
     *,
@@ -196,192 +389,35 @@ def build_world(
 
     ``controllers``: one system per robot with inputs ``state`` (5), ``ranges`` (if lidar),
     ``target`` (2) and output ``command`` (2); when omitted, ``robot{i}_command`` is exported.
+    The steps: plant and static map, crowd, robot bases, monitor, sensors, controllers, viewer.
     """
     use_lidar = scenario.sensors.lidar.enabled if lidar is None else lidar
     use_depth = scenario.sensors.depth.enabled if depth is None else depth
-    dt = scenario.dt_s
-    builder = DiagramBuilder()
-    scene_graph = builder.AddSystem(SceneGraph())
-    scene_graph.set_name("scene_graph")
-    plant = MultibodyPlant(0.0)
-    plant.RegisterAsSourceForSceneGraph(scene_graph)
-    Parser(plant, "world").AddModels(file_name=str(scenario.world))
-    robot_bodies = []
-    for i, rs in enumerate(scenario.robots):
-        _, body, _ = add_robot_model(plant, get_profile(rs.profile), f"robot{i}")
-        robot_bodies.append(body)
-    plant.Finalize()
-
-    static_poses = _static_frame_poses(plant)
-    inspector = scene_graph.model_inspector()
-    robot_frames = [plant.GetBodyFrameIdOrThrow(b.index()) for b in robot_bodies]
-    static_scene = build_planar_scene(inspector, robot_frames, static_poses, Role.kProximity)
-    fp = static_scene.footprint(*STATIC_BAND_M)
-    static_map = (fp.static_rects, fp.static_circles)
-    check_positions_free(scenario, static_map)
-
-    crowd: Pedestrians | RecordedCrowd | None = None
-    num_r = len(scenario.robots)
-    if scenario.recorded_crowd is not None:
-        data = RecordedCrowdData.load(
-            scenario.recorded_crowd.file, scenario.recorded_crowd.frame_period_s
-        )
-        crowd = builder.AddSystem(RecordedCrowd(scene_graph, data))
-    elif scenario.num_pedestrians > 0:
-        crowd = builder.AddSystem(
-            Pedestrians(scene_graph, scenario.num_pedestrians, num_r, static_map, dt=dt)
-        )
-    if crowd is not None:
-        crowd.set_name("crowd")
-        builder.Connect(
-            crowd.GetOutputPort("geometry_pose"), scene_graph.get_source_pose_port(crowd.source_id)
-        )
-    crowd_frames = crowd.frames if crowd is not None else []
+    b = _add_plant(scenario)
+    crowd = _add_crowd(b)
     planar = build_planar_scene(
-        scene_graph.model_inspector(), robot_frames + crowd_frames, static_poses, Role.kProximity
-    )
-
-    # Robot bases drive the plant's generalized positions.
-    limits = RobotLimits(scenario.limits.v_min, scenario.limits.v_max, scenario.limits.w_max)
-    bases = []
-    for i, rs in enumerate(scenario.robots):
-        base = builder.AddSystem(DiffDriveBase(get_profile(rs.profile), limits, dt))
-        base.set_name(f"robot{i}_base")
-        bases.append(base)
-    mux = builder.AddSystem(Multiplexer([3] * num_r))
-    gather = np.zeros((plant.num_positions(), 3 * num_r))
-    for i in range(num_r):
-        joint = plant.GetJointByName(f"robot{i}_planar")
-        for k in range(3):
-            gather[joint.position_start() + k, 3 * i + k] = 1.0
-        builder.Connect(bases[i].GetOutputPort("positions"), mux.get_input_port(i))
-    gain = builder.AddSystem(MatrixGain(gather))
-    to_pose = builder.AddSystem(MultibodyPositionToGeometryPose(plant))
-    builder.Connect(mux.get_output_port(), gain.get_input_port())
-    builder.Connect(gain.get_output_port(), to_pose.get_input_port())
-    builder.Connect(
-        to_pose.get_output_port(), scene_graph.get_source_pose_port(plant.get_source_id())
-    )
-
-    states = builder.AddSystem(Multiplexer([5] * num_r))
-    states.set_name("robot_states")
-    for i, base in enumerate(bases):
-        builder.Connect(base.GetOutputPort("state"), states.get_input_port(i))
+        b.scene_graph.model_inspector(),
+        b.robot_frames + (crowd.frames if crowd is not None else []),
+        b.static_poses, Role.kProximity,
+    )  # fmt: skip
+    bases, states = _add_bases(b)
     if isinstance(crowd, Pedestrians):
-        builder.Connect(states.get_output_port(), crowd.GetInputPort("robot_states"))
-
-    radii = np.array([get_profile(r.profile).footprint_radius_m for r in scenario.robots])
-    ev = scenario.events
-    monitor = builder.AddSystem(
-        EpisodeMonitor(
-            num_r,
-            crowd.count if crowd is not None else 0,
-            radii,
-            static_map,
-            MonitorConfig(
-                scenario.time_limit_s,
-                ev.goal_tolerance_m,
-                ev.waypoint_tolerance_m,
-                ev.collision_clearance_m,
-            ),
-            dt,
-        )
-    )
-    monitor.set_name("monitor")
-    builder.Connect(states.get_output_port(), monitor.GetInputPort("robot_states"))
-    if crowd is not None:
-        builder.Connect(crowd.GetOutputPort("agents"), monitor.GetInputPort("agents"))
-    builder.ExportOutput(monitor.GetOutputPort("outcome"), "outcome")
-    builder.ExportOutput(monitor.GetOutputPort("clearance"), "clearance")
-    builder.ExportOutput(monitor.GetOutputPort("target"), "target")
-    builder.ExportOutput(states.get_output_port(), "robot_states")
-    if crowd is not None:
-        builder.ExportOutput(crowd.GetOutputPort("agents"), "agents")
-
-    ls, ds = scenario.sensors.lidar, scenario.sensors.depth
-    lidars: list[Lidar2D | None] = []
-    depths: list[DepthPostprocess | None] = []
-    for i, rs in enumerate(scenario.robots):
-        prof = get_profile(rs.profile)
-        lid = None
-        if use_lidar:
-            lid = builder.AddSystem(
-                Lidar2D(
-                    planar,
-                    i,
-                    prof.lidar_xyz_m,
-                    LidarConfig(ls.num_beams, ls.fov_deg, ls.max_range_m, ls.noise_std_m),
-                    dt,
-                )
-            )
-            lid.set_name(f"robot{i}_lidar")
-            builder.Connect(scene_graph.get_query_output_port(), lid.GetInputPort("geometry_query"))
-            builder.ExportOutput(lid.GetOutputPort("ranges"), f"robot{i}_ranges")
-        lidars.append(lid)
-        dep = None
-        if use_depth:
-            cfg = DepthCameraConfig(
-                ds.width, ds.height, ds.fov_y_deg, ds.min_range_m, ds.max_range_m, ds.noise_std_m
-            )
-            _, dep = add_depth_camera(
-                builder, scene_graph, robot_frames[i], prof.camera_xyz_m, cfg, f"robot{i}", dt
-            )
-            builder.ExportOutput(dep.GetOutputPort("depth"), f"robot{i}_depth")
-        depths.append(dep)
-        builder.ExportOutput(bases[i].GetOutputPort("state"), f"robot{i}_state")
-
-    if controllers is not None:
-        if len(controllers) != num_r:
-            raise ValueError(f"{len(controllers)} controllers for {num_r} robots")
-        targets = builder.AddSystem(Demultiplexer([2] * num_r))
-        builder.Connect(monitor.GetOutputPort("target"), targets.get_input_port())
-        for i, ctrl in enumerate(controllers):
-            builder.AddSystem(ctrl)
-            ctrl.set_name(f"robot{i}_controller")
-            builder.Connect(bases[i].GetOutputPort("state"), ctrl.GetInputPort("state"))
-            builder.Connect(targets.get_output_port(i), ctrl.GetInputPort("target"))
-            if ctrl.HasInputPort("ranges"):
-                if lidars[i] is None:
-                    raise InputError("the controller needs the lidar, which is disabled")
-                builder.Connect(lidars[i].GetOutputPort("ranges"), ctrl.GetInputPort("ranges"))
-            if ctrl.HasInputPort("depth"):
-                if depths[i] is None:
-                    raise InputError("the controller needs the depth camera, which is disabled")
-                builder.Connect(depths[i].GetOutputPort("depth"), ctrl.GetInputPort("depth"))
-            # Robots that reached an outcome stop (and stay as obstacles for the others).
-            gate = builder.AddSystem(CommandGate(num_r, i))
-            builder.Connect(ctrl.GetOutputPort("command"), gate.GetInputPort("command"))
-            builder.Connect(monitor.GetOutputPort("outcome"), gate.GetInputPort("outcome"))
-            builder.Connect(gate.GetOutputPort("command"), bases[i].GetInputPort("command"))
-    else:
-        for i, base in enumerate(bases):
-            builder.ExportInput(base.GetInputPort("command"), f"robot{i}_command")
-
+        b.builder.Connect(states.get_output_port(), crowd.GetInputPort("robot_states"))
+    monitor = _add_monitor(b, crowd, states)
+    lidars, depths = _add_sensors(b, planar, bases, use_lidar, use_depth)
+    _add_controllers(b, controllers, bases, monitor, lidars, depths)
     visualizer = None
     if meshcat is not None:
         params = MeshcatVisualizerParams()
-        params.publish_period = dt
+        params.publish_period = b.dt
         params.role = Role.kIllustration
-        visualizer = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat, params)
-
-    diagram = builder.Build()
+        visualizer = MeshcatVisualizer.AddToBuilder(b.builder, b.scene_graph, meshcat, params)
+    diagram = b.builder.Build()
     diagram.set_name(f"crowdsteer_{scenario.name}")
     return World(
-        scenario,
-        diagram,
-        plant,
-        scene_graph,
-        bases,
-        lidars,
-        depths,
-        crowd,
-        monitor,
-        planar,
-        static_map,
-        meshcat,
-        visualizer,
-        list(controllers or []),
-    )
+        scenario, diagram, b.plant, b.scene_graph, bases, lidars, depths, crowd, monitor, planar,
+        b.static_map, meshcat, visualizer, list(controllers or []),
+    )  # fmt: skip
 
 
 def check_positions_free(scenario: Scenario, static_map) -> None:

@@ -22,7 +22,7 @@ def test_diagram_svg_names_every_system_and_dot_is_drakes(tmp_path, capsys):
         assert f">{name}<" in text, name
     for must in ("robot0_lidar", "robot0_rgbd", "crowd", "robot0_controller"):
         assert must in nodes  # the lidar, the depth camera, the pedestrians, the policy
-    assert ("robot0_controller", "CommandGate", "command -> command") in edges
+    assert ("robot0_controller", "robot0_gate", "command -> command") in edges
     dot = tmp_path / "d.dot"
     assert main(["diagram", "dense-ped", "--out", str(dot)]) == 0
     assert dot.read_text().startswith("digraph") and "robot0_lidar" in dot.read_text()
