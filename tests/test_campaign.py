@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
+from tests_helpers import straight_and_resumed
 
 from crowdsteer.env import EnvConfig
 from crowdsteer.ppo import PPOConfig, bc_loss, ppo_update, presquash_targets
 from crowdsteer.rollout import RolloutWorker, WorkerTask
-from crowdsteer.train import Trainer
 from crowdsteer.train_config import (
     ConfigError,
     GeneratedScenes,
@@ -148,8 +148,7 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path):
             validation=ValidationConfig(every=2, scenarios=("val-static-0",), episodes=1),
         )  # fmt: skip
 
-    straight = Trainer(cfg(), tmp_path / "a", quiet=True)
-    straight.run()
+    straight = straight_and_resumed(cfg, tmp_path, stop_after=1)
     run = tmp_path / "a"
     assert sorted(p.name for p in (run / "scenes").iterdir()) == ["stage0-block0",
                                                                   "stage0-block1"]  # fmt: skip
@@ -159,12 +158,6 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path):
     assert all(r["labelled_frac"] > 0 for r in straight.history)
     assert [r["label_buffer"] for r in straight.history] == [24.0, 40.0, 40.0]  # ring of 40
     assert (run / "checkpoints" / "labels.pt").is_file()
-    first = Trainer(cfg(), tmp_path / "b", quiet=True)
-    first.run(stop_after=1)
-    resumed = Trainer(cfg(), tmp_path / "b", resume=True, quiet=True)
-    resumed.run()
-    for k, v in straight.model.state_dict().items():
-        assert torch.equal(v, resumed.model.state_dict()[k]), k
 
 
 def test_label_buffer_is_a_ring_that_survives_a_checkpoint():

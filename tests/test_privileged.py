@@ -45,10 +45,11 @@ def test_the_privileged_critic_reads_only_the_privileged_key():
 
 
 def test_training_with_a_privileged_critic_resumes_and_deploys(tmp_path):
+    from tests_helpers import straight_and_resumed
+
     from crowdsteer.checkpoint import load_policy
     from crowdsteer.cli import main
     from crowdsteer.ppo import PPOConfig
-    from crowdsteer.train import Trainer
     from crowdsteer.train_config import StageConfig, TrainConfig
 
     def cfg():
@@ -58,14 +59,7 @@ def test_training_with_a_privileged_critic_resumes_and_deploys(tmp_path):
             ppo=PPOConfig(epochs=1, minibatch=32, critic="privileged"),
         )  # fmt: skip
 
-    straight = Trainer(cfg(), tmp_path / "a", quiet=True)
-    straight.run()
-    first = Trainer(cfg(), tmp_path / "b", quiet=True)
-    first.run(stop_after=2)
-    resumed = Trainer(cfg(), tmp_path / "b", resume=True, quiet=True)
-    resumed.run()
-    for k, v in straight.model.state_dict().items():
-        assert torch.equal(v, resumed.model.state_dict()[k]), k
+    straight = straight_and_resumed(cfg, tmp_path, stop_after=2)
     assert all(np.isfinite(h["value_loss"]) for h in straight.history)
     ckpt = tmp_path / "a" / "checkpoints" / "latest.pt"
     model = load_policy(ckpt, "lidar")
