@@ -164,9 +164,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
         m, path = item.split("=", 1)
         checkpoints[m] = path
     # Validate everything before any episode runs or any file is written.
-    for s in scenarios:
-        load_scenario(s)
-    names = scenario_names(scenarios)  # results are keyed by name: two of one name are refused
+    names = scenario_names(scenarios)  # loads each; results are keyed by name (no two alike)
     for m in methods:
         choice = parse_method(m, checkpoints.get(m))
         if choice.kind == "policy":
@@ -362,14 +360,19 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     raise SystemExit(f"unknown benchmark {args.what}")
 
 
+def _add_method_arguments(s: argparse.ArgumentParser) -> None:
+    """``--method`` (default the shipped policy) and ``--checkpoint`` for a learned one."""
+    s.add_argument("--method", default="crowdsteer-cpu")
+    s.add_argument("--checkpoint", help="checkpoint for a learned --method (default models/)")
+
+
 def _add_robot_arguments(s: argparse.ArgumentParser) -> None:
     """The topics, goal and policy of the robot-facing commands (drive-log, ros-bridge)."""
     s.add_argument("--scan", help="sensor_msgs/LaserScan topic")
     s.add_argument("--depth", help="depth sensor_msgs/Image topic (32FC1 m or 16UC1 mm)")
     s.add_argument("--odom", required=True, help="nav_msgs/Odometry topic")
     s.add_argument("--goal", help="X,Y of the goal in the odometry frame (m)")
-    s.add_argument("--method", default="crowdsteer-cpu")
-    s.add_argument("--checkpoint", help="checkpoint (default models/METHOD.pt)")
+    _add_method_arguments(s)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -416,8 +419,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("demo", help="watch the shipped policy cross a dense crowd")
     s.add_argument("--scenario", default="dense-ped")
-    s.add_argument("--method", default="crowdsteer-cpu")
-    s.add_argument("--checkpoint", help="checkpoint for a learned --method (default models/)")
+    _add_method_arguments(s)
     s.add_argument("--episodes", type=int, default=3)
     s.add_argument("--seed", type=int, default=0)
     s.add_argument("--out", default="demo-output")
@@ -440,8 +442,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_evaluate)
 
     s = sub.add_parser("export", help="write a policy's mean-action network as ONNX")
-    s.add_argument("--method", default="crowdsteer-cpu")
-    s.add_argument("--checkpoint", help="checkpoint (default models/METHOD.pt)")
+    _add_method_arguments(s)
     s.add_argument("--onnx", required=True, type=Path)
     s.set_defaults(func=_cmd_export)
 
@@ -465,8 +466,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("diagram", help="draw a scenario's Drake Diagram (SVG, PNG or .dot)")
     s.add_argument("scenario", help="shipped scenario name or path to a scenario YAML file")
     s.add_argument("--out", required=True, type=Path, help="FILE.svg, FILE.png or FILE.dot")
-    s.add_argument("--method", default="crowdsteer-cpu", help="the controller in the loop")
-    s.add_argument("--checkpoint", help="checkpoint for a learned --method (default models/)")
+    _add_method_arguments(s)
     s.set_defaults(func=_cmd_diagram)
 
     s = sub.add_parser("bench", help="speed benchmarks (JSON with --json)")

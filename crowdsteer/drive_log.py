@@ -151,15 +151,50 @@ def ticks(streams: dict[str, list], dt_s: float) -> list[dict[str, int]]:
     return out
 
 
-def drive(log: str | Path, scan: str | None, depth: str | None, odom: str, goal, model, *,
-          num_beams: int = 512, fov_deg: float = 240.0, lidar_max_m: float = 4.0,
-          dt_s: float = 0.1, limits=None) -> list[dict]:  # fmt: skip
+class PolicyStepper:
+    """A learned policy outside the simulator: the simulator's normalization and frame stacks
+    (``ObservationBuilder``) over converted readings, and the mean action clamped to the
+    policy's limits, as ``PolicyController`` does in the Diagram (drive-log and ros-bridge)."""
+
+    def __init__(self, model, lidar_max_m: float = 4.0):
+        from crowdsteer.observation import ObservationBuilder, ObservationSpec
+        from crowdsteer.robots import RobotLimits
+
+        self.model = model
+        self.limits = RobotLimits(v_max=float(model.action_scale[0]),
+                                  w_max=float(model.action_scale[1]))  # fmt: skip
+        self.builder = ObservationBuilder(
+            ObservationSpec(num_beams=model.num_beams, lidar_max_range_m=lidar_max_m,
+                            depth_shape=tuple(model.depth_shape), limits=self.limits),
+            lidar=model.spec.lidar, depth=model.spec.depth,
+        )  # fmt: skip
+
+    def command(self, state, goal, ranges, depth, reset: bool) -> np.ndarray:
+        """(v, w) for one control step; ``reset`` starts new frame stacks."""
+        import torch
+
+        obs = self.builder.observe(state, goal, ranges, depth, reset=reset)
+        with torch.no_grad():
+            x = {k: torch.from_numpy(np.ascontiguousarray(v))[None] for k, v in obs.items()}
+            a = self.model(x)[0].numpy().astype(float)
+        a = np.where(np.isfinite(a), a, 0.0)
+        lim = self.limits
+        return np.array([np.clip(a[0], lim.v_min, lim.v_max), np.clip(a[1], -lim.w_max, lim.w_max)])
+
+
+def drive(
+    log: str | Path,
+    scan: str | None,
+    depth: str | None,
+    odom: str,
+    goal,
+    model,
+    *,
+    fov_deg: float = 240.0,
+    lidar_max_m: float = 4.0,
+    dt_s: float = 0.1,
+) -> list[dict]:
     """One row per control tick: time, odometry state and the policy's command (v, w)."""
-    import torch
-
-    from crowdsteer.observation import ObservationBuilder, ObservationSpec
-    from crowdsteer.robots import RobotLimits
-
     log = Path(log)
     spec = model.spec
     if spec.lidar and not scan:
@@ -169,27 +204,16 @@ def drive(log: str | Path, scan: str | None, depth: str | None, odom: str, goal,
     topics = {"odom": odom, **({"scan": scan} if spec.lidar else {}),
               **({"depth": depth} if spec.depth else {})}  # fmt: skip
     streams = read_streams(log, topics)
-    lim = limits or RobotLimits(v_max=float(model.action_scale[0]),
-                                w_max=float(model.action_scale[1]))  # fmt: skip
-    builder = ObservationBuilder(
-        ObservationSpec(num_beams=num_beams, lidar_max_range_m=lidar_max_m,
-                        depth_shape=tuple(model.depth_shape), limits=lim),
-        lidar=spec.lidar, depth=spec.depth,
-    )  # fmt: skip
+    policy = PolicyStepper(model, lidar_max_m)
     goal = np.asarray(goal, float)
     rows = []
     for k, idx in enumerate(ticks(streams, dt_s)):
         state = odom_state(streams["odom"][idx["odom"]][1])
-        ranges = (scan_to_beams(streams["scan"][idx["scan"]][1], log, num_beams, fov_deg,
+        ranges = (scan_to_beams(streams["scan"][idx["scan"]][1], log, model.num_beams, fov_deg,
                                 lidar_max_m) if spec.lidar else None)  # fmt: skip
         img = (depth_to_image(streams["depth"][idx["depth"]][1], log, tuple(model.depth_shape))
                if spec.depth else None)  # fmt: skip
-        obs = builder.observe(state, goal, ranges, img, reset=(k == 0))
-        with torch.no_grad():
-            x = {key: torch.from_numpy(np.ascontiguousarray(v))[None] for key, v in obs.items()}
-            a = model(x)[0].numpy().astype(float)
-        a = np.where(np.isfinite(a), a, 0.0)
-        v, w = np.clip(a[0], lim.v_min, lim.v_max), np.clip(a[1], -lim.w_max, lim.w_max)
+        v, w = policy.command(state, goal, ranges, img, reset=(k == 0))
         rows.append({"t_s": round(k * dt_s, 6), "x": state[0], "y": state[1], "yaw": state[2],
                      "v_odom": state[3], "w_odom": state[4], "v_cmd": v, "w_cmd": w})  # fmt: skip
     return rows

@@ -44,8 +44,8 @@ class PPOConfig:
     # Online expert labels (DAgger inside PPO): every label_every-th step of each robot's stream
     # is labelled by the expert of ``pretrain`` (its settings there) at collection time, and each
     # actor step adds label_coef * label_decay**iteration x bc_loss on the minibatch's labelled
-    # samples. 0 (default): off. The labels come from the states the current policy visits, so no
-    # aggregate has to be stored: the run's state stays the weights and counters.
+    # samples (or on ``label_buffer``'s). 0 (default): off. The labels come from the states the
+    # current policy visits.
     label_every: int = 0
     label_coef: float = 0.0
     label_decay: float = 1.0

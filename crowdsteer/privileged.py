@@ -1,17 +1,25 @@
 """The privileged observation of an asymmetric critic: what the simulator knows and no sensor
 tells, for the value function only (the actor keeps the paper's observation).
 
-Per robot, float32 (``PRIVILEGED_DIM``): the goal in the robot frame B (/5 m) and the velocity
-(v / v_max, w / w_max) as in the actor's observation; the lidar min-pooled to ``BEAMS`` sectors
-(/max range); and the ``AGENTS`` nearest other agents (walkers and robots) within
-``RANGE_M``: position in B (/5 m), velocity in B (/1.5 m/s) and a presence flag, nearest first,
-zeros where there are fewer. An MLP over these costs a fraction of the sensor CNNs, which the
-PPO update then runs only for the actor.
+Per robot, float32 (``PRIVILEGED_DIM``): the goal and the velocity normalized as in the actor's
+observation (``crowdsteer.observation``); the normalized lidar min-pooled to ``BEAMS`` sectors;
+and the ``AGENTS`` nearest other agents (walkers and robots) within ``RANGE_M``: position in the
+robot frame B (/5 m), velocity in B (/1.5 m/s) and a presence flag, nearest first, zeros where
+there are fewer. An MLP over these costs a fraction of the sensor CNNs, which the PPO update then
+runs only for the actor.
 """
 
 from __future__ import annotations
 
 import numpy as np
+
+from crowdsteer.observation import (
+    goal_in_robot_frame,
+    normalize_goal,
+    normalize_lidar,
+    normalize_velocity,
+)
+from crowdsteer.robots import RobotLimits
 
 BEAMS = 64
 AGENTS = 6
@@ -25,14 +33,12 @@ def privileged_features(
 ) -> np.ndarray:  # fmt: skip
     """``state`` (x, y, yaw, v, w) in W; ``target`` (2,) in W; ``ranges`` (num_beams,) m;
     ``others`` (N, 4): x, y, vx, vy in W of the other agents present."""
-    x, y, yaw, v, w = (float(s) for s in state[:5])
+    x, y, yaw = (float(s) for s in state[:3])
     c, s = np.cos(yaw), np.sin(yaw)
     rot = np.array([[c, s], [-s, c]])  # W -> B
-    goal = rot @ (np.asarray(target, float) - [x, y]) / 5.0
-    vel = np.array([v / v_max, w / w_max])
-    r = np.asarray(ranges, float)
-    r = np.where(np.isfinite(r) & (r >= 0), r, max_range_m)
-    sectors = np.array_split(np.minimum(r, max_range_m) / max_range_m, BEAMS)
+    goal = normalize_goal(goal_in_robot_frame(state, target))
+    vel = normalize_velocity(state, RobotLimits(v_max=v_max, w_max=w_max))
+    sectors = np.array_split(normalize_lidar(ranges, max_range_m), BEAMS)
     lidar = np.array([sec.min() for sec in sectors])
     agents = np.zeros((AGENTS, 5))
     if len(others):

@@ -20,7 +20,7 @@ from urllib.parse import urlparse
 
 import numpy as np
 
-from crowdsteer.drive_log import depth_to_image, odom_state, scan_to_beams
+from crowdsteer.drive_log import PolicyStepper, depth_to_image, odom_state, scan_to_beams
 from crowdsteer.errors import InputError
 
 MAX_AGE_S = 0.3
@@ -45,21 +45,12 @@ class BridgeController:
 
     def __init__(self, model, goal, max_age_s: float = MAX_AGE_S, fov_deg: float = 240.0,
                  lidar_max_m: float = 4.0):  # fmt: skip
-        from crowdsteer.observation import ObservationBuilder, ObservationSpec
-        from crowdsteer.robots import RobotLimits
-
         self.model, self.goal, self.max_age_s = model, np.asarray(goal, float), max_age_s
         self.fov_deg, self.lidar_max_m = fov_deg, lidar_max_m
-        self.limits = RobotLimits(v_max=float(model.action_scale[0]),
-                                  w_max=float(model.action_scale[1]))  # fmt: skip
+        self.policy = PolicyStepper(model, lidar_max_m)
         spec = model.spec
         self.roles = ("odom",) + (("scan",) if spec.lidar else ()) + (("depth",) if spec.depth
                                                                        else ())  # fmt: skip
-        self.builder = ObservationBuilder(
-            ObservationSpec(lidar_max_range_m=lidar_max_m, depth_shape=tuple(model.depth_shape),
-                            limits=self.limits),
-            lidar=spec.lidar, depth=spec.depth,
-        )  # fmt: skip
         self._latest: dict[str, tuple[float, object]] = {}
         self._lock = threading.Lock()
         self._fresh_stack = True
@@ -72,8 +63,6 @@ class BridgeController:
     def tick(self, now: float) -> np.ndarray:
         """The command for this control step; zeros (and new frame stacks) when an input is
         missing or older than ``max_age_s``."""
-        import torch
-
         with self._lock:
             latest = dict(self._latest)
         if any(r not in latest or now - latest[r][0] > self.max_age_s for r in self.roles):
@@ -84,20 +73,16 @@ class BridgeController:
         state = odom_state(odom)
         ranges = depth = None
         if "scan" in latest and self.model.spec.lidar:
-            ranges = scan_to_beams(as_message(latest["scan"][1]), "rosbridge", 512, self.fov_deg,
+            scan = as_message(latest["scan"][1])
+            ranges = scan_to_beams(scan, "rosbridge", self.model.num_beams, self.fov_deg,
                                    self.lidar_max_m)  # fmt: skip
         if "depth" in latest and self.model.spec.depth:
             img = as_message(latest["depth"][1])
             img.data = image_bytes(img.data)
             depth = depth_to_image(img, "rosbridge", tuple(self.model.depth_shape))
-        obs = self.builder.observe(state, self.goal, ranges, depth, reset=self._fresh_stack)
+        cmd = self.policy.command(state, self.goal, ranges, depth, reset=self._fresh_stack)
         self._fresh_stack = False
-        with torch.no_grad():
-            x = {k: torch.from_numpy(np.ascontiguousarray(v))[None] for k, v in obs.items()}
-            a = self.model(x)[0].numpy().astype(float)
-        a = np.where(np.isfinite(a), a, 0.0)
-        lim = self.limits
-        return np.array([np.clip(a[0], lim.v_min, lim.v_max), np.clip(a[1], -lim.w_max, lim.w_max)])
+        return cmd
 
 
 def twist(cmd) -> dict:
