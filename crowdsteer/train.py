@@ -142,9 +142,15 @@ class Trainer:
             if init.privileged_dim == self.model.privileged_dim:
                 self.model.load_state_dict(init.state_dict())
             else:  # another kind of critic: the actor is taken, the critic starts fresh
-                actor = {k: v for k, v in init.state_dict().items()
-                         if not k.startswith(("critic.", "value_head."))}  # fmt: skip
-                self.model.load_state_dict(actor, strict=False)
+                self._load_actor(init.state_dict())
+
+    def _load_actor(self, state: dict) -> None:
+        """Load every weight of ``state`` but the critic's (which is another kind of critic)."""
+        actor = {k: v for k, v in state.items() if not k.startswith(("critic.", "value_head."))}
+        missing, unexpected = self.model.load_state_dict(actor, strict=False)
+        stray = [k for k in missing if not k.startswith(("critic.", "value_head."))]
+        if stray or unexpected:
+            raise RuntimeError(f"actor weights missing {stray[:3]}, unexpected {unexpected[:3]}")
 
     # -- checkpoints --------------------------------------------------------------------------
     def payload(self) -> dict:
@@ -173,13 +179,25 @@ class Trainer:
         stored = config_from_dict(data["config"])
         if [s.name for s in stored.stages] != [s.name for s in self.cfg.stages]:
             raise CheckpointError(self.latest, "its stages differ from the config's")
+        stored_dim = int(data.get("net", {}).get("privileged_dim", 0))
+        switch = stored_dim != self.model.privileged_dim
         try:
-            self.model.load_state_dict(data["model"])
-            self.optimizer.load_state_dict(data["optimizer"])
+            if switch:  # the config changed the critic: keep the actor, fit a fresh critic
+                self._load_actor(data["model"])
+            else:
+                self.model.load_state_dict(data["model"])
+                self.optimizer.load_state_dict(data["optimizer"])
         except (RuntimeError, ValueError, KeyError) as exc:
             raise CheckpointError(self.latest, f"does not fit this network: {exc}") from exc
         self.beta = float(data["beta"])
         self.counters = dict(data["counters"])
+        if switch:  # like after cloning: critic-only iterations before the actor moves again
+            self.counters["critic_only_until"] = (
+                self.counters["iteration"] + self.cfg.pretrain.value_iterations
+            )
+            if not self.quiet:
+                print(f"{self.latest.name}: critic changed to {self.cfg.ppo.critic!r}; actor kept, "
+                      f"critic and optimizer start fresh")  # fmt: skip
         self.history = list(data["history"])
         self.worker_restarts = int(data.get("worker_restarts", 0))
         self.pretrain_info = dict(data.get("pretrain_info", {}))
@@ -224,14 +242,19 @@ class Trainer:
         batch = merge_results(results)
         gen = torch.Generator().manual_seed(cfg.seed * 1_000_003 + it)
         pre = cfg.pretrain
-        critic_only = pre.steps > 0 and it < pre.value_iterations
+        critic_only = (pre.steps > 0 and it < pre.value_iterations) or it < self.counters.get(
+            "critic_only_until", 0
+        )
         use_bc = self.demos is not None and not critic_only
         bc_weight = cfg.ppo.bc_coef * cfg.ppo.bc_decay**it if use_bc else 0.0
         label_weight = cfg.ppo.label_coef * cfg.ppo.label_decay**it if cfg.ppo.label_every else 0.0
         buffer = None
         if self.labels is not None and batch.expert is not None:
             lab = torch.isfinite(batch.expert).all(dim=1)
-            self.labels.add({k: v[lab] for k, v in batch.obs.items()}, batch.expert[lab])
+            # the actor's inputs only: imitation never reads a privileged critic's key
+            self.labels.add(
+                {k: batch.obs[k][lab] for k in self.model.input_keys}, batch.expert[lab]
+            )
             buffer = self.labels.view()
         self.model.train()
         stats, self.beta = ppo_update(
@@ -483,6 +506,7 @@ class Trainer:
         row = {
             "iteration": it,
             "env_steps": self.counters["env_steps"],
+            "episodes": v.episodes,
             "success": float(np.mean(list(per.values()))),
             **{f"success/{c}": float(np.mean(xs)) for c, xs in sorted(cats.items())},
             "seconds": time.perf_counter() - t0,

@@ -67,3 +67,36 @@ def test_training_with_a_privileged_critic_resumes_and_deploys(tmp_path):
     assert main(["export", "--method", "lidar", "--checkpoint", str(ckpt),
                  "--onnx", str(tmp_path / "p.onnx")]) == 0  # fmt: skip
     assert main(["simulate", "narrow-ped", "--controller", f"policy:{ckpt}", "--seed", "1"]) == 0
+
+
+def test_resuming_with_another_critic_keeps_the_actor_and_fits_the_new_critic_first(tmp_path):
+    """A run's config switched from the paper's critic to the privileged one between pieces: the
+    resume keeps every actor weight, starts a fresh critic and gives it critic-only iterations."""
+    from crowdsteer.ppo import PPOConfig
+    from crowdsteer.train import Trainer
+    from crowdsteer.train_config import PretrainConfig, StageConfig, TrainConfig
+
+    def cfg(critic: str):
+        return TrainConfig(
+            method="lidar", stages=(StageConfig("a", ("narrow-ped",), 4, 64),),
+            backend="serial", workers=0, checkpoint_every=1, seed=3,
+            pretrain=PretrainConfig(value_iterations=1),
+            ppo=PPOConfig(epochs=1, minibatch=32, critic=critic, label_every=2, label_buffer=500),
+        )  # fmt: skip
+
+    Trainer(cfg("sensors"), tmp_path, quiet=True).run(stop_after=2)  # the buffer holds labels
+    stored = Trainer(cfg("sensors"), tmp_path, resume=True, quiet=True).model.state_dict()
+    before = {k: v.clone() for k, v in stored.items()}
+    resumed = Trainer(cfg("privileged"), tmp_path, resume=True, quiet=True)
+    assert resumed.model.privileged_dim == PRIVILEGED_DIM and len(resumed.labels) > 0
+    assert resumed.counters["critic_only_until"] == 3
+    actor_keys = [k for k in before if not k.startswith(("critic.", "value_head."))]
+    for k in actor_keys:
+        assert torch.equal(before[k], resumed.model.state_dict()[k]), k
+    resumed.run(stop_after=1)  # iteration 2: critic only, the actor stays where it was
+    assert resumed.history[-1]["kl"] == 0.0
+    for k in actor_keys:
+        assert torch.equal(before[k], resumed.model.state_dict()[k]), k
+    resumed.run()  # iteration 3 trains both
+    assert resumed.counters["iteration"] == 4 and resumed.history[-1]["kl"] > 0.0
+    assert any(not torch.equal(before[k], resumed.model.state_dict()[k]) for k in actor_keys)

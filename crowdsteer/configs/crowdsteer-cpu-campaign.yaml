@@ -22,8 +22,15 @@
 #   longer saturate the sigmoid.
 # - After cloning: log-std -1.6 (w spread ~20% of its range, was -1.0, ~37%) and 3 critic-only
 #   iterations so the first policy steps follow a fitted value.
-# - Model selection: the validation suite (val-*, 2 episodes per scene, seed 7000) every 20
-#   iterations; the best mean success is kept as checkpoints/best.pt.
+# - Model selection: the validation suite (val-*, seed 7000) every 20 iterations with 2 episodes
+#   per scene up to iteration 100; from iteration 105 every 25 iterations (at the end of each
+#   block of generated scenes) with 4 episodes per scene, since one 24-episode validation differs
+#   from the next by several episodes. The best mean success is kept as checkpoints/best.pt.
+# - From iteration 105 the critic is the privileged MLP (ppo.critic: privileged: the goal and the
+#   nearest walkers' true positions and velocities; the actor keeps the paper's observation):
+#   the actor is kept, the critic and the optimizer start fresh, and 3 critic-only iterations
+#   (pretrain.value_iterations) fit it before the actor moves. Up to iteration 104 the critic was
+#   the paper's (a second copy of the sensor network).
 method: crowdsteer-cpu
 seed: 20261216
 workers: 2
@@ -57,7 +64,8 @@ ppo:
   # iterations; a wider one lets the imitation term move the policy faster.
   kl_target: 0.05
   bc_space: presquash
-validation: {every: 20, scenarios: [val-*], episodes: 2, seed: 7000}
+  critic: privileged
+validation: {every: 25, scenarios: [val-*], episodes: 4, seed: 7000}
 stages:
   - name: generated-worlds
     iterations: 1500
