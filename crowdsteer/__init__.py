@@ -19,7 +19,7 @@ def _register_env() -> None:
     except ImportError:  # the "learn" extra is not installed
         return
     if "CrowdSteer-v0" not in gymnasium.registry:
-        gymnasium.register("CrowdSteer-v0", entry_point="crowdsteer.env:CrowdSteerEnv")
+        gymnasium.register("CrowdSteer-v0", entry_point="crowdsteer.learn.env:CrowdSteerEnv")
 
 
 _register_env()

@@ -9,11 +9,11 @@ import time
 from pathlib import Path
 
 from crowdsteer.errors import InputError
-from crowdsteer.scenario import ScenarioError, expand_scenarios
+from crowdsteer.world.scenario import ScenarioError, expand_scenarios
 
 
 def _cmd_scenarios(args: argparse.Namespace) -> int:
-    from crowdsteer.scenario import list_scenarios
+    from crowdsteer.world.scenario import list_scenarios
 
     scenarios = list_scenarios()
     if args.json:
@@ -35,9 +35,14 @@ def _wait_for_meshcat(serving: bool, what: str) -> None:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from crowdsteer.episode import simulate
-    from crowdsteer.scenario import load_scenario, replace_recorded_file
-    from crowdsteer.viz import decorate_replay, make_meshcat, plot_trajectories, write_meshcat_html
+    from crowdsteer.evaluation.episode import simulate
+    from crowdsteer.evaluation.viz import (
+        decorate_replay,
+        make_meshcat,
+        plot_trajectories,
+        write_meshcat_html,
+    )
+    from crowdsteer.world.scenario import load_scenario, replace_recorded_file
 
     scenario = load_scenario(args.scenario)
     if args.trajectories:
@@ -90,8 +95,8 @@ def _print(out: dict, as_json: bool) -> None:
 
 
 def _cmd_train(args: argparse.Namespace) -> int:
-    from crowdsteer.train import Trainer
-    from crowdsteer.train_config import load_train_config
+    from crowdsteer.learn.train import Trainer
+    from crowdsteer.learn.train_config import load_train_config
 
     overrides = {}
     if args.workers is not None:
@@ -134,17 +139,17 @@ def _parse_list(text: str, what: str) -> list[str]:
 def _check_teacher(method: str, scenarios: list) -> None:
     """The privileged teacher runs only where it can forecast the crowd (ScenarioError)."""
     if method == "teacher":
-        from crowdsteer.teacher import check_teacher_scenario
+        from crowdsteer.learn.teacher import check_teacher_scenario
 
         for sc in scenarios:
             check_teacher_scenario(sc)
 
 
 def _cmd_evaluate(args: argparse.Namespace) -> int:
-    from crowdsteer.checkpoint import load_policy
-    from crowdsteer.evaluate import evaluate, scenario_names
-    from crowdsteer.methods import parse_method
-    from crowdsteer.scenario import load_scenario
+    from crowdsteer.evaluation.evaluate import evaluate, scenario_names
+    from crowdsteer.evaluation.methods import parse_method
+    from crowdsteer.learn.checkpoint import load_policy
+    from crowdsteer.world.scenario import load_scenario
 
     if args.ablation == "oscillation":
         methods = _parse_list(args.methods or "crowdsteer-cpu-ppo,crowdsteer-no-osc", "methods")
@@ -192,11 +197,16 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from crowdsteer.episode import make_commander, make_controllers, run_episode
-    from crowdsteer.methods import sensors_for
-    from crowdsteer.scenario import load_scenario
-    from crowdsteer.viz import decorate_replay, make_meshcat, plot_trajectories, write_meshcat_html
-    from crowdsteer.world import build_world
+    from crowdsteer.evaluation.episode import make_commander, make_controllers, run_episode
+    from crowdsteer.evaluation.methods import sensors_for
+    from crowdsteer.evaluation.viz import (
+        decorate_replay,
+        make_meshcat,
+        plot_trajectories,
+        write_meshcat_html,
+    )
+    from crowdsteer.world.builder import build_world
+    from crowdsteer.world.scenario import load_scenario
 
     if args.episodes < 1:
         raise InputError("--episodes must be >= 1")
@@ -250,8 +260,8 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 
 
 def _cmd_export(args: argparse.Namespace) -> int:
-    from crowdsteer.export import export_onnx
-    from crowdsteer.methods import parse_method
+    from crowdsteer.deploy.export import export_onnx
+    from crowdsteer.evaluation.methods import parse_method
 
     choice = parse_method(args.method, args.checkpoint)
     path = export_onnx(choice.checkpoint, args.onnx, choice.architecture)
@@ -260,11 +270,11 @@ def _cmd_export(args: argparse.Namespace) -> int:
 
 
 def _cmd_diagram(args: argparse.Namespace) -> int:
-    from crowdsteer.diagram_plot import draw_diagram
-    from crowdsteer.episode import make_controllers
-    from crowdsteer.methods import sensors_for
-    from crowdsteer.scenario import load_scenario
-    from crowdsteer.world import build_world
+    from crowdsteer.evaluation.episode import make_controllers
+    from crowdsteer.evaluation.methods import sensors_for
+    from crowdsteer.world.builder import build_world
+    from crowdsteer.world.diagram_plot import draw_diagram
+    from crowdsteer.world.scenario import load_scenario
 
     scenario = load_scenario(args.scenario)
     controllers = make_controllers(args.method, scenario, args.checkpoint)
@@ -287,8 +297,8 @@ def _goal_arg(text: str) -> list[float]:
 
 def _robot_inputs(args: argparse.Namespace, command: str):
     """The goal (X,Y) and the learned policy a robot-facing command runs."""
-    from crowdsteer.checkpoint import load_policy
-    from crowdsteer.methods import parse_method
+    from crowdsteer.evaluation.methods import parse_method
+    from crowdsteer.learn.checkpoint import load_policy
 
     goal = _goal_arg(args.goal) if args.goal is not None else None
     choice = parse_method(args.method, args.checkpoint)
@@ -298,7 +308,7 @@ def _robot_inputs(args: argparse.Namespace, command: str):
 
 
 def _cmd_ros_bridge(args: argparse.Namespace) -> int:
-    from crowdsteer.ros_bridge import run_bridge
+    from crowdsteer.deploy.ros_bridge import run_bridge
 
     goal, model = _robot_inputs(args, "ros-bridge")
     if goal is None:
@@ -314,7 +324,7 @@ def _cmd_ros_bridge(args: argparse.Namespace) -> int:
 
 
 def _cmd_drive_log(args: argparse.Namespace) -> int:
-    from crowdsteer.drive_log import drive, log_goal, write_outputs
+    from crowdsteer.deploy.drive_log import drive, log_goal, write_outputs
 
     goal, model = _robot_inputs(args, "drive-log")
     if goal is None:  # the goal the log recorded (simulate --mcap writes /goal)
@@ -327,26 +337,26 @@ def _cmd_drive_log(args: argparse.Namespace) -> int:
 
 def _cmd_bench(args: argparse.Namespace) -> int:
     if args.what == "train":
-        from crowdsteer.bench_learn import bench_train
+        from crowdsteer.bench.learn import bench_train
 
         out = bench_train(args.method, args.iterations, args.steps or 2048, args.workers,
                           critic=args.critic)  # fmt: skip
         _print(out, args.json)
         return 0
     if args.what == "soak":
-        from crowdsteer.soak import soak
+        from crowdsteer.bench.soak import soak
 
         _print(soak(args.scenario, args.steps or 50_000, args.resets, args.seed), args.json)
         return 0
     if args.what == "policy":
-        from crowdsteer.bench_learn import bench_policy
+        from crowdsteer.bench.learn import bench_policy
 
         if args.onnx is not None and not args.onnx.is_file():
             raise ScenarioError(str(args.onnx), "--onnx", "no such ONNX file")
         _print(bench_policy(args.method, args.calls, args.threads, args.onnx), args.json)
         return 0
     if args.what == "sim":
-        from crowdsteer.bench import bench_sim
+        from crowdsteer.bench.sim import bench_sim
 
         if (args.steps is not None and args.steps < 1) or args.repeats < 1:
             raise ScenarioError("bench", "steps", "--steps and --repeats must be >= 1")

@@ -3,10 +3,10 @@
 Run: python examples/circle_goal_controller.py  (writes circle.png)
 """
 
-from crowdsteer.episode import make_controllers, run_episode
-from crowdsteer.scenario import load_scenario
-from crowdsteer.viz import plot_trajectories
-from crowdsteer.world import build_world
+from crowdsteer.evaluation.episode import make_controllers, run_episode
+from crowdsteer.evaluation.viz import plot_trajectories
+from crowdsteer.world.builder import build_world
+from crowdsteer.world.scenario import load_scenario
 
 scenario = load_scenario("circle")
 world = build_world(scenario, controllers=make_controllers("goal", scenario))

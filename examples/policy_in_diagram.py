@@ -16,11 +16,11 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Demultiplexer
 
-from crowdsteer.checkpoint import load_policy
-from crowdsteer.methods import default_checkpoint
-from crowdsteer.robots import RobotLimits
-from crowdsteer.scenario import load_scenario
-from crowdsteer.world import advance_one_step, build_world
+from crowdsteer.evaluation.methods import default_checkpoint
+from crowdsteer.learn.checkpoint import load_policy
+from crowdsteer.world.builder import advance_one_step, build_world
+from crowdsteer.world.robots import RobotLimits
+from crowdsteer.world.scenario import load_scenario
 
 path = sys.argv[1] if len(sys.argv) > 1 else default_checkpoint("crowdsteer-cpu")
 model = load_policy(path)

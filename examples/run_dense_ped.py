@@ -7,9 +7,9 @@ Run: python examples/run_dense_ped.py
 import numpy as np
 from crowdsteer.systems.controllers import go_to_goal
 
-from crowdsteer.robots import RobotLimits
-from crowdsteer.scenario import load_scenario
-from crowdsteer.world import advance_one_step, build_world
+from crowdsteer.world.builder import advance_one_step, build_world
+from crowdsteer.world.robots import RobotLimits
+from crowdsteer.world.scenario import load_scenario
 
 scenario = load_scenario("dense-ped")
 world = build_world(scenario)  # robot0_command is an exported input port

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from crowdsteer.events import Outcome
-from crowdsteer.geometry import wrap_angle
-from crowdsteer.robots import RobotLimits
+from crowdsteer.evaluation.events import Outcome
+from crowdsteer.world.geometry import wrap_angle
+from crowdsteer.world.robots import RobotLimits
 
 
 def go_to_goal(

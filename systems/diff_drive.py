@@ -19,7 +19,7 @@ from pydrake.multibody.tree import ModelInstanceIndex, PlanarJoint, RigidBody
 from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
 
 from crowdsteer.paths import sdf_dir
-from crowdsteer.robots import RobotLimits, RobotProfile
+from crowdsteer.world.robots import RobotLimits, RobotProfile
 
 STATE_SIZE = 5  # x, y, yaw, v, w
 

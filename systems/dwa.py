@@ -1,5 +1,6 @@
 """The DWA baseline as the paper ran it: a global A* plan on the scenario's static map, and the
-Dynamic Window Approach choosing (v, w) against the current lidar scan (maths in planning.py).
+Dynamic Window Approach choosing (v, w) against the current lidar scan (maths in
+crowdsteer/evaluation/dwa.py).
 
 Inputs ``state`` (x, y, yaw, v, w in W), ``target`` (current waypoint or goal, W) and ``ranges``
 (lidar, m); output ``command``. The plan through the episode's waypoints to the goal is made at
@@ -12,8 +13,8 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from crowdsteer.planning import DwaParams, dwa_control, occupancy_grid, plan_route
-from crowdsteer.robots import get_profile
+from crowdsteer.evaluation.dwa import DwaParams, dwa_control, occupancy_grid, plan_route
+from crowdsteer.world.robots import get_profile
 
 PLAN_INFLATION_M = 0.03  # beyond the robot radius: narrow-static leaves 0.65 m gaps
 PLAN_RESOLUTION_M = 0.05
@@ -104,6 +105,6 @@ class DwaController(LeafSystem):
 
 def _static_map(scenario) -> tuple[np.ndarray, np.ndarray]:
     """The scenario world's static footprint, from a sensorless build of its diagram."""
-    from crowdsteer.world import build_world
+    from crowdsteer.world.builder import build_world
 
     return build_world(scenario, lidar=False, depth=False).static_map

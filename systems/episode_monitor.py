@@ -15,7 +15,7 @@ from pydrake.systems.framework import (
     ValueProducer,
 )
 
-from crowdsteer.events import Outcome, advance_waypoints, classify, clearances
+from crowdsteer.evaluation.events import Outcome, advance_waypoints, classify, clearances
 
 MONITOR_STATE = 3  # per robot: outcome, waypoint index, outcome time
 

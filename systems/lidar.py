@@ -9,7 +9,7 @@ from crowdsteer.systems.planar_scene import PlanarScene
 from pydrake.geometry import QueryObject
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from crowdsteer.geometry import (
+from crowdsteer.world.geometry import (
     beam_directions,
     body_point_in_world,
     raycast_circles,

@@ -20,7 +20,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.geometry import FramePoseVector, SceneGraph
 from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
 
-from crowdsteer.social_force import (
+from crowdsteer.world.social_force import (
     SocialForceParams,
     clamp_speed,
     push_out_of_walls,

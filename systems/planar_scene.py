@@ -26,7 +26,7 @@ from pydrake.geometry import (
 from pydrake.math import RigidTransform
 
 from crowdsteer.errors import InputError
-from crowdsteer.geometry import transform_local_shapes
+from crowdsteer.world.geometry import transform_local_shapes
 
 
 class UnsupportedGeometryError(InputError):

@@ -2,7 +2,7 @@
 
 Drop a CrowdSteer policy into any diagram::
 
-    from crowdsteer.checkpoint import load_policy
+    from crowdsteer.learn.checkpoint import load_policy
     from crowdsteer.systems.policy import PolicyController
     ctrl = builder.AddSystem(PolicyController(load_policy("models/crowdsteer-cpu.pt"), limits))
     # inputs: state (x, y, yaw, v, w; W), target (x, y; W), ranges (m), depth (rows x cols, m)
@@ -26,7 +26,7 @@ from pydrake.systems.framework import (
     ValueProducer,
 )
 
-from crowdsteer.observation import (
+from crowdsteer.learn.observation import (
     FRAMES,
     goal_in_robot_frame,
     normalize_depth,
@@ -34,13 +34,13 @@ from crowdsteer.observation import (
     normalize_lidar,
     normalize_velocity,
 )
-from crowdsteer.robots import RobotLimits
+from crowdsteer.world.robots import RobotLimits
 
 
 class PolicyController(LeafSystem):
     """Runs ``model`` (an ``ActorCritic``) on the observation; its mean action is the command.
 
-    Non-finite readings are normalized away (see crowdsteer/observation.py) and the command is
+    Non-finite readings are normalized away (see crowdsteer/learn/observation.py) and the command is
     clipped to ``limits``, so faulty sensors can never produce a command outside the robot's range.
     """
 

@@ -18,7 +18,7 @@ from pydrake.common.value import AbstractValue
 from pydrake.geometry import FramePoseVector, SceneGraph
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
-from crowdsteer.trajectories import RecordedCrowdData
+from crowdsteer.world.trajectories import RecordedCrowdData
 
 
 class RecordedCrowd(LeafSystem):

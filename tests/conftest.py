@@ -12,7 +12,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 
-from crowdsteer.robots import get_profile
+from crowdsteer.world.robots import get_profile
 
 
 def add_anchored(scene_graph: SceneGraph, source, shape, xyz, name, perception=False):

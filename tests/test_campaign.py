@@ -8,10 +8,10 @@ import pytest
 import torch
 from tests_helpers import straight_and_resumed
 
-from crowdsteer.env import EnvConfig
-from crowdsteer.ppo import PPOConfig, bc_loss, ppo_update, presquash_targets
-from crowdsteer.rollout import RolloutWorker, WorkerTask
-from crowdsteer.train_config import (
+from crowdsteer.learn.env import EnvConfig
+from crowdsteer.learn.ppo import PPOConfig, bc_loss, ppo_update, presquash_targets
+from crowdsteer.learn.rollout import RolloutWorker, WorkerTask
+from crowdsteer.learn.train_config import (
     ConfigError,
     GeneratedScenes,
     PretrainConfig,
@@ -36,7 +36,7 @@ def test_presquash_targets_invert_the_output_layer_inside_the_range():
 def test_presquash_loss_keeps_a_gradient_where_the_sigmoid_saturates():
     """A head saturated at v_max (pre-squash 6) and a slow-down label: the action-space loss's
     gradient on the head bias is ~sigmoid'(6) = 0.0025 of what the pre-squash loss gives."""
-    from crowdsteer.networks import make_network
+    from crowdsteer.learn.networks import make_network
 
     model = make_network("lidar")
     obs = {"lidar": torch.rand(8, 3, 512), "goal": torch.rand(8, 2), "velocity": torch.rand(8, 2)}
@@ -53,7 +53,7 @@ def test_presquash_loss_keeps_a_gradient_where_the_sigmoid_saturates():
 
 
 def _toy_batch(model, n=64, labelled_every=2):
-    from crowdsteer.ppo import Batch
+    from crowdsteer.learn.ppo import Batch
 
     g = torch.Generator().manual_seed(1)
     obs = {"lidar": torch.rand(n, 3, 512, generator=g), "goal": torch.rand(n, 2, generator=g),
@@ -61,7 +61,7 @@ def _toy_batch(model, n=64, labelled_every=2):
     with torch.no_grad():
         mean = model.mean(obs)
     actions = mean + 0.05 * torch.randn(n, 2, generator=g)
-    from crowdsteer.ppo import gaussian_log_prob
+    from crowdsteer.learn.ppo import gaussian_log_prob
 
     logp = gaussian_log_prob(mean, model.std().detach(), actions)
     expert = torch.full((n, 2), float("nan"))
@@ -71,7 +71,7 @@ def _toy_batch(model, n=64, labelled_every=2):
 
 
 def test_online_labels_pull_the_mean_and_only_labelled_samples_count():
-    from crowdsteer.networks import make_network
+    from crowdsteer.learn.networks import make_network
 
     torch.manual_seed(0)
     model = make_network("lidar")
@@ -91,8 +91,8 @@ def test_online_labels_pull_the_mean_and_only_labelled_samples_count():
 
 
 def test_rollout_labels_every_kth_step_with_the_teacher():
-    from crowdsteer.networks import make_network
-    from crowdsteer.teacher import TeacherConfig
+    from crowdsteer.learn.networks import make_network
+    from crowdsteer.learn.teacher import TeacherConfig
 
     worker = RolloutWorker([EnvConfig("narrow-ped", lidar=True, depth=False)], "lidar")
     state = make_network("lidar").state_dict()
@@ -161,7 +161,7 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path):
 
 
 def test_label_buffer_is_a_ring_that_survives_a_checkpoint():
-    from crowdsteer.imitation import LabelBuffer
+    from crowdsteer.learn.imitation import LabelBuffer
 
     def batch(start, n):
         x = torch.arange(start, start + n, dtype=torch.float32)

@@ -8,8 +8,13 @@ import pickle
 import pytest
 import torch
 
-from crowdsteer.checkpoint import CheckpointError, load_checkpoint, load_policy, save_checkpoint
-from crowdsteer.networks import make_network
+from crowdsteer.learn.checkpoint import (
+    CheckpointError,
+    load_checkpoint,
+    load_policy,
+    save_checkpoint,
+)
+from crowdsteer.learn.networks import make_network
 
 
 def _save(path, method="lidar"):
@@ -90,7 +95,7 @@ def test_pickle_that_would_run_code_is_refused(tmp_path):
 
 _WRITER = """
 import io, sys, time, torch
-import crowdsteer.checkpoint as ck
+import crowdsteer.learn.checkpoint as ck
 path = sys.argv[1]
 ck.save_checkpoint(path, {"method": "lidar", "model": {"w": torch.full((1000,), 1.0)},
                           "version": 1})
@@ -121,7 +126,7 @@ def test_sigkill_in_the_middle_of_a_checkpoint_write(tmp_path):
     import subprocess
     import sys
 
-    from crowdsteer.checkpoint import remove_stale_temps
+    from crowdsteer.learn.checkpoint import remove_stale_temps
 
     path = tmp_path / "latest.pt"
     proc = subprocess.Popen([sys.executable, "-c", _WRITER, str(path)], cwd=os.getcwd(),
@@ -147,7 +152,7 @@ def test_sigkill_in_the_middle_of_a_checkpoint_write(tmp_path):
     "name", ["crowdsteer-cpu", "crowdsteer-cpu-ppo", "crowdsteer-no-osc", "lidar", "depth-cpu"]
 )
 def test_every_shipped_model_loads_as_its_method_and_has_a_card(name):
-    from crowdsteer.methods import models_dir, parse_method
+    from crowdsteer.evaluation.methods import models_dir, parse_method
 
     choice = parse_method(name)
     model = load_policy(choice.checkpoint, choice.architecture)
@@ -157,7 +162,7 @@ def test_every_shipped_model_loads_as_its_method_and_has_a_card(name):
 
 
 def test_model_cards_can_name_every_configurable_expert():
-    from crowdsteer.modelcard import _EXPERT_NAMES
-    from crowdsteer.train_config import EXPERTS
+    from crowdsteer.learn.modelcard import _EXPERT_NAMES
+    from crowdsteer.learn.train_config import EXPERTS
 
     assert set(_EXPERT_NAMES) == set(EXPERTS)

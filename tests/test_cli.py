@@ -114,9 +114,9 @@ def test_trajectory_plot_marks_the_outcome_and_where_the_walkers_stood(tmp_path)
     matplotlib.use("Agg")
     from matplotlib import pyplot as plt
 
-    from crowdsteer.episode import simulate
-    from crowdsteer.scenario import load_scenario
-    from crowdsteer.viz import plot_trajectories
+    from crowdsteer.evaluation.episode import simulate
+    from crowdsteer.evaluation.viz import plot_trajectories
+    from crowdsteer.world.scenario import load_scenario
 
     world, res = simulate(load_scenario("narrow-ped"), 3, "dwa")
     k = int(round(res.outcome_times_s[0] / res.dt))

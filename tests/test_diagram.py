@@ -6,10 +6,10 @@ from crowdsteer.cli import main
 
 
 def test_diagram_svg_names_every_system_and_dot_is_drakes(tmp_path, capsys):
-    from crowdsteer.diagram_plot import diagram_graph
-    from crowdsteer.episode import make_controllers
-    from crowdsteer.scenario import load_scenario
-    from crowdsteer.world import build_world
+    from crowdsteer.evaluation.episode import make_controllers
+    from crowdsteer.world.builder import build_world
+    from crowdsteer.world.diagram_plot import diagram_graph
+    from crowdsteer.world.scenario import load_scenario
 
     svg = tmp_path / "d.svg"
     assert main(["diagram", "dense-ped", "--out", str(svg)]) == 0

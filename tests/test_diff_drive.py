@@ -5,7 +5,7 @@ import pytest
 from crowdsteer.systems.diff_drive import DiffDriveBase, diff_drive_step
 from pydrake.systems.analysis import Simulator
 
-from crowdsteer.robots import RobotLimits, get_profile
+from crowdsteer.world.robots import RobotLimits, get_profile
 
 LIM = RobotLimits(0.0, 1.0, 0.4)
 

@@ -6,10 +6,16 @@ import numpy as np
 import pytest
 from crowdsteer.systems.dwa import _static_map, dwa_params
 
-from crowdsteer.episode import simulate
-from crowdsteer.planning import astar, occupancy_grid, path_is_free, path_length_astar, plan_route
-from crowdsteer.scenario import load_scenario
-from crowdsteer.world import build_world
+from crowdsteer.evaluation.dwa import (
+    astar,
+    occupancy_grid,
+    path_is_free,
+    path_length_astar,
+    plan_route,
+)
+from crowdsteer.evaluation.episode import simulate
+from crowdsteer.world.builder import build_world
+from crowdsteer.world.scenario import load_scenario
 
 
 def test_astar_goes_around_a_wall():
@@ -52,9 +58,9 @@ def test_shortest_path_is_smoothed_to_the_straight_line_in_the_open():
 def test_dwa_crosses_an_open_plaza_and_the_recorded_crowd(tmp_path):
     """No wall bounds the plaza: the plan's grid must still cover the start and the goal (it
     used to be a 2 m square round the origin, so DWA found no path and never moved)."""
-    from crowdsteer.episode import simulate
+    from crowdsteer.evaluation.episode import simulate
     from crowdsteer.paths import scenarios_dir
-    from crowdsteer.scenario import load_scenario
+    from crowdsteer.world.scenario import load_scenario
 
     text = (scenarios_dir() / "replay.yaml").read_text()
     empty = text[: text.index("recorded_crowd:")].replace("name: replay", "name: empty-plaza")

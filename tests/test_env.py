@@ -8,8 +8,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import crowdsteer  # noqa: F401  (registers CrowdSteer-v0)
-from crowdsteer.env import CrowdCore, EnvConfig
-from crowdsteer.reward import TERMS
+from crowdsteer.learn.env import CrowdCore, EnvConfig
+from crowdsteer.learn.reward import TERMS
 
 
 def test_registered_env_passes_check_env():

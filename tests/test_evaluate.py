@@ -63,8 +63,8 @@ def test_bad_input_exits_2_and_writes_nothing(tmp_path, capsys, args, message):
 
 
 def test_architecture_mismatch_is_one_clear_error(tmp_path, capsys):
-    from crowdsteer.checkpoint import save_checkpoint
-    from crowdsteer.networks import make_network
+    from crowdsteer.learn.checkpoint import save_checkpoint
+    from crowdsteer.learn.networks import make_network
 
     ck = tmp_path / "lidar.pt"
     save_checkpoint(ck, {"method": "lidar", "model": make_network("lidar").state_dict()})

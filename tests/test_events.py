@@ -2,10 +2,10 @@
 
 import numpy as np
 
-from crowdsteer.episode import run_episode
-from crowdsteer.events import Outcome, advance_waypoints, classify, clearances
-from crowdsteer.scenario import load_scenario
-from crowdsteer.world import build_world
+from crowdsteer.evaluation.episode import run_episode
+from crowdsteer.evaluation.events import Outcome, advance_waypoints, classify, clearances
+from crowdsteer.world.builder import build_world
+from crowdsteer.world.scenario import load_scenario
 
 
 def test_clearances_to_walls_people_and_robots():
@@ -37,7 +37,7 @@ def test_waypoints_advance_in_order():
 
 
 def test_episodes_end_in_goal_collision_and_timeout():
-    from crowdsteer.episode import make_controllers
+    from crowdsteer.evaluation.episode import make_controllers
 
     sc = load_scenario("empty")
     world = build_world(sc, controllers=make_controllers("goal", sc), lidar=False, depth=False)
@@ -54,7 +54,7 @@ def test_episodes_end_in_goal_collision_and_timeout():
 
 
 def test_same_seed_same_trajectories():
-    from crowdsteer.episode import make_controllers
+    from crowdsteer.evaluation.episode import make_controllers
 
     sc = load_scenario("dense-ped", overrides={"time_limit_s": 5.0})
     world = build_world(sc, controllers=make_controllers("goal", sc), lidar=False, depth=False)
@@ -68,8 +68,8 @@ def test_same_seed_same_trajectories():
 def test_circle_robots_meet_in_the_centre_in_the_full_diagram():
     """Four go-to-goal robots on the circle drive straight at the centre and collide with each
     other there, all four, at the same moment (robot-robot contact in the running diagram)."""
-    from crowdsteer.episode import simulate
-    from crowdsteer.scenario import load_scenario
+    from crowdsteer.evaluation.episode import simulate
+    from crowdsteer.world.scenario import load_scenario
 
     _, res = simulate(load_scenario("circle"), seed=0, controller="goal", depth=False)
     assert res.robot_states.shape[1] == 4 and res.outcomes == ["collision"] * 4
@@ -81,9 +81,9 @@ def test_circle_robots_meet_in_the_centre_in_the_full_diagram():
 def test_waypoints_switch_the_target_in_the_full_diagram(tmp_path):
     """A go-to-goal robot in an open room with a waypoint beside its straight line: it turns to
     the waypoint, passes within the waypoint tolerance, then reaches the goal."""
-    from crowdsteer.episode import simulate
+    from crowdsteer.evaluation.episode import simulate
     from crowdsteer.paths import scenarios_dir
-    from crowdsteer.scenario import load_scenario
+    from crowdsteer.world.scenario import load_scenario
 
     text = (scenarios_dir() / "empty.yaml").read_text()
     text = text.replace("yaw: [-1.0, 1.0]}", "yaw: 0.0}").replace(

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 import torch
 
-from crowdsteer.checkpoint import load_policy, save_checkpoint
 from crowdsteer.cli import main
-from crowdsteer.env import CrowdCore, EnvConfig
-from crowdsteer.export import export_onnx
-from crowdsteer.networks import make_network
+from crowdsteer.deploy.export import export_onnx
+from crowdsteer.learn.checkpoint import load_policy, save_checkpoint
+from crowdsteer.learn.env import CrowdCore, EnvConfig
+from crowdsteer.learn.networks import make_network
 
 
 @pytest.mark.parametrize("method", ["crowdsteer-cpu", "lidar"])
@@ -41,7 +41,7 @@ def test_onnx_matches_torch_on_recorded_observations(tmp_path, method):
 def test_bench_policy_json(capsys):
     assert main(["bench", "policy", "--method", "lidar", "--calls", "5", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    from crowdsteer.networks import count_macs, count_parameters, make_network
+    from crowdsteer.learn.networks import count_macs, count_parameters, make_network
 
     model = make_network("lidar")
     # the sizes are the network's, counted independently here

@@ -2,7 +2,12 @@
 
 import numpy as np
 
-from crowdsteer.feasibility import clairvoyant_reach_time, dilate, disc_offsets, reach_time
+from crowdsteer.evaluation.feasibility import (
+    clairvoyant_reach_time,
+    dilate,
+    disc_offsets,
+    reach_time,
+)
 
 
 def test_dilation_by_one_step_moves():

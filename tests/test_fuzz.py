@@ -8,8 +8,8 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from crowdsteer.scenario import ScenarioError, load_scenario, scenario_dir
-from crowdsteer.trajectories import RecordedCrowdData, TrajectoryError
+from crowdsteer.world.scenario import ScenarioError, load_scenario, scenario_dir
+from crowdsteer.world.trajectories import RecordedCrowdData, TrajectoryError
 
 BASE = yaml.safe_load((scenario_dir() / "dense-ped.yaml").read_text())
 

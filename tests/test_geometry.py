@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from crowdsteer.geometry import (
+from crowdsteer.world.geometry import (
     beam_directions,
     distance_to_circles,
     distance_to_rectangles,

@@ -9,12 +9,12 @@ import numpy as np
 import pytest
 import torch
 
-from crowdsteer.checkpoint import load_checkpoint
-from crowdsteer.env import CrowdCore, EnvConfig
-from crowdsteer.imitation import demonstrate
-from crowdsteer.rollout import WorkerTask
-from crowdsteer.train import Trainer
-from crowdsteer.train_config import PretrainConfig, StageConfig, TrainConfig
+from crowdsteer.learn.checkpoint import load_checkpoint
+from crowdsteer.learn.env import CrowdCore, EnvConfig
+from crowdsteer.learn.imitation import demonstrate
+from crowdsteer.learn.rollout import WorkerTask
+from crowdsteer.learn.train import Trainer
+from crowdsteer.learn.train_config import PretrainConfig, StageConfig, TrainConfig
 
 KEYS = ("lidar", "goal", "velocity")
 
@@ -93,7 +93,7 @@ def test_dagger_warm_start_resumes_exactly_after_a_kill(tmp_path, monkeypatch):
     assert straight.counters["pretrain_samples"] == 112
     assert not (tmp_path / "a" / "checkpoints" / "demos.pt").exists()  # only kept for bc_coef
     # The model card is written from the run's own records, DAgger rounds included.
-    import crowdsteer.modelcard as modelcard
+    import crowdsteer.learn.modelcard as modelcard
 
     monkeypatch.setattr(modelcard, "models_dir", lambda: tmp_path)  # not the shipped models/
     pt, md = modelcard.package(tmp_path / "a", "dagger-test")
@@ -105,7 +105,7 @@ def test_dagger_warm_start_resumes_exactly_after_a_kill(tmp_path, monkeypatch):
     assert "- Stages: a ['empty'] x1" in card  # one PPO iteration ran after the warm start
     assert load_checkpoint(pt)["pretrain_info"] == info
 
-    import crowdsteer.imitation as imitation
+    import crowdsteer.learn.imitation as imitation
 
     real, calls = imitation.behaviour_cloning, []
 

@@ -46,10 +46,10 @@ def _read(path: Path) -> dict[str, list]:
 
 
 def test_simulated_episode_as_mcap_reads_back_with_rosbags(tmp_path):
-    from crowdsteer.episode import make_controllers, run_episode
-    from crowdsteer.mcap_log import TOPICS, McapRecorder
-    from crowdsteer.scenario import load_scenario
-    from crowdsteer.world import build_world
+    from crowdsteer.deploy.mcap_log import TOPICS, McapRecorder
+    from crowdsteer.evaluation.episode import make_controllers, run_episode
+    from crowdsteer.world.builder import build_world
+    from crowdsteer.world.scenario import load_scenario
 
     sc = load_scenario("narrow-ped")
 
@@ -118,8 +118,8 @@ def test_simulate_and_evaluate_write_mcap_through_the_cli(tmp_path, capsys):
 def _episode_mcap(path: Path, method: str = "crowdsteer-cpu", scenario: str = "narrow-ped",
                   seed: int = 3):  # fmt: skip
     """A simulated episode written as MCAP; returns (goal, commands (T, 2) the policy sent)."""
-    from crowdsteer.episode import simulate
-    from crowdsteer.scenario import load_scenario
+    from crowdsteer.evaluation.episode import simulate
+    from crowdsteer.world.scenario import load_scenario
 
     world, _ = simulate(load_scenario(scenario), seed, method, mcap=path)
     got = _read(path)
@@ -132,9 +132,9 @@ def test_drive_log_reproduces_the_simulated_actions_from_mcap_and_a_ros1_bag(tmp
     from rosbags.convert import convert
     from rosbags.typesys import Stores, get_typestore
 
-    from crowdsteer.checkpoint import load_policy
-    from crowdsteer.drive_log import drive
-    from crowdsteer.methods import default_checkpoint
+    from crowdsteer.deploy.drive_log import drive
+    from crowdsteer.evaluation.methods import default_checkpoint
+    from crowdsteer.learn.checkpoint import load_policy
 
     mcap = tmp_path / "ep.mcap"
     goal, sent = _episode_mcap(mcap)
@@ -180,7 +180,7 @@ def test_drive_log_cli_writes_commands_and_refuses_bad_logs(tmp_path, capsys):
 def test_scan_and_depth_conversion_rules():
     from types import SimpleNamespace as NS
 
-    from crowdsteer.drive_log import LogError, depth_to_image, scan_to_beams
+    from crowdsteer.deploy.drive_log import LogError, depth_to_image, scan_to_beams
 
     hdr = NS(frame_id="laser")
     n = 1081  # a 270 deg Hokuyo-like scan at 0.25 deg

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from crowdsteer.metrics import (
+from crowdsteer.evaluation.metrics import (
     aggregate,
     cumulative_heading_change,
     episode_metrics,

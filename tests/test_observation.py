@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from crowdsteer.observation import (
+from crowdsteer.learn.observation import (
     FrameStack,
     goal_in_robot_frame,
     normalize_depth,
@@ -12,7 +12,7 @@ from crowdsteer.observation import (
     normalize_lidar,
     normalize_velocity,
 )
-from crowdsteer.robots import RobotLimits
+from crowdsteer.world.robots import RobotLimits
 
 
 def test_lidar_faulty_beams_read_as_max_range():

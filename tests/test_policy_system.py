@@ -7,13 +7,13 @@ import pytest
 import torch
 from crowdsteer.systems.policy import PolicyController
 
-from crowdsteer.env import observation_spec
-from crowdsteer.methods import sensors_for
-from crowdsteer.networks import make_network
-from crowdsteer.observation import ObservationBuilder
-from crowdsteer.robots import RobotLimits
-from crowdsteer.scenario import load_scenario
-from crowdsteer.world import advance_one_step, build_world
+from crowdsteer.evaluation.methods import sensors_for
+from crowdsteer.learn.env import observation_spec
+from crowdsteer.learn.networks import make_network
+from crowdsteer.learn.observation import ObservationBuilder
+from crowdsteer.world.builder import advance_one_step, build_world
+from crowdsteer.world.robots import RobotLimits
+from crowdsteer.world.scenario import load_scenario
 
 LIMITS = RobotLimits(0.0, 1.0, 0.4)
 

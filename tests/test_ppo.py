@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import torch
 
-from crowdsteer.ppo import (
+from crowdsteer.learn.ppo import (
     adapt_beta,
     clipped_loss,
     gae,
@@ -88,8 +88,8 @@ def test_adaptive_beta_rule():
 
 
 def _toy_batch(model, n=64, seed=0):
-    from crowdsteer.networks import example_observation
-    from crowdsteer.ppo import Batch
+    from crowdsteer.learn.networks import example_observation
+    from crowdsteer.learn.ppo import Batch
 
     g = torch.Generator().manual_seed(seed)
     obs = example_observation(model, n)
@@ -103,8 +103,8 @@ def _toy_batch(model, n=64, seed=0):
 
 
 def test_critic_only_update_leaves_the_actor_and_beta_untouched():
-    from crowdsteer.networks import make_network
-    from crowdsteer.ppo import PPOConfig, ppo_update
+    from crowdsteer.learn.networks import make_network
+    from crowdsteer.learn.ppo import PPOConfig, ppo_update
 
     torch.manual_seed(0)
     model = make_network("lidar")
@@ -124,8 +124,8 @@ def test_critic_only_update_leaves_the_actor_and_beta_untouched():
 def test_bc_term_pulls_the_mean_toward_the_demonstrations():
     """With only the BC term acting (zero advantages, clipped objective: no KL pull back), the
     policy mean approaches the expert."""
-    from crowdsteer.networks import make_network
-    from crowdsteer.ppo import PPOConfig, bc_loss, ppo_update
+    from crowdsteer.learn.networks import make_network
+    from crowdsteer.learn.ppo import PPOConfig, bc_loss, ppo_update
 
     torch.manual_seed(0)
     model = make_network("lidar")

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import torch
 
-from crowdsteer.privileged import AGENTS, BEAMS, PRIVILEGED_DIM, RANGE_M, privileged_features
+from crowdsteer.learn.privileged import AGENTS, BEAMS, PRIVILEGED_DIM, RANGE_M, privileged_features
 
 
 def test_privileged_features_put_the_nearest_agents_in_the_robot_frame():
@@ -30,7 +30,7 @@ def test_privileged_features_put_the_nearest_agents_in_the_robot_frame():
 
 
 def test_the_privileged_critic_reads_only_the_privileged_key():
-    from crowdsteer.networks import example_observation, make_network
+    from crowdsteer.learn.networks import example_observation, make_network
 
     torch.manual_seed(0)
     model = make_network("crowdsteer-cpu", privileged_dim=PRIVILEGED_DIM)
@@ -47,10 +47,10 @@ def test_the_privileged_critic_reads_only_the_privileged_key():
 def test_training_with_a_privileged_critic_resumes_and_deploys(tmp_path):
     from tests_helpers import straight_and_resumed
 
-    from crowdsteer.checkpoint import load_policy
     from crowdsteer.cli import main
-    from crowdsteer.ppo import PPOConfig
-    from crowdsteer.train_config import StageConfig, TrainConfig
+    from crowdsteer.learn.checkpoint import load_policy
+    from crowdsteer.learn.ppo import PPOConfig
+    from crowdsteer.learn.train_config import StageConfig, TrainConfig
 
     def cfg():
         return TrainConfig(
@@ -72,9 +72,9 @@ def test_training_with_a_privileged_critic_resumes_and_deploys(tmp_path):
 def test_resuming_with_another_critic_keeps_the_actor_and_fits_the_new_critic_first(tmp_path):
     """A run's config switched from the paper's critic to the privileged one between pieces: the
     resume keeps every actor weight, starts a fresh critic and gives it critic-only iterations."""
-    from crowdsteer.ppo import PPOConfig
-    from crowdsteer.train import Trainer
-    from crowdsteer.train_config import PretrainConfig, StageConfig, TrainConfig
+    from crowdsteer.learn.ppo import PPOConfig
+    from crowdsteer.learn.train import Trainer
+    from crowdsteer.learn.train_config import PretrainConfig, StageConfig, TrainConfig
 
     def cfg(critic: str):
         return TrainConfig(

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crowdsteer.geometry import min_distance
-from crowdsteer.lps import least_passage_space
-from crowdsteer.procgen import GenConfig, generate, wall_boxes
-from crowdsteer.scenario import load_scenario
-from crowdsteer.world import build_world
+from crowdsteer.evaluation.lps import least_passage_space
+from crowdsteer.world.builder import build_world
+from crowdsteer.world.geometry import min_distance
+from crowdsteer.world.procgen import GenConfig, generate, wall_boxes
+from crowdsteer.world.scenario import load_scenario
 
 SEEDS = range(0, 12)
 
@@ -75,8 +75,8 @@ def test_robot_aware_share_and_pattern_choice_are_honoured():
 
 def test_the_shipped_validation_suite_is_what_the_generator_writes(tmp_path):
     from crowdsteer.paths import scenarios_dir, sdf_dir
-    from crowdsteer.procgen import PRESETS, VALIDATION_SEED
-    from crowdsteer.scenario import expand_scenarios
+    from crowdsteer.world.procgen import PRESETS, VALIDATION_SEED
+    from crowdsteer.world.scenario import expand_scenarios
 
     names = expand_scenarios(["val-*"])
     assert len(names) == 12 and {n.rsplit("-", 1)[0] for n in names} == {
@@ -94,7 +94,7 @@ def test_a_seed_without_room_for_a_walker_is_resampled_and_good_seeds_are_kept(t
     """Generator seed 21 has a walker spawn region that some episode seeds crowd out (72 among
     them): World.sample draws again from derived seeds, and a seed that samples keeps its
     episode exactly."""
-    from crowdsteer.sampling import PlacementError, sample_episode
+    from crowdsteer.world.sampling import PlacementError, sample_episode
 
     sc = load_scenario(generate(21, GenConfig(), name="crowded").write(tmp_path))
     world = build_world(sc, lidar=False, depth=False)

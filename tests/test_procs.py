@@ -11,9 +11,9 @@ from pathlib import Path
 
 _PARENT = """
 import sys
-from crowdsteer.env import EnvConfig
-from crowdsteer.evaluate import evaluate
-from crowdsteer.workers import ProcessPool
+from crowdsteer.learn.env import EnvConfig
+from crowdsteer.evaluation.evaluate import evaluate
+from crowdsteer.learn.workers import ProcessPool
 
 if __name__ == "__main__":
     pool = ProcessPool([EnvConfig("empty", depth=False)], "lidar", num_workers=1)

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from crowdsteer.cli import main
-from crowdsteer.viz import GOAL_RGBA, TRAIL_RGBA
+from crowdsteer.evaluation.viz import GOAL_RGBA, TRAIL_RGBA
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 

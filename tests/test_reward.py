@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from crowdsteer.reward import (
+from crowdsteer.learn.reward import (
     RewardConfig,
     collision_term,
     goal_term,

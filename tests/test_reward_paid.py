@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crowdsteer.env import CrowdCore, EnvConfig
+from crowdsteer.learn.env import CrowdCore, EnvConfig
 
 WALL_X = 8.0  # inner face of the open room's east wall (sdf/worlds/make_worlds.py)
 

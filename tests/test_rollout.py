@@ -8,11 +8,11 @@ import pytest
 import torch
 from test_ppo import reference_gae
 
-from crowdsteer.env import EnvConfig
-from crowdsteer.export import OnnxActor
-from crowdsteer.networks import make_network, traced_mean
-from crowdsteer.ppo import channels_last_obs, obs_to_float, take_obs
-from crowdsteer.rollout import RolloutWorker, WorkerTask, _compact, _Stream, stack_obs
+from crowdsteer.deploy.export import OnnxActor
+from crowdsteer.learn.env import EnvConfig
+from crowdsteer.learn.networks import make_network, traced_mean
+from crowdsteer.learn.ppo import channels_last_obs, obs_to_float, take_obs
+from crowdsteer.learn.rollout import RolloutWorker, WorkerTask, _compact, _Stream, stack_obs
 
 
 def _random_obs(model, batch: int, gen: torch.Generator) -> dict[str, torch.Tensor]:

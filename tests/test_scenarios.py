@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from crowdsteer.lps import least_passage_space
-from crowdsteer.scenario import ScenarioError, list_scenarios, load_scenario
-from crowdsteer.world import build_world
+from crowdsteer.evaluation.lps import least_passage_space
+from crowdsteer.world.builder import build_world
+from crowdsteer.world.scenario import ScenarioError, list_scenarios, load_scenario
 
 SHIPPED = [
     "empty",
@@ -217,7 +217,7 @@ def test_route_start_ahead_joins_the_lane_where_the_walker_stands(tmp_path):
 
 
 def _every_shipped_scenario() -> list[str]:
-    from crowdsteer.scenario import scenario_dir
+    from crowdsteer.world.scenario import scenario_dir
 
     return sorted(p.stem for p in scenario_dir().glob("*.yaml"))
 
@@ -227,8 +227,8 @@ def test_every_shipped_scenario_builds_samples_and_steps(name):
     """Each shipped scene, in the full diagram with both sensors: three seeds sample (robots and
     walkers clear of walls and of each other at the start), and a few steps run with finite
     readings and no robot done at once."""
-    from crowdsteer.env import CrowdCore, EnvConfig
-    from crowdsteer.geometry import min_distance
+    from crowdsteer.learn.env import CrowdCore, EnvConfig
+    from crowdsteer.world.geometry import min_distance
 
     core = CrowdCore(EnvConfig(name, lidar=True, depth=True))
     rects, circles = core.world.static_map

@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crowdsteer.env import CrowdCore, EnvConfig
-from crowdsteer.robots import get_profile
+from crowdsteer.learn.env import CrowdCore, EnvConfig
+from crowdsteer.world.robots import get_profile
 
 TB = get_profile("turtlebot2")
 LEG_OFFSET_M, LEG_RADIUS_M = 0.11, 0.07  # systems/pedestrian_body.py: legs either side

@@ -6,8 +6,8 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import LeafSystem
 
-from crowdsteer.env import CrowdCore, EnvConfig
-from crowdsteer.world import advance_one_step
+from crowdsteer.learn.env import CrowdCore, EnvConfig
+from crowdsteer.world.builder import advance_one_step
 
 
 class _TickCounter(LeafSystem):

@@ -10,8 +10,8 @@ import hashlib
 import numpy as np
 import pytest
 
-from crowdsteer.scenario import load_scenario
-from crowdsteer.world import build_world
+from crowdsteer.world.builder import build_world
+from crowdsteer.world.scenario import load_scenario
 
 SEEDS = range(1000, 1030)  # the Table 1 episodes: --episodes 30 --seed 1000
 

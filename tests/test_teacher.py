@@ -6,9 +6,8 @@ import numpy as np
 from crowdsteer.systems.diff_drive import diff_drive_step
 from crowdsteer.systems.lidar import LidarConfig, scan
 
-from crowdsteer.env import CrowdCore, EnvConfig
-from crowdsteer.robots import RobotLimits
-from crowdsteer.teacher import (
+from crowdsteer.learn.env import CrowdCore, EnvConfig
+from crowdsteer.learn.teacher import (
     StaticField,
     Teacher,
     TeacherConfig,
@@ -17,6 +16,7 @@ from crowdsteer.teacher import (
     unicycle_rollout,
     visible_walkers,
 )
+from crowdsteer.world.robots import RobotLimits
 
 LIM = RobotLimits()
 BOX = np.array([[5.0, 0.0, 0.0, 0.1, 3.0]])  # one wall (x, y, yaw, half-x, half-y) across x = 5

@@ -11,13 +11,13 @@ import numpy as np
 import pytest
 import torch
 
-from crowdsteer.checkpoint import load_checkpoint
 from crowdsteer.cli import main
-from crowdsteer.env import EnvConfig
-from crowdsteer.rollout import WorkerTask
-from crowdsteer.train import Trainer
-from crowdsteer.train_config import ConfigError, StageConfig, TrainConfig, load_train_config
-from crowdsteer.workers import ProcessPool, SerialPool
+from crowdsteer.learn.checkpoint import load_checkpoint
+from crowdsteer.learn.env import EnvConfig
+from crowdsteer.learn.rollout import WorkerTask
+from crowdsteer.learn.train import Trainer
+from crowdsteer.learn.train_config import ConfigError, StageConfig, TrainConfig, load_train_config
+from crowdsteer.learn.workers import ProcessPool, SerialPool
 
 
 def tiny(iterations: int, backend: str = "serial", workers: int = 0, **kw) -> TrainConfig:
@@ -49,8 +49,8 @@ def test_smoke_config_through_the_cli(tmp_path, capsys):
 def _warm_started() -> dict:
     """A behaviour-cloning warm start with every PPO-phase option on (critic warm-up, log-std
     reset, BC term on the retained demonstrations)."""
-    from crowdsteer.ppo import PPOConfig
-    from crowdsteer.train_config import PretrainConfig
+    from crowdsteer.learn.ppo import PPOConfig
+    from crowdsteer.learn.train_config import PretrainConfig
 
     pre = PretrainConfig(steps=64, epochs=2, log_std=-1.5, value_iterations=1)
     return {"pretrain": pre, "ppo": PPOConfig(bc_coef=1.0, bc_decay=0.5, epochs=2, minibatch=48)}
@@ -162,7 +162,7 @@ def _task(it=0):
 def test_faulty_worker_is_replaced_and_gives_the_same_samples(fault):
     """A killed worker (pipe closes) or a frozen one (SIGSTOP: alive, silent until the per-task
     timeout) is replaced, counted and warned about; its task is rerun with the same samples."""
-    from crowdsteer.networks import make_network
+    from crowdsteer.learn.networks import make_network
 
     cfgs = [EnvConfig("empty", depth=False)]
     state = make_network("lidar").state_dict()
@@ -185,8 +185,8 @@ def test_faulty_worker_is_replaced_and_gives_the_same_samples(fault):
 def test_ray_backend_runs_and_replaces_a_dead_and_a_hung_actor():
     import ray
 
-    from crowdsteer.networks import make_network
-    from crowdsteer.workers import RayPool
+    from crowdsteer.learn.networks import make_network
+    from crowdsteer.learn.workers import RayPool
 
     cfgs = [EnvConfig("empty", depth=False)]
     state = make_network("lidar").state_dict()
@@ -217,9 +217,9 @@ def _outcomes_before_after(tmp_path, config: str) -> dict[str, list[str]]:
     """Train ``config`` through the CLI; the mean policy's outcomes on held-out seeds of
     ``empty`` (training draws its episode seeds from another stream) for the untrained weights,
     the weights after behaviour cloning (when the config clones) and the trained weights."""
-    from crowdsteer.checkpoint import save_checkpoint
-    from crowdsteer.episode import simulate
-    from crowdsteer.scenario import load_scenario
+    from crowdsteer.evaluation.episode import simulate
+    from crowdsteer.learn.checkpoint import save_checkpoint
+    from crowdsteer.world.scenario import load_scenario
 
     assert main(["train", "--config", config, "--out", str(tmp_path / "run")]) == 0
     untrained = tmp_path / "untrained.pt"
@@ -270,7 +270,7 @@ def test_pure_ppo_on_empty_learns_to_stop_colliding(tmp_path):
 
 def test_two_process_workers_collect_what_serial_collection_does():
     """The same tasks give the same samples in two worker processes as in this process."""
-    from crowdsteer.networks import make_network
+    from crowdsteer.learn.networks import make_network
 
     cfgs = [EnvConfig("static-obstacle", depth=False)]
     state = make_network("lidar").state_dict()
@@ -318,7 +318,7 @@ def test_ppo_learns_to_drive_at_the_goal_faster_in_seconds(tmp_path):
     iterations of 256 samples (measured: 0.110 -> 0.160 and 0.116 -> 0.155 mean of the first two
     and last three iterations, seeds 0 and 1). A sign error in the reward or the policy gradient
     makes it fall instead."""
-    from crowdsteer.ppo import PPOConfig
+    from crowdsteer.learn.ppo import PPOConfig
 
     scene = tmp_path / "toy-ahead.yaml"
     scene.write_text(TOY_AHEAD)

@@ -7,7 +7,7 @@ from pydrake.geometry import SceneGraph
 from pydrake.systems.framework import DiagramBuilder
 
 from crowdsteer.paths import data_dir
-from crowdsteer.trajectories import RecordedCrowdData, TrajectoryError, parse_eth_ucy
+from crowdsteer.world.trajectories import RecordedCrowdData, TrajectoryError, parse_eth_ucy
 
 ROWS = """\
 # frame ped x y
@@ -101,8 +101,8 @@ def test_shipped_eth_file_loads():
 def test_busiest_cell_and_replacing_the_recording_recentres_it():
     import numpy as np
 
-    from crowdsteer.scenario import load_scenario, replace_recorded_file
-    from crowdsteer.trajectories import busiest_cell
+    from crowdsteer.world.scenario import load_scenario, replace_recorded_file
+    from crowdsteer.world.trajectories import busiest_cell
 
     pts = np.array([[0.5, 0.5], [9.1, 3.2], [9.5, 3.9], [8.2, 2.1]])
     np.testing.assert_allclose(busiest_cell(pts, 2.0), [9.0, 3.0])
@@ -117,9 +117,9 @@ def test_a_slot_body_is_parked_between_two_people_and_plots_break_there():
     parked (not present, zero velocity, at its parking spot), and the trajectory plots draw the
     two tracks as separate lines, not one walk from the end of the first to the start of the
     second."""
-    from crowdsteer.episode import simulate
-    from crowdsteer.scenario import load_scenario
-    from crowdsteer.viz import present_runs
+    from crowdsteer.evaluation.episode import simulate
+    from crowdsteer.evaluation.viz import present_runs
+    from crowdsteer.world.scenario import load_scenario
 
     _, res = simulate(load_scenario("replay"), 0, "goal")
     a = res.agents  # (T+1, S, 5): x, y, vx, vy, present
@@ -138,9 +138,9 @@ def test_a_slot_body_is_parked_between_two_people_and_plots_break_there():
 def test_the_robot_never_starts_on_a_recorded_person():
     """13 of replay's seeds 0-99 drew a time offset with a person within 1 m of the robot's start
     (seed 8 among them); the world redraws the offset until the start is clear."""
-    from crowdsteer.sampling import sample_episode
-    from crowdsteer.scenario import load_scenario
-    from crowdsteer.world import START_CLEARANCE_M, build_world
+    from crowdsteer.world.builder import START_CLEARANCE_M, build_world
+    from crowdsteer.world.sampling import sample_episode
+    from crowdsteer.world.scenario import load_scenario
 
     sc = load_scenario("replay")
     world = build_world(sc, lidar=False, depth=False)
@@ -163,7 +163,7 @@ def test_the_robot_never_starts_on_a_recorded_person():
 def test_recorded_passing_distance_of_two_crossing_people_and_not_of_a_pair(tmp_path):
     """Two people walking towards each other 0.8 m apart sideways pass at 0.8 m; two walking
     side by side (a group) are not a passing."""
-    from crowdsteer.calibration import recorded_passing_distances
+    from crowdsteer.world.calibration import recorded_passing_distances
 
     rows = []
     for frame in range(0, 100, 4):  # 0.4 s frames (ETH/UCY), 1 m/s
@@ -185,8 +185,8 @@ def test_a_users_recording_is_placed_with_its_busiest_cell_across_the_route(tmp_
     a user's file in its own coordinates): its busiest 2 m cell lands on the middle of the
     robot's route, not at one end of it."""
     from crowdsteer.paths import data_dir
-    from crowdsteer.scenario import load_scenario, replace_recorded_file
-    from crowdsteer.trajectories import busiest_cell
+    from crowdsteer.world.scenario import load_scenario, replace_recorded_file
+    from crowdsteer.world.trajectories import busiest_cell
 
     rows = parse_eth_ucy(data_dir() / "eth_ucy" / "biwi_eth.txt")
     mine = tmp_path / "mine.txt"

@@ -12,7 +12,7 @@ def straight_and_resumed(make_cfg, tmp_path, stop_after: int):
     weights and returns the straight one."""
     import torch
 
-    from crowdsteer.train import Trainer
+    from crowdsteer.learn.train import Trainer
 
     straight = Trainer(make_cfg(), tmp_path / "a", quiet=True)
     straight.run()

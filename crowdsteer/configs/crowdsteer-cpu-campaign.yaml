@@ -2,11 +2,11 @@
 # docs/training-log.md, resumable state in experiments/campaign/crowdsteer-cpu-campaign/):
 #   crowdsteer train --config crowdsteer-cpu-campaign --out experiments/campaign/crowdsteer-cpu-campaign --resume
 # Recipe:
-# - Worlds: procedurally generated scenes (crowdsteer/procgen.py, preset "train": corridors and
+# - Worlds: procedurally generated scenes (crowdsteer/world/procgen.py, preset "train": corridors and
 #   rooms 1.2-6 m wide, 0-3 turns, junctions, pinch points, boxes, standing people, six crowd
 #   patterns at 0.5-1.5 m/s), 24 per block, a new block of 24 seeds every 25 iterations. No
 #   Table 1 or validation layout is used.
-# - Warm start: cloning the teacher (crowdsteer/teacher.py) on the first block. The teacher plans
+# - Warm start: cloning the teacher (crowdsteer/learn/teacher.py) on the first block. The teacher plans
 #   only against walkers the lidar sees now (so labels rest on what a student can sense), and
 #   breaks left/right ties toward the turn it has started (labels that flip sides from one step
 #   to the next average to a head-on course). It keeps 15 cm from walkers and 13 cm from walls:

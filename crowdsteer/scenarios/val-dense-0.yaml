@@ -1,6 +1,6 @@
 name: val-dense-0
-description: 'Generated scene (crowdsteer.procgen, seed 1000000): 0 turns, 0 branches, 0 obstacles, 10
-  people.'
+description: 'Generated scene (crowdsteer.world.procgen, seed 1000000): 0 turns, 0 branches, 0 obstacles,
+  10 people.'
 world: worlds/val-dense-0.sdf
 time_limit_s: 65.187
 robots:

@@ -1,6 +1,6 @@
 name: val-dense-1
-description: 'Generated scene (crowdsteer.procgen, seed 1000001): 0 turns, 0 branches, 0 obstacles, 16
-  people.'
+description: 'Generated scene (crowdsteer.world.procgen, seed 1000001): 0 turns, 0 branches, 0 obstacles,
+  16 people.'
 world: worlds/val-dense-1.sdf
 time_limit_s: 64.672
 robots:

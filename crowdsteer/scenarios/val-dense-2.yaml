@@ -1,6 +1,6 @@
 name: val-dense-2
-description: 'Generated scene (crowdsteer.procgen, seed 1000002): 0 turns, 0 branches, 0 obstacles, 11
-  people.'
+description: 'Generated scene (crowdsteer.world.procgen, seed 1000002): 0 turns, 0 branches, 0 obstacles,
+  11 people.'
 world: worlds/val-dense-2.sdf
 time_limit_s: 65.147
 robots:

@@ -1,6 +1,6 @@
 name: val-narrow-2
-description: 'Generated scene (crowdsteer.procgen, seed 1000002): 1 turns, 0 branches, 0 obstacles, 4
-  people.'
+description: 'Generated scene (crowdsteer.world.procgen, seed 1000002): 1 turns, 0 branches, 0 obstacles,
+  4 people.'
 world: worlds/val-narrow-2.sdf
 time_limit_s: 71.818
 robots:

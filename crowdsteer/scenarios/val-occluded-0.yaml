@@ -1,6 +1,6 @@
 name: val-occluded-0
-description: 'Generated scene (crowdsteer.procgen, seed 1000000): 3 turns, 4 branches, 1 obstacles, 8
-  people.'
+description: 'Generated scene (crowdsteer.world.procgen, seed 1000000): 3 turns, 4 branches, 1 obstacles,
+  8 people.'
 world: worlds/val-occluded-0.sdf
 time_limit_s: 109.365
 robots:

@@ -1,6 +1,6 @@
 name: val-occluded-1
-description: 'Generated scene (crowdsteer.procgen, seed 1000001): 3 turns, 4 branches, 4 obstacles, 5
-  people.'
+description: 'Generated scene (crowdsteer.world.procgen, seed 1000001): 3 turns, 4 branches, 4 obstacles,
+  5 people.'
 world: worlds/val-occluded-1.sdf
 time_limit_s: 110.943
 robots:

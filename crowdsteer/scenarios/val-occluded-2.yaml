@@ -1,6 +1,6 @@
 name: val-occluded-2
-description: 'Generated scene (crowdsteer.procgen, seed 1000002): 3 turns, 5 branches, 7 obstacles, 5
-  people.'
+description: 'Generated scene (crowdsteer.world.procgen, seed 1000002): 3 turns, 5 branches, 7 obstacles,
+  5 people.'
 world: worlds/val-occluded-2.sdf
 time_limit_s: 119.163
 robots:

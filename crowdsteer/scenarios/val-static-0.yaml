@@ -1,6 +1,6 @@
 name: val-static-0
-description: 'Generated scene (crowdsteer.procgen, seed 1000000): 1 turns, 0 branches, 3 obstacles, 0
-  people.'
+description: 'Generated scene (crowdsteer.world.procgen, seed 1000000): 1 turns, 0 branches, 3 obstacles,
+  0 people.'
 world: worlds/val-static-0.sdf
 time_limit_s: 72.276
 robots:

@@ -1,6 +1,6 @@
 name: val-static-1
-description: 'Generated scene (crowdsteer.procgen, seed 1000001): 1 turns, 0 branches, 4 obstacles, 0
-  people.'
+description: 'Generated scene (crowdsteer.world.procgen, seed 1000001): 1 turns, 0 branches, 4 obstacles,
+  0 people.'
 world: worlds/val-static-1.sdf
 time_limit_s: 63.003
 robots:

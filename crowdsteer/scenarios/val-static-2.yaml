@@ -1,6 +1,6 @@
 name: val-static-2
-description: 'Generated scene (crowdsteer.procgen, seed 1000002): 1 turns, 0 branches, 1 obstacles, 0
-  people.'
+description: 'Generated scene (crowdsteer.world.procgen, seed 1000002): 1 turns, 0 branches, 1 obstacles,
+  0 people.'
 world: worlds/val-static-2.sdf
 time_limit_s: 71.818
 robots:

@@ -1,4 +1,4 @@
-# crowdsteer-cpu fine-tuned by imitation of the privileged space-time teacher (crowdsteer/teacher.py,
+# crowdsteer-cpu fine-tuned by imitation of the privileged space-time teacher (crowdsteer/learn/teacher.py,
 # `expert: teacher`): it starts from the shipped default (models/crowdsteer-cpu.pt, DWA cloning +
 # DAgger), then clones the teacher's labels (DART noise 0.1) and runs DAgger rounds with the
 # teacher as the expert, on the default's training scenes plus train-crowd (walkers scattered in

@@ -3,14 +3,14 @@
 The SDF files are the source the simulator loads; this script only documents how they were laid
 out (bounds x0 x1 y0 y1 of every wall and obstacle, in metres) and regenerates them:
 ``python sdf/worlds/make_worlds.py`` (crowdsteer installed). Walls are 2 m high boxes on a ground
-slab (crowdsteer/sdf_boxes.py).
+slab (crowdsteer/world/sdf_boxes.py).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from crowdsteer.sdf_boxes import world_sdf
+from crowdsteer.world.sdf_boxes import world_sdf
 
 T = 0.2  # wall thickness, m
 

@@ -1,0 +1,149 @@
+"""Package a training run as a shipped model: a slim checkpoint and a model card, both derived
+from the run's own records (never typed by hand).
+
+    python -m crowdsteer.learn.modelcard RUN_DIR NAME [--eval EVAL_DIR] [--eval-command "..."]
+        [--hardware "..."] [--notes "..."]
+
+writes ``models/NAME.pt`` (weights, network sizes, config, counters, history; no optimizer) and
+``models/NAME.md`` (method, config, seed, env steps, wall-clock time, hardware, warm start,
+evaluation numbers with the command that produced them).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+from pathlib import Path
+
+from crowdsteer.evaluation.evaluate import format_cell
+from crowdsteer.evaluation.methods import models_dir
+from crowdsteer.learn.checkpoint import load_checkpoint, save_checkpoint
+
+KEYS = ("success_rate", "collision_rate", "timeout_rate", "path_length_m", "time_s",
+        "avg_velocity_m_s", "oscillations", "min_ped_distance_m")  # fmt: skip
+
+
+_EXPERT_NAMES = {
+    "dwa": "DWA",
+    "teacher": "the privileged teacher (crowdsteer/learn/teacher.py)",
+    "mixed": "the privileged teacher (scenes with walkers) and DWA (the others)",
+}
+
+
+def _dagger_text(pre: dict, info: dict) -> str:
+    """The DAgger rounds of a warm start, with the mixed policy's goal rate in each."""
+    n = int(pre.get("dagger_rounds", 0))
+    if not n:
+        return ""
+    rates = ", ".join(
+        f"{info[f'dagger{r}']['goal_rate']:.2f}" for r in range(1, n + 1) if f"dagger{r}" in info
+    )
+    return (
+        f", then {n} DAgger rounds of {pre.get('dagger_steps')} samples (expert share "
+        f"{pre.get('dagger_beta')}^round, {pre.get('dagger_epochs')} epochs each"
+        + (f"; goal rate of the executed mix per round: {rates}" if rates else "")
+        + ")"
+    )
+
+
+def _eval_table(summary: dict, method: str) -> list[str]:
+    rows = ["| scenario | " + " | ".join(KEYS) + " |", "|---|" + "---|" * len(KEYS)]
+    for scen, cells in summary.get(method, {}).items():
+        vals = []
+        for k in KEYS:
+            c = cells.get(k, {})
+            m = c.get("mean")
+            vals.append("-" if m is None else format_cell(c))
+        n = cells.get("success_rate", {}).get("n", 0)
+        rows.append(f"| {scen} (n={n}) | " + " | ".join(vals) + " |")
+    return rows
+
+
+def package(
+    run: Path,
+    name: str,
+    eval_dir: Path | None = None,
+    eval_method: str | None = None,
+    eval_command: str = "",
+    hardware: str = "",
+    notes: str = "",
+) -> tuple[Path, Path]:
+    data = load_checkpoint(run / "checkpoints" / "latest.pt")
+    history = data.get("history", [])
+    slim = {
+        k: data[k]
+        for k in ("method", "net", "model", "config", "counters", "pretrain_info")
+        if k in data
+    }
+    slim["history"] = history
+    pt = save_checkpoint(models_dir() / f"{name}.pt", slim)
+    cfg = data["config"]
+    c = data["counters"]
+    wall = sum(h["rollout_s"] + h["update_s"] for h in history)
+    pre = cfg.get("pretrain", {})
+    lines = [
+        f"# Model card: `{name}`",
+        "",
+        f"- Architecture: `{data['method']}` (see `crowdsteer/learn/networks.py`)",
+        f"- Training config: `{Path(cfg.get('source', '')).name}` (full copy in the checkpoint)",
+        f"- Initial weights: `{cfg['init_checkpoint']}`"
+        if cfg.get("init_checkpoint")
+        else "- Initial weights: random (seeded)",
+        f"- Seed: {cfg['seed']}; workers: {cfg['workers']} ({cfg['backend']})",
+        f"- PPO iterations: {c['iteration']}; env steps (robot-steps) in PPO: {c['env_steps']}",
+        "- Warm start: "
+        + (
+            f"behaviour cloning of {_EXPERT_NAMES[pre.get('expert', 'dwa')]} on "
+            f"{pre.get('scenarios') or 'the first stage'} "
+            f"({c.get('pretrain_samples', pre.get('steps'))} expert samples, "
+            f"{pre.get('epochs')} epochs, action noise {pre.get('action_noise')})"
+            + _dagger_text(pre, data.get("pretrain_info", {}))
+            if pre.get("steps")
+            else "from the initial weights above (see the notes)"
+            if cfg.get("init_checkpoint")
+            else "none (pure PPO, the paper's path)"
+        ),
+        f"- Reward: r_osc {'on' if cfg['reward'].get('use_osc', True) else 'OFF (ablation)'}",
+        ("- Stages: " if c["iteration"] else "- Stages (configured, none run; warm start only): ")
+        + ", ".join(f"{s['name']} {s['scenarios']} x{s['iterations']}" for s in cfg["stages"]),
+        f"- Wall-clock time of the PPO iterations: {wall / 60:.1f} min "
+        "(rollouts + updates; the warm start and process start-up come on top)",
+        f"- Hardware: {hardware or platform.machine() + ', CPU'}",
+        f"- Last iteration: mean return {history[-1]['ep_return']:.2f}, "
+        f"success {history[-1]['goal_rate']:.2f} (stochastic policy, training scenes)"
+        if history
+        else "- No PPO iterations",
+        "",
+        "This checkpoint had minutes of CPU training, not the paper's GPU days: treat it as a",
+        "working artifact of the pipeline, not as the paper's policy.",
+    ]
+    if notes:
+        lines += ["", notes]
+    if eval_dir is not None:
+        summary = json.loads((eval_dir / "summary.json").read_text())
+        lines += ["", "## Evaluation (mean [95% CI], deterministic mean action)", ""]
+        if eval_command:
+            lines += ["```", eval_command, "```", ""]
+        lines += _eval_table(summary, eval_method or name)
+    md = models_dir() / f"{name}.md"
+    md.write_text("\n".join(lines) + "\n")
+    return pt, md
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("run", type=Path)
+    p.add_argument("name")
+    p.add_argument("--eval", type=Path)
+    p.add_argument("--eval-method")
+    p.add_argument("--eval-command", default="")
+    p.add_argument("--hardware", default="")
+    p.add_argument("--notes", default="")
+    a = p.parse_args()
+    for f in package(a.run, a.name, a.eval, a.eval_method, a.eval_command, a.hardware, a.notes):
+        print(f"wrote {f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,326 @@
+"""PPO maths as pure functions, and one update over a batch of samples.
+
+The paper's objective (Section 4.3, after Heess et al. 2017) is maximized per minibatch::
+
+    L = mean(ratio * A) - beta * KL[pi_old | pi] - xi * max(0, KL - 2 KL_target)^2
+
+with beta adapted after each update (doubled when KL > 1.5 KL_target, halved when
+KL < KL_target / 1.5). ``objective: clip`` uses the clipped surrogate instead. Both add a value
+loss and an entropy bonus; the losses below are to be *minimized*.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from crowdsteer.learn.observation import DEPTH_LEVELS
+
+
+@dataclass(frozen=True)
+class PPOConfig:
+    objective: str = "kl"  # "kl" (the paper's adaptive-KL penalty) or "clip"
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    lr: float = 3e-4
+    epochs: int = 4
+    minibatch: int = 256
+    clip: float = 0.2
+    kl_target: float = 0.015
+    beta_init: float = 1.0
+    xi: float = 50.0
+    value_coef: float = 0.5
+    entropy_coef: float = 1e-3
+    max_grad_norm: float = 0.5
+    normalize_advantages: bool = True
+    # With a behaviour-cloning warm start: weight of an auxiliary loss that keeps the policy mean
+    # near the demonstrations (DAPG, Rajeswaran et al. 2018), multiplied by bc_decay each
+    # iteration. 0 (default) is the paper's objective alone.
+    bc_coef: float = 0.0
+    bc_decay: float = 1.0
+    # Online expert labels (DAgger inside PPO): every label_every-th step of each robot's stream
+    # is labelled by the expert of ``pretrain`` (its settings there) at collection time, and each
+    # actor step adds label_coef * label_decay**iteration x bc_loss on the minibatch's labelled
+    # samples (or on ``label_buffer``'s). 0 (default): off. The labels come from the states the
+    # current policy visits.
+    label_every: int = 0
+    label_coef: float = 0.0
+    label_decay: float = 1.0
+    # > 0: the labelled samples of the last label_buffer rollout samples are kept (a bounded
+    # DAgger aggregate, crowdsteer.learn.imitation.LabelBuffer) and the label term draws its
+    # minibatches from them instead of from the current batch alone.
+    label_buffer: int = 0
+    # Where imitation losses compare: "action" (MSE in units of the limits) or "presquash" (Huber
+    # on the head's output against logit / atanh of the label clipped inside the range: labels at
+    # v_max, which the sigmoid never reaches, otherwise saturate the head and starve the rare
+    # slow-down labels of gradient).
+    bc_space: str = "action"
+    # "sensors" (the paper: the critic has the actor's architecture on the same observation) or
+    # "privileged" (asymmetric actor-critic: an MLP critic on the simulator's state of the goal,
+    # the nearby walkers and robots and a pooled scan, crowdsteer/learn/privileged.py).
+    critic: str = "sensors"
+
+
+def gae(
+    rewards: np.ndarray,
+    values: np.ndarray,
+    terminated: np.ndarray,
+    last_value: float,
+    gamma: float,
+    lam: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Generalized advantage estimates and returns of one trajectory of length T.
+
+    ``values`` (T,) are V(s_t); ``last_value`` is V(s_T) of the state after the last step, used
+    unless the last step ``terminated`` (a timeout or a cut-off rollout bootstraps). Only the
+    last entry of ``terminated`` may be true: one trajectory is one stream up to its end.
+    """
+    t_len = len(rewards)
+    adv = np.zeros(t_len)
+    next_value = 0.0 if terminated[-1] else last_value
+    running = 0.0
+    for t in reversed(range(t_len)):
+        nonterminal = 0.0 if (t == t_len - 1 and terminated[-1]) else 1.0
+        delta = rewards[t] + gamma * next_value * nonterminal - values[t]
+        running = delta + gamma * lam * nonterminal * running
+        adv[t] = running
+        next_value = values[t]
+    return adv, adv + values
+
+
+def gaussian_log_prob(mean: torch.Tensor, std: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+    """log N(action; mean, diag(std^2)) summed over action dimensions, (B,)."""
+    var = std**2
+    return (-((action - mean) ** 2) / (2 * var) - torch.log(std) - 0.5 * math.log(2 * math.pi)).sum(
+        -1
+    )
+
+
+def gaussian_entropy(std: torch.Tensor) -> torch.Tensor:
+    return (0.5 + 0.5 * math.log(2 * math.pi) + torch.log(std)).sum(-1)
+
+
+def gaussian_kl(
+    mean_old: torch.Tensor, std_old: torch.Tensor, mean: torch.Tensor, std: torch.Tensor
+) -> torch.Tensor:
+    """KL[N_old | N] per sample (B,), diagonal Gaussians."""
+    return (
+        torch.log(std / std_old) + (std_old**2 + (mean_old - mean) ** 2) / (2 * std**2) - 0.5
+    ).sum(-1)
+
+
+def kl_penalty_loss(
+    ratio: torch.Tensor,
+    adv: torch.Tensor,
+    kl: torch.Tensor,
+    beta: float,
+    xi: float,
+    kl_target: float,
+) -> torch.Tensor:
+    """Negative of the paper's objective (to minimize)."""
+    kl_mean = kl.mean()
+    hinge = torch.clamp(kl_mean - 2.0 * kl_target, min=0.0) ** 2
+    return -(ratio * adv).mean() + beta * kl_mean + xi * hinge
+
+
+def clipped_loss(ratio: torch.Tensor, adv: torch.Tensor, clip: float) -> torch.Tensor:
+    """Negative clipped surrogate (Schulman et al. 2017)."""
+    return -torch.min(ratio * adv, torch.clamp(ratio, 1 - clip, 1 + clip) * adv).mean()
+
+
+def adapt_beta(beta: float, kl: float, kl_target: float) -> float:
+    """The paper's adaptive KL coefficient, bounded to [1e-4, 1e3]."""
+    if kl > 1.5 * kl_target:
+        beta *= 2.0
+    elif kl < kl_target / 1.5:
+        beta /= 2.0
+    return float(min(max(beta, 1e-4), 1e3))
+
+
+@dataclass
+class Batch:
+    """Flat samples from all robots' trajectories (tensors, first dimension N)."""
+
+    obs: dict[str, torch.Tensor]
+    actions: torch.Tensor
+    log_probs: torch.Tensor
+    means: torch.Tensor
+    advantages: torch.Tensor
+    returns: torch.Tensor
+    expert: torch.Tensor | None = None  # (N, 2) online expert labels, NaN where unlabelled
+
+    def __len__(self) -> int:
+        return int(self.actions.shape[0])
+
+
+def obs_to_float(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """Depth is stored as uint8 levels (see crowdsteer.learn.observation); the networks take floats.
+
+    Batches of images come out channels-last (NHWC in memory; same shape and values): oneDNN's
+    convolutions run about 12% faster that way in the PPO update on the 2-core CPU.
+    """
+    out = dict(obs)
+    if "depth" in out and out["depth"].dtype == torch.uint8:
+        d = out["depth"]
+        if d.dim() == 4 and d.device.type == "cpu":
+            # numpy's cast-and-divide is one vectorized pass, ~2.4x faster here than torch's
+            # .float().div_() (two passes); IEEE division makes the values identical.
+            nhwc = d.contiguous(memory_format=torch.channels_last).permute(0, 2, 3, 1)
+            levels = np.divide(nhwc.numpy(), np.float32(DEPTH_LEVELS), dtype=np.float32)
+            out["depth"] = torch.from_numpy(levels).permute(0, 3, 1, 2)
+        else:
+            out["depth"] = d.float().div_(DEPTH_LEVELS)
+    return out
+
+
+def channels_last_obs(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+    """The same observations with image batches stored channels-last, once per update, so that
+    :func:`take_obs` gathers whole contiguous samples."""
+    return {
+        k: v.contiguous(memory_format=torch.channels_last) if v.dim() == 4 else v
+        for k, v in obs.items()
+    }
+
+
+def take_obs(obs: dict[str, torch.Tensor], idx: torch.Tensor) -> dict[str, torch.Tensor]:
+    """Rows ``idx`` of every observation. ``index_select`` (not ``v[idx]``: ~15x slower on a
+    uint8 image batch here), along contiguous NHWC rows for channels-last images."""
+    out = {}
+    for k, v in obs.items():
+        if (
+            v.dim() == 4
+            and not v.is_contiguous()
+            and v.is_contiguous(memory_format=torch.channels_last)
+        ):
+            out[k] = v.permute(0, 2, 3, 1).index_select(0, idx).permute(0, 3, 1, 2)
+        else:
+            out[k] = v.index_select(0, idx)
+    return out
+
+
+BC_SPACES = ("action", "presquash")
+PRESQUASH_CLIP = 0.95  # labels are moved inside (1 - c, c) of v's and (-c, c) of w's range
+
+
+def presquash_targets(actions: torch.Tensor, scale: torch.Tensor) -> torch.Tensor:
+    """Expert actions (N, 2) in m/s, rad/s -> the mean head's outputs that produce them, after
+    clipping into the open range (logit for v's sigmoid, atanh for w's tanh)."""
+    c = PRESQUASH_CLIP
+    u = actions / scale
+    v = u[:, 0].clamp(1.0 - c, c)
+    w = u[:, 1].clamp(-c, c)
+    return torch.stack([torch.logit(v), torch.atanh(w)], dim=-1)
+
+
+def bc_loss(
+    model, obs: dict[str, torch.Tensor], actions: torch.Tensor, space: str = "action"
+) -> torch.Tensor:
+    """Imitation loss of the policy mean against expert ``actions``: ``action``, MSE in units of
+    the action limits (so v and w errors weigh alike); ``presquash``, Huber (delta 1) between the
+    head's output and :func:`presquash_targets`."""
+    x = obs_to_float(obs)
+    if space == "presquash":
+        target = presquash_targets(actions, model.action_scale)
+        return torch.nn.functional.smooth_l1_loss(model.pre_squash(x), target)
+    pred = model.mean(x)
+    return (((pred - actions) / model.action_scale) ** 2).mean()
+
+
+def ppo_update(
+    model,
+    optimizer,
+    batch: Batch,
+    cfg: PPOConfig,
+    beta: float,
+    generator: torch.Generator,
+    train_actor: bool = True,
+    demos: tuple[dict[str, torch.Tensor], torch.Tensor] | None = None,
+    bc_weight: float = 0.0,
+    label_weight: float = 0.0,
+    label_buffer: tuple[dict[str, torch.Tensor], torch.Tensor] | None = None,
+) -> tuple[dict[str, float], float]:
+    """``cfg.epochs`` passes of minibatch SGD; returns (statistics, new beta).
+
+    ``train_actor=False`` fits only the value function (the policy terms are still reported but
+    carry no gradient and beta is left as it is): a critic warm-up after behaviour cloning, so
+    that the first policy steps follow advantages of a fitted baseline rather than of random
+    value weights. ``demos`` (observations, expert actions) with ``bc_weight`` > 0 add
+    ``bc_weight`` x :func:`bc_loss` on a random demonstration minibatch to every actor step;
+    ``label_weight`` > 0 adds ``label_weight`` x :func:`bc_loss` on the minibatch's samples that
+    carry an online expert label (``batch.expert``), or, with ``label_buffer`` (observations,
+    labels), on a random minibatch of the buffer.
+    """
+    n = len(batch)
+    adv = batch.advantages
+    if cfg.normalize_advantages and n > 1:
+        adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+    with torch.no_grad():
+        std_old = model.std().detach()
+    stats = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "kl": 0.0, "clip_frac": 0.0,
+             "bc_loss": 0.0, "label_loss": 0.0, "labelled_frac": 0.0}  # fmt: skip
+    use_bc = train_actor and demos is not None and bc_weight > 0.0
+    labelled = None
+    if train_actor and label_weight > 0.0 and batch.expert is not None:
+        labelled = torch.isfinite(batch.expert).all(dim=1)
+        stats["labelled_frac"] = float(labelled.float().mean()) if n else 0.0
+    all_obs = channels_last_obs(batch.obs)
+    if use_bc:
+        demos = (channels_last_obs(demos[0]), demos[1])
+    count = 0
+    for _ in range(cfg.epochs):
+        perm = torch.randperm(n, generator=generator)
+        for start in range(0, n, cfg.minibatch):
+            idx = perm[start : start + cfg.minibatch]
+            obs = obs_to_float(take_obs(all_obs, idx))
+            mean, value = model.heads(obs)
+            std = model.std()
+            logp = gaussian_log_prob(mean, std, batch.actions[idx])
+            ratio = torch.exp(logp - batch.log_probs[idx])
+            kl = gaussian_kl(batch.means[idx], std_old, mean, std)
+            if cfg.objective == "kl":
+                pol = kl_penalty_loss(ratio, adv[idx], kl, beta, cfg.xi, cfg.kl_target)
+            else:
+                pol = clipped_loss(ratio, adv[idx], cfg.clip)
+            vloss = 0.5 * ((value - batch.returns[idx]) ** 2).mean()
+            ent = gaussian_entropy(std)
+            loss = cfg.value_coef * vloss
+            if train_actor:
+                loss = loss + pol - cfg.entropy_coef * ent
+            if use_bc:
+                d_obs, d_act = demos
+                j = torch.randint(len(d_act), (len(idx),), generator=generator)
+                bc = bc_loss(model, take_obs(d_obs, j), d_act[j], cfg.bc_space)
+                loss = loss + bc_weight * bc
+                stats["bc_loss"] += bc.item()
+            if labelled is not None and label_buffer is not None and len(label_buffer[1]):
+                b_obs, b_act = label_buffer
+                j = torch.randint(len(b_act), (len(idx),), generator=generator)
+                lb = bc_loss(model, take_obs(b_obs, j), b_act[j], cfg.bc_space)
+                loss = loss + label_weight * lb
+                stats["label_loss"] += lb.item()
+            elif labelled is not None:
+                lab = idx[labelled[idx]]
+                if len(lab):
+                    lb = bc_loss(model, take_obs(all_obs, lab), batch.expert[lab], cfg.bc_space)
+                    loss = loss + label_weight * lb
+                    stats["label_loss"] += lb.item()
+            optimizer.zero_grad(set_to_none=True)
+            loss.backward()
+            # Clipped separately: the value gradients must not shrink the policy's.
+            torch.nn.utils.clip_grad_norm_(model.actor_parameters(), cfg.max_grad_norm)
+            torch.nn.utils.clip_grad_norm_(model.critic_parameters(), cfg.max_grad_norm)
+            optimizer.step()
+            stats["policy_loss"] += pol.item()
+            stats["value_loss"] += vloss.item()
+            stats["entropy"] += ent.item()
+            stats["kl"] += kl.mean().item()
+            stats["clip_frac"] += float(((ratio - 1).abs() > cfg.clip).float().mean())
+            count += 1
+    stats = {k: v if k == "labelled_frac" else v / max(count, 1) for k, v in stats.items()}
+    if cfg.objective == "kl" and train_actor:
+        beta = adapt_beta(beta, stats["kl"], cfg.kl_target)
+    stats["beta"] = beta
+    return stats, beta

@@ -1,0 +1,54 @@
+"""The privileged observation of an asymmetric critic: what the simulator knows and no sensor
+tells, for the value function only (the actor keeps the paper's observation).
+
+Per robot, float32 (``PRIVILEGED_DIM``): the goal and the velocity normalized as in the actor's
+observation (``crowdsteer.learn.observation``); the normalized lidar min-pooled to ``BEAMS``
+sectors; and the ``AGENTS`` nearest other agents (walkers and robots) within ``RANGE_M``:
+position in the robot frame B (/5 m), velocity in B (/1.5 m/s) and a presence flag, nearest
+first, zeros where there are fewer. An MLP over these costs a fraction of the sensor CNNs,
+which the PPO update then runs only for the actor.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from crowdsteer.learn.observation import (
+    goal_in_robot_frame,
+    normalize_goal,
+    normalize_lidar,
+    normalize_velocity,
+)
+from crowdsteer.world.robots import RobotLimits
+
+BEAMS = 64
+AGENTS = 6
+RANGE_M = 8.0
+PRIVILEGED_DIM = 2 + 2 + BEAMS + 5 * AGENTS
+
+
+def privileged_features(
+    state: np.ndarray, target: np.ndarray, ranges: np.ndarray, others: np.ndarray,
+    v_max: float, w_max: float, max_range_m: float,
+) -> np.ndarray:  # fmt: skip
+    """``state`` (x, y, yaw, v, w) in W; ``target`` (2,) in W; ``ranges`` (num_beams,) m;
+    ``others`` (N, 4): x, y, vx, vy in W of the other agents present."""
+    x, y, yaw = (float(s) for s in state[:3])
+    c, s = np.cos(yaw), np.sin(yaw)
+    rot = np.array([[c, s], [-s, c]])  # W -> B
+    goal = normalize_goal(goal_in_robot_frame(state, target))
+    vel = normalize_velocity(state, RobotLimits(v_max=v_max, w_max=w_max))
+    sectors = np.array_split(normalize_lidar(ranges, max_range_m), BEAMS)
+    lidar = np.array([sec.min() for sec in sectors])
+    agents = np.zeros((AGENTS, 5))
+    if len(others):
+        o = np.asarray(others, float)
+        rel = (o[:, :2] - [x, y]) @ rot.T
+        d = np.linalg.norm(rel, axis=1)
+        near = np.argsort(d)[:AGENTS]
+        near = near[d[near] <= RANGE_M]
+        agents[: len(near), :2] = rel[near] / 5.0
+        agents[: len(near), 2:4] = o[near, 2:4] @ rot.T / 1.5
+        agents[: len(near), 4] = 1.0
+    out = np.concatenate([goal, vel, lidar, agents.ravel()])
+    return np.clip(np.nan_to_num(out), -10.0, 10.0).astype(np.float32)

@@ -1,0 +1,66 @@
+"""What rollout workers and expert demonstrations share: the task a worker is given, its seed,
+and the packing of collected samples (compact observations, flat arrays)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+import torch
+
+from crowdsteer.learn.observation import DEPTH_LEVELS
+
+if TYPE_CHECKING:
+    from crowdsteer.learn.teacher import TeacherConfig
+
+SEED_STRIDE = 1_000_003
+
+
+@dataclass(frozen=True)
+class WorkerTask:
+    """What one worker must do in one iteration."""
+
+    iteration: int
+    worker: int
+    steps: int  # samples to collect (robot-steps)
+    seed: int
+    gamma: float
+    gae_lambda: float
+    kind: str = "ppo"  # "ppo": policy samples; "demo": expert (DWA) labels (DART / DAgger)
+    action_noise: float = 0.3  # demo: executed = expert + noise (fraction of limits); labels clean
+    expert_prob: float = 1.0  # demo: chance a robot-step executes the expert, else the policy
+    expert: str = "dwa"  # demo: "dwa", "teacher" (crowdsteer/learn/teacher.py) or "mixed"
+    teacher: TeacherConfig | None = None  # demo: the teacher's settings (None: its defaults)
+    label_every: int = 0  # ppo: every k-th step of an episode also gets the teacher's label
+
+
+def task_seed(task: WorkerTask) -> int:
+    return (task.seed * 7919 + task.iteration * SEED_STRIDE + task.worker * 104_729) % (2**31 - 1)
+
+
+def stack_obs(obs_list: list[dict[str, np.ndarray]], keys) -> dict[str, torch.Tensor]:
+    return {k: torch.from_numpy(np.stack([o[k] for o in obs_list])) for k in keys}
+
+
+def _compact(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Depth as uint8 levels (lossless: observations are quantized to 1/255 already)."""
+    if "depth" not in obs:
+        return obs
+    out = dict(obs)
+    out["depth"] = np.round(obs["depth"] * DEPTH_LEVELS).astype(np.uint8)
+    return out
+
+
+def _pack(out: dict, keys) -> dict:
+    n = len(out["actions"])
+    obs = {k: np.stack([o[k] for o in out["obs"]]) for k in keys} if n else {}
+    return {
+        "obs": obs,
+        "actions": np.array(out["actions"], np.float32).reshape(n, 2),
+        "log_probs": np.array(out["log_probs"], np.float32),
+        "means": np.array(out["means"], np.float32).reshape(n, 2),
+        "advantages": np.array(out["advantages"], np.float32),
+        "returns": np.array(out["returns"], np.float32),
+        "expert": np.array(out.get("expert") or np.full((n, 2), np.nan), np.float32).reshape(n, 2),
+    }

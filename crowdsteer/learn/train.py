@@ -1,0 +1,600 @@
+"""``crowdsteer train``: PPO through the curriculum stages of a training config.
+
+Per iteration: every worker collects ``steps_per_iteration / workers`` samples from its scenes
+(all robots of a scene are separate trajectory streams driven by the same policy), the learner
+runs ``ppo_update`` over all of them, then logs and (every ``checkpoint_every`` iterations and at
+each stage's end) writes ``OUT/checkpoints/latest.pt`` atomically. ``--resume`` reloads it and
+continues with the identical next iteration (see the determinism note in rollout.py).
+
+Writes into OUT: ``checkpoints/latest.pt``, ``checkpoints/stage{k}-{name}.pt`` (the weights at
+each stage's end; the next stage starts from them), ``tensorboard/``, ``metrics.csv`` and
+``reward_curve.png`` (mean episode return per iteration and stage, like the paper's Figure 6).
+"""
+
+from __future__ import annotations
+
+import csv
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from crowdsteer.learn.checkpoint import (
+    CheckpointError,
+    copy_atomic,
+    load_checkpoint,
+    load_policy,
+    load_tensors,
+    remove_stale_temps,
+    save_checkpoint,
+)
+from crowdsteer.learn.env import EnvConfig
+from crowdsteer.learn.imitation import LabelBuffer
+from crowdsteer.learn.networks import make_network
+from crowdsteer.learn.ppo import Batch, ppo_update
+from crowdsteer.learn.privileged import PRIVILEGED_DIM
+from crowdsteer.learn.reward import TERMS
+from crowdsteer.learn.rollout import WorkerTask
+from crowdsteer.learn.train_config import TrainConfig, config_from_dict
+from crowdsteer.learn.workers import make_pool
+from crowdsteer.world.scenario import load_scenario
+
+OUTCOMES = ("goal", "collision", "timeout")
+
+
+def merge_results(results: list[dict]) -> Batch:
+    parts = [r for r in results if len(r["actions"])]
+    keys = parts[0]["obs"].keys()
+
+    def cat(name):
+        return torch.from_numpy(np.concatenate([r[name] for r in parts]))
+
+    obs = {k: torch.from_numpy(np.concatenate([r["obs"][k] for r in parts])) for k in keys}
+    expert = cat("expert") if all("expert" in r for r in parts) else None
+    return Batch(
+        obs, cat("actions"), cat("log_probs"), cat("means"), cat("advantages"), cat("returns"),
+        expert,
+    )  # fmt: skip
+
+
+def episode_stats(episodes: list[dict]) -> dict[str, float]:
+    """Means over the episodes that ended inside one iteration (NaN when none did)."""
+    n = len(episodes)
+    out: dict[str, float] = {"episodes": float(n)}
+    for o in OUTCOMES:
+        out[f"{o}_rate"] = sum(e["outcome"] == o for e in episodes) / n if n else float("nan")
+    for k in ("return", "length", *TERMS):
+        out[f"ep_{k}"] = float(np.mean([e[k] for e in episodes])) if n else float("nan")
+    return out
+
+
+def write_reward_curve(history: list[dict], path: Path, title: str) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
+    stages = sorted({h["stage"] for h in history})
+    for s in stages:
+        rows = [h for h in history if h["stage"] == s and np.isfinite(h["ep_return"])]
+        if rows:
+            ax.plot(
+                [h["iteration"] for h in rows],
+                [h["ep_return"] for h in rows],
+                label=f"stage {s}: {rows[0]['stage_name']}",
+            )
+    ax.set_xlabel("iteration")
+    ax.set_ylabel("mean episode return")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+class Trainer:
+    """Owns the model, optimizer, counters and outputs of one training run."""
+
+    def __init__(self, cfg: TrainConfig, out: Path, resume: bool = False, quiet: bool = False):
+        self.cfg, self.out, self.quiet = cfg, Path(out), quiet
+        self.ckpt_dir = self.out / "checkpoints"
+        self.latest = self.ckpt_dir / "latest.pt"
+        torch.manual_seed(cfg.seed)
+        first = _first_scenario(cfg)
+        ls, ds, lim = first.sensors.lidar, first.sensors.depth, first.limits
+        self.privileged = cfg.ppo.critic == "privileged"
+        self.net_info = {
+            "num_beams": ls.num_beams,
+            "depth_shape": [ds.height, ds.width],
+            "v_max": lim.v_max,
+            "w_max": lim.w_max,
+            "privileged_dim": PRIVILEGED_DIM if self.privileged else 0,
+        }
+        self.model = make_network(
+            cfg.method,
+            num_beams=ls.num_beams,
+            depth_shape=(ds.height, ds.width),
+            v_max=lim.v_max,
+            w_max=lim.w_max,
+            privileged_dim=self.net_info["privileged_dim"],
+        )
+        self.optimizer = torch.optim.Adam(self.model.parameters(), lr=cfg.ppo.lr)
+        self.beta = cfg.ppo.beta_init
+        self.counters = {"stage": 0, "stage_iteration": 0, "iteration": 0, "env_steps": 0}
+        self.history: list[dict] = []
+        self.worker_restarts = 0
+        self._restarts_before = 0
+        self.demos: tuple[dict, torch.Tensor] | None = None  # kept for ppo.bc_coef > 0
+        self.demos_path = self.ckpt_dir / "demos.pt"
+        self.pretrain_info: dict = {}  # per cloning/DAgger round: samples, goal rate, losses
+        self.validation: list[dict] = []  # one row per validation run
+        self.labels_path = self.ckpt_dir / "labels.pt"
+        self.labels = LabelBuffer(cfg.ppo.label_buffer) if cfg.ppo.label_buffer else None
+        if resume:
+            self._resume()
+        elif cfg.init_checkpoint:
+            init = load_policy(cfg.init_checkpoint, cfg.method)
+            if init.privileged_dim == self.model.privileged_dim:
+                self.model.load_state_dict(init.state_dict())
+            else:  # another kind of critic: the actor is taken, the critic starts fresh
+                self._load_actor(init.state_dict())
+
+    def _load_actor(self, state: dict) -> None:
+        """Load every weight of ``state`` but the critic's (which is another kind of critic)."""
+        actor = {k: v for k, v in state.items() if not k.startswith(("critic.", "value_head."))}
+        missing, unexpected = self.model.load_state_dict(actor, strict=False)
+        stray = [k for k in missing if not k.startswith(("critic.", "value_head."))]
+        if stray or unexpected:
+            raise RuntimeError(f"actor weights missing {stray[:3]}, unexpected {unexpected[:3]}")
+
+    # -- checkpoints --------------------------------------------------------------------------
+    def payload(self) -> dict:
+        return {
+            "method": self.cfg.method,
+            "net": self.net_info,
+            "model": self.model.state_dict(),
+            "optimizer": self.optimizer.state_dict(),
+            "beta": self.beta,
+            "counters": dict(self.counters),
+            "config": self.cfg.to_dict(),
+            "history": self.history,
+            "torch_rng": torch.get_rng_state(),
+            "worker_restarts": self.worker_restarts,
+            "pretrain_info": self.pretrain_info,
+            "validation": self.validation,
+        }
+
+    def _resume(self) -> None:
+        data = load_checkpoint(self.latest)
+        if data["method"] != self.cfg.method:
+            raise CheckpointError(
+                self.latest,
+                f"holds a '{data['method']}' run, the config trains '{self.cfg.method}'",
+            )
+        stored = config_from_dict(data["config"])
+        if [s.name for s in stored.stages] != [s.name for s in self.cfg.stages]:
+            raise CheckpointError(self.latest, "its stages differ from the config's")
+        stored_dim = int(data.get("net", {}).get("privileged_dim", 0))
+        switch = stored_dim != self.model.privileged_dim
+        try:
+            if switch:  # the config changed the critic: keep the actor, fit a fresh critic
+                self._load_actor(data["model"])
+            else:
+                self.model.load_state_dict(data["model"])
+                self.optimizer.load_state_dict(data["optimizer"])
+        except (RuntimeError, ValueError, KeyError) as exc:
+            raise CheckpointError(self.latest, f"does not fit this network: {exc}") from exc
+        self.beta = float(data["beta"])
+        self.counters = dict(data["counters"])
+        if switch:  # like after cloning: critic-only iterations before the actor moves again
+            self.counters["critic_only_until"] = (
+                self.counters["iteration"] + self.cfg.pretrain.value_iterations
+            )
+            if not self.quiet:
+                print(f"{self.latest.name}: critic changed to {self.cfg.ppo.critic!r}; actor kept, "
+                      f"critic and optimizer start fresh")  # fmt: skip
+        self.history = list(data["history"])
+        self.worker_restarts = int(data.get("worker_restarts", 0))
+        self.pretrain_info = dict(data.get("pretrain_info", {}))
+        self.validation = list(data.get("validation", []))
+        if self.labels is not None:
+            if self.labels_path.is_file():
+                self.labels = LabelBuffer.from_state(
+                    load_tensors(self.labels_path), self.cfg.ppo.label_buffer
+                )
+            elif not self.quiet:  # a fresh checkout: the bulky aggregate is not committed
+                print(f"no {self.labels_path.name}: the label buffer starts empty")
+        torch.set_rng_state(data["torch_rng"])
+        if self.cfg.ppo.bc_coef > 0 and self.counters.get("pretrained"):
+            d = load_tensors(self.demos_path)
+            self.demos = (d["obs"], d["actions"])
+
+    def save(self, stage_end: str | None = None) -> None:
+        if self.labels is not None:  # first, so that latest.pt never runs ahead of it
+            save_checkpoint(self.labels_path, self.labels.state())
+        save_checkpoint(self.latest, self.payload())
+        if stage_end is not None:
+            copy_atomic(self.latest, self.ckpt_dir / f"{stage_end}.pt")
+        if self.history:  # the tables and the curve stay current for a long, watched run
+            self._write_tables()
+
+    # -- one iteration ------------------------------------------------------------------------
+    def iteration(self, pool, stage_idx: int) -> dict:
+        cfg, stage = self.cfg, self.cfg.stages[stage_idx]
+        nw = max(1, pool.num_workers)
+        per = -(-stage.steps_per_iteration // nw)
+        it = self.counters["iteration"]
+        tasks = [
+            WorkerTask(it, w, per, cfg.seed, cfg.ppo.gamma, cfg.ppo.gae_lambda,
+                       teacher=teacher_config(cfg) if cfg.ppo.label_every else None,
+                       label_every=cfg.ppo.label_every)
+            for w in range(nw)
+        ]  # fmt: skip
+        state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}
+        t0 = time.perf_counter()
+        results = pool.run(state, tasks)
+        t1 = time.perf_counter()
+        batch = merge_results(results)
+        gen = torch.Generator().manual_seed(cfg.seed * 1_000_003 + it)
+        pre = cfg.pretrain
+        critic_only = (pre.steps > 0 and it < pre.value_iterations) or it < self.counters.get(
+            "critic_only_until", 0
+        )
+        use_bc = self.demos is not None and not critic_only
+        bc_weight = cfg.ppo.bc_coef * cfg.ppo.bc_decay**it if use_bc else 0.0
+        label_weight = cfg.ppo.label_coef * cfg.ppo.label_decay**it if cfg.ppo.label_every else 0.0
+        buffer = None
+        if self.labels is not None and batch.expert is not None:
+            lab = torch.isfinite(batch.expert).all(dim=1)
+            # the actor's inputs only: imitation never reads a privileged critic's key
+            self.labels.add(
+                {k: batch.obs[k][lab] for k in self.model.input_keys}, batch.expert[lab]
+            )
+            buffer = self.labels.view()
+        self.model.train()
+        stats, self.beta = ppo_update(
+            self.model, self.optimizer, batch, cfg.ppo, self.beta, gen,
+            train_actor=not critic_only, demos=self.demos, bc_weight=bc_weight,
+            label_weight=label_weight, label_buffer=buffer,
+        )  # fmt: skip
+        stats["label_buffer"] = float(len(self.labels)) if self.labels is not None else 0.0
+        stats["bc_weight"] = bc_weight
+        stats["label_weight"] = label_weight
+        self.model.eval()
+        t2 = time.perf_counter()
+        n = len(batch)
+        self.counters["iteration"] += 1
+        self.counters["stage_iteration"] += 1
+        self.counters["env_steps"] += n
+        self.worker_restarts = getattr(pool, "restarts", 0) + self._restarts_before
+        episodes = [e for r in results for e in r["episodes"]]
+        row = {
+            "stage": stage_idx,
+            "stage_name": stage.name,
+            "iteration": it,
+            "env_steps": self.counters["env_steps"],
+            **episode_stats(episodes),
+            **stats,
+            "log_std_v": self.model.log_std[0].item(),
+            "log_std_w": self.model.log_std[1].item(),
+            "rollout_s": t1 - t0,
+            "update_s": t2 - t1,
+            "rollout_steps_per_s": n / max(t1 - t0, 1e-9),
+            "env_steps_per_s": n / max(t2 - t0, 1e-9),
+            "worker_restarts": self.worker_restarts,
+        }
+        self.history.append(row)
+        return row
+
+    # -- the run ------------------------------------------------------------------------------
+    def run(self, stop_after: int | None = None) -> dict:
+        """Train to the end of the last stage, or stop (checkpointed) after ``stop_after``
+        iterations of this call — for splitting a long run into pieces."""
+        from torch.utils.tensorboard import SummaryWriter
+        from tqdm import tqdm
+
+        cfg = self.cfg
+        self.out.mkdir(parents=True, exist_ok=True)
+        for p in remove_stale_temps(self.ckpt_dir):  # left by a kill in the middle of a write
+            if not self.quiet:
+                print(f"removed a partial checkpoint write: {p.name}")
+        writer = SummaryWriter(str(self.out / "tensorboard"), purge_step=self.counters["iteration"])
+        bar = tqdm(
+            total=cfg.total_iterations,
+            initial=self.counters["iteration"],
+            desc=cfg.method,
+            unit="it",
+            disable=self.quiet,
+        )
+        spec = make_network(cfg.method).spec
+        done_here = 0
+        try:
+            if cfg.pretrain.steps > 0 and not self.counters.get("pretrained"):
+                self._pretrain(spec, writer)
+            while self.counters["stage"] < len(cfg.stages):
+                k = self.counters["stage"]
+                stage = cfg.stages[k]
+                if self.counters["stage_iteration"] >= stage.iterations:
+                    self._next_stage(k)
+                    continue
+                block = self._block(stage)
+                env_cfgs = [
+                    EnvConfig(
+                        s,
+                        lidar=spec.lidar,
+                        depth=spec.depth,
+                        reward=cfg.reward,
+                        privileged=self.privileged,
+                    )
+                    for s in [*stage.scenarios, *self._generated_scenes(k, stage)]
+                ]
+                pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
+                self._restarts_before = self.worker_restarts
+                try:
+                    while self.counters["stage_iteration"] < stage.iterations:
+                        if stop_after is not None and done_here >= stop_after:
+                            break
+                        if self._block(stage) != block:
+                            break  # the next block of generated scenes: a new pool
+                        row = self.iteration(pool, k)
+                        done_here += 1
+                        self._log(writer, row)
+                        bar.update(1)
+                        bar.set_postfix(
+                            stage=stage.name,
+                            ret=f"{row['ep_return']:.1f}",
+                            succ=f"{row['goal_rate']:.2f}",
+                            sps=f"{row['env_steps_per_s']:.0f}",
+                        )
+                        done = self.counters["stage_iteration"] >= stage.iterations
+                        if done or self.counters["iteration"] % cfg.checkpoint_every == 0:
+                            self.save(f"stage{k}-{stage.name}" if done else None)
+                        if self._validation_due():
+                            self.validate(writer)
+                finally:
+                    pool.close()
+                if self.counters["stage_iteration"] < stage.iterations:
+                    if stop_after is not None and done_here >= stop_after:
+                        self.save()  # stopped early (stop_after): resume continues from here
+                        break
+                    continue
+                self._next_stage(k)
+        finally:
+            bar.close()
+            writer.close()
+            if self.history:
+                self._write_tables()
+        return self.history[-1] if self.history else {}
+
+    def _pretrain(self, spec, writer) -> None:
+        """Behaviour cloning of DWA, then optional DAgger rounds (see learn/imitation.py).
+
+        The aggregate and the weights are checkpointed after the cloning and after every round,
+        so a killed run resumes at the next round (``counters["dagger_round"]``)."""
+        from crowdsteer.learn.imitation import behaviour_cloning
+
+        cfg, pre = self.cfg, self.cfg.pretrain
+        scenarios = pre.scenarios or [
+            *cfg.stages[0].scenarios,
+            *self._generated_scenes(0, cfg.stages[0]),
+        ]
+        # The teacher passes walkers closer than r_c's 0.3 m (contact is the test's collision):
+        # its episodes run on to the monitor's outcome so its samples cover the whole pass.
+        env_cfgs = [
+            EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=cfg.reward,
+                      terminate_on_r_c=pre.expert == "dwa", privileged=self.privileged)
+            for s in scenarios
+        ]  # fmt: skip
+        teacher = teacher_config(cfg)
+        t0 = time.perf_counter()
+        info = dict(self.pretrain_info)
+        pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
+        try:
+            nw = max(1, pool.num_workers)
+            rnd = self.counters.get("dagger_round", -1)  # -1: the first cloning is still to do
+            data = None if rnd < 0 else load_tensors(self.demos_path)
+            while rnd < pre.dagger_rounds:
+                steps = pre.steps if rnd < 0 else pre.dagger_steps
+                prob = 1.0 if rnd < 0 else pre.dagger_beta ** (rnd + 1)
+                tasks = [
+                    WorkerTask(-1 - (rnd + 1), w, -(-steps // nw), cfg.seed, cfg.ppo.gamma,
+                               cfg.ppo.gae_lambda, kind="demo", action_noise=pre.action_noise,
+                               expert_prob=prob, expert=pre.expert,
+                               teacher=teacher)
+                    for w in range(nw)
+                ]  # fmt: skip
+                state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}
+                results = pool.run(state, tasks)
+                batch = merge_results(results)
+                if data is None:
+                    data = {"obs": batch.obs, "actions": batch.actions}
+                else:
+                    data = {
+                        "obs": {k: torch.cat([data["obs"][k], batch.obs[k]]) for k in batch.obs},
+                        "actions": torch.cat([data["actions"], batch.actions]),
+                    }
+                epochs = pre.epochs if rnd < 0 else pre.dagger_epochs
+                losses = behaviour_cloning(
+                    self.model, data["obs"], data["actions"], epochs, pre.lr, pre.minibatch,
+                    cfg.seed + rnd + 1, cfg.ppo.bc_space,
+                )  # fmt: skip
+                episodes = [e for r in results for e in r["episodes"]]
+                goal = sum(e["outcome"] == "goal" for e in episodes) / max(len(episodes), 1)
+                name = "bc" if rnd < 0 else f"dagger{rnd + 1}"
+                for e, loss in enumerate(losses):
+                    writer.add_scalar(f"pretrain/{name}_loss", loss, e)
+                writer.add_scalar("pretrain/goal_rate", goal, rnd + 1)
+                info[name] = {
+                    "samples": len(batch),
+                    "expert_prob": prob,
+                    "goal_rate": goal,
+                    "episodes": len(episodes),
+                    "loss_first_last": [losses[0], losses[-1]],
+                }
+                info["seconds"] = info.get("seconds", 0.0) + time.perf_counter() - t0
+                t0 = time.perf_counter()
+                rnd += 1
+                self.counters["dagger_round"] = rnd
+                self.counters["pretrain_samples"] = int(data["actions"].shape[0])
+                self.pretrain_info = info
+                save_checkpoint(self.demos_path, data)
+                self.save()
+                if not self.quiet:
+                    print(f"pretrain {name}: {info[name]}")
+        finally:
+            pool.close()
+        with torch.no_grad():
+            self.model.log_std.fill_(pre.log_std)
+        if cfg.ppo.bc_coef > 0:  # the demonstrations stay in use during PPO; kept for --resume
+            self.demos = (data["obs"], data["actions"])
+        else:
+            self.demos_path.unlink(missing_ok=True)
+        self.counters["pretrained"] = 1
+        self.save()
+        copy_atomic(self.latest, self.ckpt_dir / "pretrained.pt")
+
+    # -- generated scenes and validation -------------------------------------------------------
+    def _block(self, stage) -> int:
+        g = stage.generated
+        return self.counters["stage_iteration"] // g.refresh_every if g and g.refresh_every else 0
+
+    def _generated_scenes(self, k: int, stage) -> list[str]:
+        """Scenario files of the stage's current block of generated scenes (written into
+        ``OUT/scenes/`` once; the same seeds always give the same files)."""
+        from crowdsteer.world.procgen import PRESETS, generate
+
+        g = stage.generated
+        if g is None:
+            return []
+        folder = self.out / "scenes" / f"stage{k}-block{self._block(stage)}"
+        paths = []
+        for seed in g.seeds(self.counters["stage_iteration"]):
+            name = f"gen-{g.preset}-{seed}"
+            path = folder / f"{name}.yaml"
+            if not path.is_file():
+                path = generate(seed, PRESETS[g.preset], name=name).write(folder)
+            paths.append(str(path))
+        return paths
+
+    def _validation_due(self) -> bool:
+        every = self.cfg.validation.every
+        return bool(every) and self.counters["iteration"] % every == 0
+
+    def validate(self, writer=None) -> dict:
+        """Evaluate the current weights on the validation scenes; keeps ``best.pt``."""
+        from crowdsteer.evaluation.evaluate import evaluate
+
+        v, it = self.cfg.validation, self.counters["iteration"]
+        self.save()
+        snap = self.ckpt_dir / f"val-{it:06d}.pt"
+        copy_atomic(self.latest, snap)
+        t0 = time.perf_counter()
+        summary = evaluate(
+            [f"policy:{snap}"], list(v.scenarios), v.episodes, v.seed,
+            self.out / "validation" / f"it{it:06d}", workers=max(1, self.cfg.workers),
+            replays=False, progress=False,
+        )  # fmt: skip
+        per = {s: summary[f"policy:{snap}"][s]["success_rate"]["mean"] for s in v.scenarios}
+        cats: dict[str, list[float]] = {}
+        for s, x in per.items():
+            cats.setdefault(s.rsplit("-", 1)[0] if s.startswith("val-") else s, []).append(x)
+        row = {
+            "iteration": it,
+            "env_steps": self.counters["env_steps"],
+            "episodes": v.episodes,
+            "success": float(np.mean(list(per.values()))),
+            **{f"success/{c}": float(np.mean(xs)) for c, xs in sorted(cats.items())},
+            "seconds": time.perf_counter() - t0,
+        }
+        self.validation.append(row)
+        best = max((r["success"] for r in self.validation[:-1]), default=-1.0)
+        if row["success"] > best:
+            copy_atomic(snap, self.ckpt_dir / "best.pt")
+            self.counters["best_validation_iteration"] = it
+        snap.unlink(missing_ok=True)
+        self.save()
+        if writer is not None:
+            for key, value in row.items():
+                if key.startswith("success"):
+                    writer.add_scalar(f"validation/{key}", value, it)
+            writer.flush()
+        if not self.quiet:
+            print(f"validation at iteration {it}: {row}")
+        return row
+
+    def _next_stage(self, k: int) -> None:
+        self.counters["stage"] = k + 1
+        self.counters["stage_iteration"] = 0
+        self.save()
+
+    def _log(self, writer, row: dict) -> None:
+        step = row["iteration"]
+        for key, value in row.items():
+            if isinstance(value, float | int) and key not in ("stage", "iteration"):
+                if np.isfinite(value):
+                    writer.add_scalar(_tb_name(key), value, step)
+        writer.flush()
+
+    def _write_tables(self) -> None:
+        keys = list(self.history[0].keys())
+        with open(self.out / "metrics.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=keys)
+            w.writeheader()
+            for h in self.history:
+                w.writerow({k: h.get(k) for k in keys})
+        write_reward_curve(self.history, self.out / "reward_curve.png", f"{self.cfg.method} PPO")
+        if self.validation:
+            keys = sorted(
+                {k for r in self.validation for k in r}, key=lambda k: (k != "iteration", k)
+            )
+            with open(self.out / "validation.csv", "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=keys)
+                w.writeheader()
+                w.writerows(self.validation)
+
+
+def _first_scenario(cfg: TrainConfig):
+    """The scene whose sensors and limits size the network: the first stage's first scenario,
+    or its first generated scene."""
+    import tempfile
+
+    from crowdsteer.world.procgen import PRESETS, generate
+
+    stage = cfg.stages[0]
+    if stage.scenarios:
+        return load_scenario(stage.scenarios[0])
+    g = stage.generated
+    with tempfile.TemporaryDirectory() as tmp:
+        return load_scenario(generate(g.seed, PRESETS[g.preset], name="first").write(tmp))
+
+
+def teacher_config(cfg: TrainConfig):
+    """The teacher's settings from a config's ``pretrain`` block (demonstrations and labels)."""
+    from crowdsteer.learn.teacher import TeacherConfig
+
+    pre = cfg.pretrain
+    return TeacherConfig(
+        ped_margin_m=pre.teacher_margin_m, wall_margin_m=pre.teacher_wall_margin_m,
+        sensed_only=pre.teacher_sensed_only, constant_velocity=pre.teacher_constant_velocity,
+        turn_change_weight=pre.teacher_turn_change_weight,
+    )  # fmt: skip
+
+
+PPO_STATS = ("policy_loss", "value_loss", "entropy", "kl", "beta", "clip_frac", "bc_loss",
+             "bc_weight", "log_std_v", "log_std_w", "label_loss", "label_weight", "label_buffer",
+             "labelled_frac")  # fmt: skip
+
+
+def _tb_name(key: str) -> str:
+    if key.startswith("ep_r_"):
+        return f"reward_terms/{key[3:]}"
+    if key.startswith("ep_") or key.endswith("_rate") or key == "episodes":
+        return f"episode/{key}"
+    if key in PPO_STATS:
+        return f"ppo/{key}"
+    return f"speed/{key}"

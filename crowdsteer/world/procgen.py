@@ -1,0 +1,521 @@
+"""Procedural scenes for training and validation: seeded, typed generation of worlds and crowds.
+
+A scene is a Manhattan route of 1-4 corridor legs (0-3 sharp turns), 1.2-6 m wide, some legs
+widened into rooms, with side branches (T- and X-junctions whose corners hide walkers), pinch
+points (a partition or a mid-corridor pillar leaving 0.7-1.2 m gaps), boxes and standing people,
+and a crowd drawn from patterns: oncoming ranks, single files keeping to one side, pairs, cross
+flows out of the branches, overtaking walkers and scattered walkers, at 0.5-1.5 m/s, robot-blind
+unless a configurable share of groups is robot-aware. The same seed gives the same scene; no
+layout of the Table 1 scenes is copied (their corridors have fixed widths and turn sequences,
+these are drawn).
+
+Frames: world frame W, metres. The robot starts at the origin facing +x; the walls are the
+boundary band of the union of the route's rectangles (0.2 m thick), decomposed into boxes.
+
+    python -m crowdsteer.world.procgen --preset train --seed 0 --count 4 --out scenes/
+
+The validation suite (crowdsteer/scenarios/val-*.yaml, worlds in sdf/worlds/) was written with
+``--preset P --seed 1000000 --count 3 --prefix val-P --out crowdsteer/scenarios
+--worlds sdf/worlds`` for each preset but ``train``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from crowdsteer.world.sdf_boxes import world_sdf
+
+CELL_M = 0.1  # raster of the free space the walls are cut from
+WALL_M = 0.2
+PATTERNS = ("rank", "file", "pairs", "cross", "overtake", "scatter")
+
+
+@dataclass(frozen=True)
+class GenConfig:
+    """Ranges the generator draws from (inclusive, uniform)."""
+
+    width_m: tuple[float, float] = (1.2, 6.0)
+    leg_length_m: tuple[float, float] = (5.0, 12.0)
+    turns: tuple[int, int] = (0, 3)
+    room_prob: float = 0.15  # a leg is a room (widened to 5-8 m)
+    branch_prob: float = 0.5  # a leg gets a side branch (T) or two (X)
+    pinch_prob: float = 0.4
+    pinch_gap_m: tuple[float, float] = (0.7, 1.2)
+    boxes: tuple[int, int] = (0, 2)
+    standing: tuple[int, int] = (0, 3)
+    groups: tuple[int, int] = (1, 4)
+    speed_m_s: tuple[float, float] = (0.5, 1.5)
+    robot_aware_share: float = 0.0  # probability that a group yields to the robot
+    patterns: tuple[str, ...] = PATTERNS
+
+    def __post_init__(self) -> None:
+        unknown = set(self.patterns) - set(PATTERNS)
+        if unknown:
+            raise ValueError(f"GenConfig.patterns: unknown {sorted(unknown)}; known: {PATTERNS}")
+        for name in ("width_m", "leg_length_m", "turns", "pinch_gap_m", "boxes", "standing",
+                     "groups", "speed_m_s"):  # fmt: skip
+            lo, hi = getattr(self, name)
+            if lo > hi or lo < 0:
+                raise ValueError(f"GenConfig.{name}: range ({lo}, {hi}) out of order or < 0")
+        if self.pinch_gap_m[0] < 0.6:
+            raise ValueError("GenConfig.pinch_gap_m: gaps under 0.6 m stop a Turtlebot")
+        if not 0.0 <= self.robot_aware_share <= 1.0:
+            raise ValueError("GenConfig.robot_aware_share: must be in [0, 1]")
+
+
+# Validation categories, after the kinds of test scene (never their layouts). Validation scenes
+# use generator seeds from VALIDATION_SEED up; training draws below it.
+VALIDATION_SEED = 1_000_000
+PRESETS: dict[str, GenConfig] = {
+    "train": GenConfig(),
+    "narrow": GenConfig(width_m=(1.6, 2.6), turns=(0, 1), room_prob=0.0, branch_prob=0.0,
+                        pinch_prob=0.0, boxes=(0, 0), standing=(0, 0), groups=(2, 3),
+                        patterns=("file", "pairs")),
+    "occluded": GenConfig(width_m=(1.8, 2.6), turns=(2, 3), room_prob=0.0, branch_prob=0.8,
+                          pinch_prob=0.7, groups=(2, 4), patterns=("file", "cross", "scatter")),
+    "dense": GenConfig(width_m=(4.5, 6.0), leg_length_m=(12.0, 16.0), turns=(0, 0),
+                       room_prob=0.0, branch_prob=0.0,
+                       pinch_prob=0.0, boxes=(0, 0), groups=(3, 5),
+                       patterns=("rank", "pairs", "scatter", "overtake")),
+    "static": GenConfig(width_m=(2.0, 3.0), turns=(0, 1), branch_prob=0.0, pinch_prob=1.0,
+                        pinch_gap_m=(0.65, 0.8), boxes=(1, 3), standing=(0, 0), groups=(0, 0)),
+}  # fmt: skip
+
+
+@dataclass
+class Leg:
+    start: np.ndarray  # (2,) centre-line point where the leg begins
+    heading: np.ndarray  # (2,) unit, axis-aligned
+    length: float
+    width: float
+
+    @property
+    def end(self) -> np.ndarray:
+        return self.start + self.heading * self.length
+
+    @property
+    def left(self) -> np.ndarray:
+        return np.array([-self.heading[1], self.heading[0]])
+
+    def rect(self, back: float = 0.0, ahead: float = 0.0) -> tuple[float, float, float, float]:
+        """Bounds (x0, x1, y0, y1) of the leg, extended ``back`` and ``ahead`` along it."""
+        a = self.start - self.heading * back + self.left * self.width / 2
+        b = self.end + self.heading * ahead - self.left * self.width / 2
+        return (min(a[0], b[0]), max(a[0], b[0]), min(a[1], b[1]), max(a[1], b[1]))
+
+    def point(self, along: float, across: float) -> np.ndarray:
+        return self.start + self.heading * along + self.left * across
+
+
+def _overlap(r, s, margin: float) -> bool:
+    return not (r[1] + margin <= s[0] or s[1] + margin <= r[0] or
+                r[3] + margin <= s[2] or s[3] + margin <= r[2])  # fmt: skip
+
+
+def _route(rng: np.random.Generator, cfg: GenConfig) -> list[Leg]:
+    """Corridor legs from the origin; turns left or right without touching earlier legs."""
+    turns = int(rng.integers(cfg.turns[0], cfg.turns[1] + 1))
+    width = float(rng.uniform(*cfg.width_m))
+    legs = [Leg(np.zeros(2), np.array([1.0, 0.0]), float(rng.uniform(*cfg.leg_length_m)), width)]
+    for _ in range(turns):
+        prev = legs[-1]
+        for _try in range(8):
+            side = 1.0 if rng.random() < 0.5 else -1.0
+            w = float(np.clip(width * rng.uniform(0.7, 1.3), *cfg.width_m))
+            leg = Leg(prev.end, side * prev.left, float(rng.uniform(*cfg.leg_length_m)), w)
+            r = leg.rect(0.0, w / 2 + 1.0)
+            if not any(_overlap(r, o.rect(2.5, o.width / 2), 1.0) for o in legs[:-1]):
+                legs.append(leg)
+                break
+        else:
+            break
+    return legs
+
+
+def _raster(rects: list[tuple], pad: float) -> tuple[np.ndarray, float, float]:
+    x0 = min(r[0] for r in rects) - pad
+    y0 = min(r[2] for r in rects) - pad
+    x1 = max(r[1] for r in rects) + pad
+    y1 = max(r[3] for r in rects) + pad
+    nx, ny = int(np.ceil((x1 - x0) / CELL_M)), int(np.ceil((y1 - y0) / CELL_M))
+    free = np.zeros((nx, ny), bool)
+    for r in rects:
+        i0, i1 = int(round((r[0] - x0) / CELL_M)), int(round((r[1] - x0) / CELL_M))
+        j0, j1 = int(round((r[2] - y0) / CELL_M)), int(round((r[3] - y0) / CELL_M))
+        free[i0:i1, j0:j1] = True
+    return free, x0, y0
+
+
+def wall_boxes(free_rects: list[tuple]) -> list[tuple]:
+    """Boxes (x0, x1, y0, y1) covering the 0.2 m band around the union of ``free_rects``."""
+    from scipy import ndimage
+
+    k = int(round(WALL_M / CELL_M))
+    free, x0, y0 = _raster(free_rects, WALL_M + CELL_M)
+    band = ndimage.binary_dilation(free, np.ones((2 * k + 1, 2 * k + 1), bool)) & ~free
+    boxes, open_runs = [], {}
+    for i in range(band.shape[0] + 1):
+        row = band[i] if i < band.shape[0] else np.zeros(band.shape[1], bool)
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], row.astype(int), [0]])))
+        runs = set(zip(edges[::2], edges[1::2], strict=True))
+        for run in list(open_runs):
+            if run not in runs:  # the run ends: emit the box it grew
+                start = open_runs.pop(run)
+                boxes.append((x0 + start * CELL_M, x0 + i * CELL_M,
+                              y0 + run[0] * CELL_M, y0 + run[1] * CELL_M))  # fmt: skip
+        for run in runs:
+            open_runs.setdefault(run, i)
+    return [tuple(round(v, 3) for v in b) for b in boxes]
+
+
+@dataclass
+class Scene:
+    """A generated scene: the scenario mapping (as a YAML file holds it) and its world's boxes."""
+
+    name: str
+    scenario: dict
+    ground: tuple[float, float, float, float]
+    boxes: list[tuple]
+
+    def write(self, folder: str | Path, worlds: str | Path | None = None) -> Path:
+        """``folder/NAME.yaml`` and its world ``worlds/NAME.sdf`` (default ``folder/worlds``,
+        where the scenario finds it; the package's sdf/worlds/ is the other place it looks);
+        returns the YAML's path."""
+        folder = Path(folder)
+        worlds = Path(worlds) if worlds is not None else folder / "worlds"
+        worlds.mkdir(parents=True, exist_ok=True)
+        folder.mkdir(parents=True, exist_ok=True)
+        sdf = world_sdf(
+            self.name.replace("-", "_"), self.ground, self.boxes, "crowdsteer.world.procgen"
+        )
+        (worlds / f"{self.name}.sdf").write_text(sdf)
+        path = folder / f"{self.name}.yaml"
+        path.write_text(yaml.safe_dump(self.scenario, sort_keys=False, width=100))
+        return path
+
+
+def _r(x) -> float | list[float]:
+    return round(float(x), 3) if np.isscalar(x) else [round(float(v), 3) for v in x]
+
+
+class _Builder:
+    def __init__(self, rng: np.random.Generator, cfg: GenConfig, legs: list[Leg]):
+        self.rng, self.cfg, self.legs = rng, cfg, legs
+        self.free = [legs[0].rect(2.5, legs[0].width / 2)]  # room behind the start
+        self.free += [leg.rect(leg.width / 2, leg.width / 2) for leg in legs[1:]]
+        self.obstacles: list[tuple] = []
+        self.groups: list[dict] = []
+        self.branches: list[tuple[int, float, float]] = []  # leg index, along, side
+
+    def u(self, lo, hi) -> float:
+        return float(self.rng.uniform(lo, hi))
+
+    # -- geometry ------------------------------------------------------------------------------
+    def rooms_and_branches(self) -> None:
+        for k, leg in enumerate(self.legs):
+            if leg.length > 6.0 and self.rng.random() < self.cfg.room_prob:
+                mid, size = self.u(3.0, leg.length - 3.0), self.u(5.0, 8.0)
+                room = Leg(leg.point(mid - size / 2, 0.0), leg.heading, size, max(size, leg.width))
+                self.free.append(room.rect())
+            if leg.length > 6.0 and self.rng.random() < self.cfg.branch_prob:
+                along = self.u(2.5, leg.length - 2.0) if k else self.u(3.5, leg.length - 2.0)
+                width = self.u(1.2, min(2.5, leg.width + 0.5))
+                sides = (1.0, -1.0) if self.rng.random() < 0.5 else (self.rng.choice([1.0, -1.0]),)
+                for side in sides:
+                    stub = Leg(leg.point(along, 0.0), side * leg.left, leg.width / 2 + self.u(2, 4),
+                               width)  # fmt: skip
+                    self.free.append(stub.rect())
+                    self.branches.append((k, along, float(side)))
+
+    def pinches_and_boxes(self) -> None:
+        for k, leg in enumerate(self.legs):
+            if leg.length < 4.0 or self.rng.random() >= self.cfg.pinch_prob:
+                continue
+            along = self.u(2.0, leg.length - 1.5) if k else self.u(3.0, leg.length - 1.5)
+            gap = self.u(*self.cfg.pinch_gap_m)
+            half = leg.width / 2
+            if leg.width > 2 * gap + 0.3 and self.rng.random() < 0.4:  # a pillar: two gaps
+                self._box(leg, along, -half + gap, half - gap, 0.3)
+            elif leg.width > gap + 0.2:  # a partition with one gap at a wall or in between
+                at = self.u(-half + gap / 2, half - gap / 2)
+                if at - gap / 2 > -half + 0.05:
+                    self._box(leg, along, -half, at - gap / 2, 0.3)
+                if at + gap / 2 < half - 0.05:
+                    self._box(leg, along, at + gap / 2, half, 0.3)
+        for _ in range(int(self.rng.integers(self.cfg.boxes[0], self.cfg.boxes[1] + 1))):
+            k = int(self.rng.integers(len(self.legs)))
+            leg = self.legs[k]
+            size = self.u(0.4, 0.8)
+            if leg.width < size + 1.0 or leg.length < 4.0:
+                continue  # a box must leave at least 1 m to pass
+            across = self.u(-leg.width / 2 + size / 2, leg.width / 2 - size / 2 - 1.0)
+            across *= self.rng.choice([1.0, -1.0])
+            along = self.u(2.0, leg.length - 1.0) if k else self.u(3.0, leg.length - 1.0)
+            self._box(leg, along, across - size / 2, across + size / 2, size)
+
+    def _box(self, leg: Leg, along: float, lo: float, hi: float, depth: float) -> None:
+        a, b = leg.point(along - depth / 2, lo), leg.point(along + depth / 2, hi)
+        self.obstacles.append((min(a[0], b[0]), max(a[0], b[0]), min(a[1], b[1]), max(a[1], b[1])))
+
+    # -- crowd ---------------------------------------------------------------------------------
+    def _path(self) -> list[np.ndarray]:
+        return [self.legs[0].start] + [leg.end for leg in self.legs]
+
+    def _lane(self, pts: list[np.ndarray], offset: float) -> list[list[float]]:
+        """Points of the polyline ``pts`` shifted ``offset`` m to its walkers' right."""
+        out = []
+        for i, p in enumerate(pts):
+            d_in = pts[i] - pts[i - 1] if i else pts[1] - pts[0]
+            d_out = pts[i + 1] - pts[i] if i + 1 < len(pts) else d_in
+            shift = np.zeros(2)
+            for d in {tuple(np.sign(d_in)), tuple(np.sign(d_out))}:
+                shift += offset * np.array([d[1], -d[0]])  # right of the walking direction
+            out.append(_r(p + shift))
+        return out
+
+    def _spawn_box(self, leg: Leg, along: tuple[float, float], across: tuple[float, float]):
+        a, b = leg.point(along[0], across[0]), leg.point(along[1], across[1])
+        return {"x": _r(sorted([a[0], b[0]])), "y": _r(sorted([a[1], b[1]]))}
+
+    def _group(self, count: int, spawn: dict, route, speed: float, **extra) -> None:
+        g = {"count": int(count), "spawn": spawn, "route": route, "speed_mean": _r(speed),
+             "speed_std": 0.1, "robot_aware": bool(self.rng.random() < self.cfg.robot_aware_share),
+             **extra}  # fmt: skip
+        self.groups.append(g)
+
+    def crowd(self) -> None:
+        n = int(self.rng.integers(self.cfg.groups[0], self.cfg.groups[1] + 1))
+        path = self._path()
+        for _ in range(n):
+            pattern = str(self.rng.choice(self.cfg.patterns))
+            getattr(self, f"_{pattern}")(path)
+        for _ in range(int(self.rng.integers(self.cfg.standing[0], self.cfg.standing[1] + 1))):
+            k = int(self.rng.integers(len(self.legs)))
+            leg = self.legs[k]
+            if leg.width < 2.0:
+                continue  # a standing person must leave room to pass
+            side = self.rng.choice([1.0, -1.0]) * (leg.width / 2 - 0.45)
+            along = self.u(1.5, leg.length) if k else self.u(3.0, leg.length)
+            p = leg.point(along, side)
+            self.groups.append({"count": 1, "behaviour": "stand",
+                                "spawn": {"x": _r(p[0]), "y": _r(p[1])}})  # fmt: skip
+
+    def _ahead(self, span: float = 3.0) -> tuple[int, Leg, float, float]:
+        """A leg and a stretch ``[lo, hi]`` (m along it) at least 3 m of route ahead of the
+        start, ``span`` long where the leg allows."""
+        k = int(self.rng.integers(len(self.legs)))
+        leg = self.legs[k]
+        first = 3.0 if k == 0 else 0.5
+        hi = self.u(min(first + span, leg.length), leg.length)
+        return k, leg, max(first, hi - span), hi
+
+    def _toward_robot(self, k: int, leg: Leg, along: float) -> list[np.ndarray]:
+        return (
+            [leg.point(along, 0.0)]
+            + [self.legs[j].start for j in range(k, -1, -1)]
+            + [self.legs[0].point(-1.5, 0.0)]
+        )
+
+    def _speed(self) -> float:
+        return self.u(*self.cfg.speed_m_s)
+
+    def _rank(self, path) -> None:
+        leg = self.legs[0]
+        if leg.length < 5.0 or leg.width < 2.0:
+            return self._file(path)
+        count = int(np.clip(round(leg.width / 0.9), 2, 6))
+        x = self.u(4.0, leg.length)
+        half = leg.width / 2 - 0.45
+        self._group(count, {"x": _r([x, x + 1.0]), "y": _r([-half, half])}, [[-1.5, 0.0]],
+                    self._speed(), layout="row", pairs=int(self.rng.integers(0, count // 2 + 1)),
+                    route_jitter_m=0.2)  # fmt: skip
+
+    def _file(self, path) -> None:
+        count = int(self.rng.integers(2, 5))
+        k, leg, lo, along = self._ahead(1.6 * count + 0.5)
+        count = int(np.clip((along - lo) // 1.6, 1, count))  # 1.5 m apart in the file
+        offset = min(0.5, leg.width / 2 - 0.4) if leg.width > 1.6 else 0.0
+        lane = self._lane(self._toward_robot(k, leg, along), offset)
+        # Walking toward the robot, their right is the leg's left.
+        spawn = self._spawn_box(leg, (lo, along), (offset - 0.05, offset + 0.05))
+        self._group(count, spawn, lane[1:], self._speed(), speed_std=0.05, spawn_spacing_m=1.5,
+                    route_jitter_m=0.05)  # fmt: skip
+
+    def _pairs(self, path) -> None:
+        k, leg, lo, along = self._ahead()
+        if leg.width < 1.8:
+            return self._file(path)
+        pts = self._toward_robot(k, leg, along)
+        half = leg.width / 2 - 0.5
+        spawn = self._spawn_box(leg, (lo, along), (-half, half))
+        count = 2 * int(self.rng.integers(1, 3))
+        self._group(count, spawn, self._lane(pts, 0.0)[1:], self._speed(), pairs=count // 2,
+                    route_jitter_m=0.3)  # fmt: skip
+
+    def _cross(self, path) -> None:
+        if not self.branches:
+            return self._scatter(path)
+        k, along, side = self.branches[int(self.rng.integers(len(self.branches)))]
+        leg = self.legs[k]
+        a = leg.point(along, side * (leg.width / 2 + 1.5))
+        b = leg.point(along, -side * (leg.width / 2 + 1.5))
+        if (k, along, -side) not in self.branches:
+            b = leg.point(along - self.u(2.0, 4.0), 0.0)  # a T: turn into the main corridor
+        eta = (sum(lg.length for lg in self.legs[:k]) + along) / 0.6  # when the robot is there
+        spawn = {
+            "x": _r(sorted([a[0] - 0.3, a[0] + 0.3])),
+            "y": _r(sorted([a[1] - 0.3, a[1] + 0.3])),
+        }
+        self._group(int(self.rng.integers(1, 4)), spawn, [_r(b)], self._speed(),
+                    start_time_s=_r([max(0.0, eta - 12.0), eta]), route_jitter_m=0.2)  # fmt: skip
+
+    def _overtake(self, path) -> None:
+        leg = self.legs[0]
+        spawn = self._spawn_box(leg, (-2.2, -1.0), (-leg.width / 2 + 0.4, leg.width / 2 - 0.4))
+        self._group(int(self.rng.integers(1, 3)), spawn, self._lane(path, 0.0)[1:],
+                    self.u(max(1.1, self.cfg.speed_m_s[0]), max(1.2, self.cfg.speed_m_s[1])),
+                    route_jitter_m=0.2, start_time_s=_r([0.0, 4.0]))  # fmt: skip
+
+    def _scatter(self, path) -> None:
+        k, leg, lo, along = self._ahead()
+        half = max(0.1, leg.width / 2 - 0.5)
+        spawn = self._spawn_box(leg, (lo, along), (-half, half))
+        toward = self.rng.random() < 0.7
+        pts = self._toward_robot(k, leg, along) if toward else [leg.point(along, 0.0)] + [
+            lg.end for lg in self.legs[k:]]  # fmt: skip
+        self._group(int(self.rng.integers(1, 5)), spawn, self._lane(pts, 0.0)[1:], self._speed(),
+                    route_jitter_m=min(0.5, half))  # fmt: skip
+
+
+def _rects(b: np.ndarray) -> np.ndarray:
+    """Boxes (x0, x1, y0, y1) as geometry.py rectangles (cx, cy, yaw, half_x, half_y)."""
+    return np.column_stack([(b[:, 0] + b[:, 1]) / 2, (b[:, 2] + b[:, 3]) / 2, np.zeros(len(b)),
+                            (b[:, 1] - b[:, 0]) / 2, (b[:, 3] - b[:, 2]) / 2])  # fmt: skip
+
+
+def passage_m(boxes: list[tuple], goal: np.ndarray) -> float:
+    """Least passage space (m) between the start (origin) and ``goal`` among ``boxes``."""
+    from crowdsteer.evaluation.lps import least_passage_space
+
+    b = np.array(boxes, float)
+    rects = _rects(b)
+    bounds = (b[:, 0].min(), b[:, 1].max(), b[:, 2].min(), b[:, 3].max())
+    return least_passage_space(rects, np.zeros((0, 3)), np.zeros(2), goal, bounds, 0.05)
+
+
+def generate(seed: int, cfg: GenConfig = GenConfig(), name: str | None = None) -> Scene:
+    """The scene of ``seed``: route, walls, obstacles and crowd (same seed, same scene)."""
+    rng = np.random.default_rng([seed, 0x5CE9E])
+    legs = _route(rng, cfg)
+    b = _Builder(rng, cfg, legs)
+    b.rooms_and_branches()
+    b.pinches_and_boxes()
+    b.crowd()
+    walls = wall_boxes(b.free)
+    goal = legs[-1].point(legs[-1].length - 0.5, 0.0)
+    obstacles = [tuple(round(v, 3) for v in o) for o in b.obstacles]
+    # A partition and a box can together close the way: drop obstacles, last first, until a
+    # Turtlebot fits through everywhere (0.65 m least passage space).
+    while obstacles and passage_m(walls + obstacles, goal) < 0.65:
+        obstacles.pop()
+    boxes = walls + obstacles
+    xs = [v for r in boxes for v in r[:2]]
+    ys = [v for r in boxes for v in r[2:]]
+    ground = (min(xs) - 0.5, max(xs) + 0.5, min(ys) - 0.5, max(ys) + 0.5)
+    corners = [_r(leg.end) for leg in legs[:-1]]
+    length = sum(leg.length for leg in legs)
+    name = name or f"gen-{seed}"
+    robot = {"profile": "turtlebot2",
+             "start": {"x": 0.0, "y": _r([-0.15, 0.15]), "yaw": [-0.2, 0.2]},
+             "goal": {"x": _r(goal[0]), "y": _r(goal[1])}}  # fmt: skip
+    if corners:
+        robot["waypoints"] = corners
+    scenario = {
+        "name": name,
+        "description": "Generated scene (crowdsteer.world.procgen).",
+        "world": f"worlds/{name}.sdf",
+        "time_limit_s": _r(30.0 + 2.5 * length),
+        "robots": [robot],
+    }
+    inside = [g for g in b.groups if _inside(g, b.free)]
+    if inside:
+        scenario["pedestrians"] = inside
+    scene = _drop_unplaceable(Scene(name, scenario, ground, boxes))
+    people = sum(g["count"] for g in scene.scenario.get("pedestrians", []))
+    scene.scenario["description"] = (
+        f"Generated scene (crowdsteer.world.procgen, seed {seed}): {len(legs) - 1} turns, "
+        f"{len(b.branches)} branches, {len(obstacles)} obstacles, {people} people."
+    )
+    return scene
+
+
+def _inside(group: dict, free: list[tuple]) -> bool:
+    """Whether a group's spawn box (corners) and route lie in the walled space: outside the
+    walls the sampler's clearance test would pass too."""
+    sx, sy = group["spawn"]["x"], group["spawn"]["y"]
+    sx, sy = (sx, sx) if np.isscalar(sx) else sx, (sy, sy) if np.isscalar(sy) else sy
+    pts = [(x, y) for x in sx for y in sy] + [tuple(p) for p in group.get("route", [])]
+    return all(any(r[0] <= x <= r[1] and r[2] <= y <= r[3] for r in free) for x, y in pts)
+
+
+def _drop_unplaceable(scene: Scene, seeds: range = range(8)) -> Scene:
+    """The scene without the walker groups the real sampler cannot place (a spawn box that
+    walls, obstacles or the group's own spacing leave no room in) for some of ``seeds``."""
+    import re
+    import tempfile
+
+    from crowdsteer.world.geometry import min_distance
+    from crowdsteer.world.sampling import sample_episode
+    from crowdsteer.world.scenario import ScenarioError, load_scenario
+
+    walls = (_rects(np.array(scene.boxes, float)), np.zeros((0, 3)))
+    with tempfile.TemporaryDirectory() as tmp:
+        while True:
+            scenario = load_scenario(scene.write(tmp))
+            try:
+                bad = None
+                for s in seeds:
+                    starts = sample_episode(scenario, s, walls).pedestrians.start
+                    # Ranks and pair partners are placed by construction, without the
+                    # sampler's wall test: check them here.
+                    if len(starts) and (min_distance(starts, *walls) <= 0.3).any():
+                        first_bad = int(np.argmax(min_distance(starts, *walls) <= 0.3))
+                        ends = np.cumsum([g.count for g in scenario.pedestrians])
+                        bad = int(np.searchsorted(ends, first_bad, side="right"))
+                        break
+                if bad is None:
+                    return scene
+            except ScenarioError as exc:
+                m = re.match(r"pedestrians\[(\d+)\]", exc.field_path)
+                if m is None:
+                    raise
+                bad = int(m.group(1))
+            del scene.scenario["pedestrians"][bad]
+            if not scene.scenario["pedestrians"]:
+                del scene.scenario["pedestrians"]
+
+
+def main(argv: list[str] | None = None) -> int:
+    import argparse
+
+    p = argparse.ArgumentParser(description="Write generated scenes (YAML + SDF) to a folder.")
+    p.add_argument("--preset", default="train", choices=sorted(PRESETS))
+    p.add_argument("--seed", type=int, default=0, help="first scene seed")
+    p.add_argument("--count", type=int, default=1)
+    p.add_argument("--prefix", default=None, help="scene names PREFIX-k (default gen-PRESET)")
+    p.add_argument("--out", required=True, help="folder for the scenario files")
+    p.add_argument("--worlds", default=None, help="folder for the SDF files (default OUT/worlds)")
+    a = p.parse_args(argv)
+    prefix = a.prefix or f"gen-{a.preset}"
+    for k, s in enumerate(range(a.seed, a.seed + a.count)):
+        scene = generate(s, PRESETS[a.preset], name=f"{prefix}-{k}")
+        print(scene.write(a.out, a.worlds))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,46 @@
+"""The campaign's labelling teacher (sensed-only, its margins) on the validation episodes: the
+success its students imitate, per scene, on the seeds `train` validates with.
+
+    python experiments/scripts/teacher_on_validation.py [--episodes 4] [--seed 7000]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+from crowdsteer.evaluation.episode import run_episode
+from crowdsteer.learn.teacher import TeacherCommander
+from crowdsteer.learn.train import teacher_config
+from crowdsteer.learn.train_config import load_train_config
+from crowdsteer.world.builder import build_world
+from crowdsteer.world.scenario import load_scenario
+
+SCENES = [f"val-{c}-{i}" for c in ("narrow", "occluded", "dense", "static") for i in range(3)]
+
+
+def main() -> None:
+    p = argparse.ArgumentParser()
+    p.add_argument("--episodes", type=int, default=4)
+    p.add_argument("--seed", type=int, default=7000)
+    p.add_argument("--config", default="crowdsteer-cpu-campaign")
+    args = p.parse_args()
+    tcfg = teacher_config(load_train_config(args.config))
+    out = {}
+    for name in SCENES:
+        world = build_world(load_scenario(name), lidar=True, depth=False)
+        commander = TeacherCommander(world, tcfg)
+        t0 = time.perf_counter()
+        outcomes = [run_episode(world, args.seed + k, False, commander).outcomes[0]
+                    for k in range(args.episodes)]  # fmt: skip
+        out[name] = outcomes
+        print(name, outcomes, f"{time.perf_counter() - t0:.0f} s", flush=True)
+    goals = sum(o == "goal" for v in out.values() for o in v)
+    print(json.dumps({"teacher": vars(tcfg) if hasattr(tcfg, "__dict__") else str(tcfg),
+                      "goal": goals, "episodes": sum(map(len, out.values())), "outcomes": out},
+                     default=str))  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
