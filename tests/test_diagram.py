@@ -23,6 +23,8 @@ def test_diagram_svg_names_every_system_and_dot_is_drakes(tmp_path, capsys):
     for must in ("robot0_lidar", "robot0_rgbd", "crowd", "robot0_controller"):
         assert must in nodes  # the lidar, the depth camera, the pedestrians, the policy
     assert ("robot0_controller", "robot0_gate", "command -> command") in edges
+    for cls in ("Lidar2D", "RgbdSensor", "Pedestrians", "PolicyController"):
+        assert f">{cls}<" in text, cls  # each box says what kind of system it is
     dot = tmp_path / "d.dot"
     assert main(["diagram", "dense-ped", "--out", str(dot)]) == 0
     assert dot.read_text().startswith("digraph") and "robot0_lidar" in dot.read_text()

@@ -18,14 +18,26 @@ def system_label(system) -> str:
     return type(system).__name__ if "@" in name else name
 
 
-def diagram_graph(diagram) -> tuple[list[str], list[tuple[str, str, str]]]:
-    """Unique node labels (one per system) and edges (source, destination, "out -> in")."""
-    systems = list(diagram.GetSystems())
+def _labels(systems) -> dict[int, str]:
     labels, seen = {}, {}
     for s in systems:
         base = system_label(s)
         seen[base] = seen.get(base, 0) + 1
         labels[id(s)] = base if seen[base] == 1 else f"{base} ({seen[base]})"
+    return labels
+
+
+def system_classes(diagram) -> dict[str, str]:
+    """Each node label's LeafSystem class (``robot0_controller`` -> ``PolicyController``)."""
+    systems = list(diagram.GetSystems())
+    labels = _labels(systems)
+    return {labels[id(s)]: type(s).__name__ for s in systems}
+
+
+def diagram_graph(diagram) -> tuple[list[str], list[tuple[str, str, str]]]:
+    """Unique node labels (one per system) and edges (source, destination, "out -> in")."""
+    systems = list(diagram.GetSystems())
+    labels = _labels(systems)
     edges = []
     for (dst, in_idx), (src, out_idx) in diagram.connection_map().items():
         port = (
@@ -105,9 +117,13 @@ def draw_diagram(diagram, path: str | Path, title: str = "") -> Path:
         )
         ax.text((x0 + x1) / 2, (y0 + y1) / 2 + 0.12, port, fontsize=5, ha="center",
                 color="#666")  # fmt: skip
+    classes = system_classes(diagram)
     for n, (x, y) in xy.items():
         ax.text(x, y, n, ha="center", va="center", fontsize=7,
                 bbox={"boxstyle": "round,pad=0.4", "fc": "#eef3fb", "ec": "#2a5599"})  # fmt: skip
+        if classes[n] != n:  # what the system is: the policy, the lidar, the pedestrians...
+            ax.text(x, y - 0.42, classes[n], ha="center", va="center", fontsize=5,
+                    style="italic", color="#2a5599")  # fmt: skip
     ax.set_xlim(-1.8, 3.2 * (len(cols) - 1) + 1.8)
     ax.set_ylim(-1.4 * height, 1.2)
     ax.axis("off")
