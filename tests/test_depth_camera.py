@@ -40,3 +40,20 @@ def test_postprocess_noise_is_bounded_and_seeded():
     assert np.all((a >= 1.4) & (a <= 5.0))
     clean = postprocess_depth(raw, DepthCameraConfig(), None)
     np.testing.assert_allclose(clean, [[1.4, 5.0, 5.0, 3.0]], rtol=1e-6)
+
+
+def test_postprocess_maps_every_kind_of_pixel_as_the_plain_rule_does():
+    """Against the rule written out: non-finite or beyond max -> max, below min -> min."""
+    cfg = DepthCameraConfig()
+    rng = np.random.default_rng(3)
+    raw = rng.uniform(-1.0, 7.0, (120, 150)).astype(np.float32)
+    raw.flat[rng.choice(raw.size, 300, replace=False)] = np.inf
+    raw.flat[rng.choice(raw.size, 300, replace=False)] = np.nan
+    raw.flat[rng.choice(raw.size, 30, replace=False)] = -np.inf
+    raw[0, :5] = [0.0, 1.4, 5.0, 4.999, 1.4001]
+    keep = raw.copy()
+    want = np.where(~np.isfinite(raw), 5.0, np.clip(raw, 1.4, 5.0))
+    got = postprocess_depth(raw, cfg, None)
+    np.testing.assert_array_equal(got, want.astype(np.float32))
+    assert got.dtype == np.float32
+    np.testing.assert_array_equal(raw, keep)  # the renderer's image is left as it was

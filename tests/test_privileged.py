@@ -29,6 +29,14 @@ def test_privileged_features_put_the_nearest_agents_in_the_robot_frame():
     assert np.all(agents[2:] == 0.0)  # the far one is left out, the rest are empty
 
 
+@pytest.mark.parametrize("beams", [512, 500, 130, 64])
+def test_scan_sectors_pool_as_array_split_does(beams):
+    ranges = np.random.default_rng(beams).uniform(0.1, 4.0, beams)
+    f = privileged_features(np.zeros(5), [1.0, 0.0], ranges, np.zeros((0, 4)), 1.0, 0.4, 4.0)
+    want = [sec.min() for sec in np.array_split(ranges / 4.0, BEAMS)]
+    np.testing.assert_allclose(f[4 : 4 + BEAMS], want, rtol=1e-6)
+
+
 def test_the_privileged_critic_reads_only_the_privileged_key():
     from crowdsteer.learn.networks import example_observation, make_network
 

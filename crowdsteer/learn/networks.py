@@ -182,6 +182,11 @@ class ActorCritic(nn.Module):
         return self.input_keys + (("privileged",) if self.privileged_dim else ())
 
     @property
+    def critic_keys(self) -> tuple[str, ...]:
+        """What ``value`` reads: the privileged key alone, or the actor's inputs."""
+        return ("privileged",) if self.privileged_dim else self.input_keys
+
+    @property
     def input_keys(self) -> tuple[str, ...]:
         s = self.spec
         return (

@@ -27,6 +27,12 @@ RANGE_M = 8.0
 PRIVILEGED_DIM = 2 + 2 + BEAMS + 5 * AGENTS
 
 
+def _sector_starts(num_beams: int) -> np.ndarray:
+    """First beam of each of the ``BEAMS`` sectors, split as ``np.array_split`` splits."""
+    q, r = divmod(num_beams, BEAMS)
+    return np.cumsum([0] + [q + 1] * r + [q] * (BEAMS - r - 1))
+
+
 def privileged_features(
     state: np.ndarray, target: np.ndarray, ranges: np.ndarray, others: np.ndarray,
     v_max: float, w_max: float, max_range_m: float,
@@ -38,8 +44,7 @@ def privileged_features(
     rot = np.array([[c, s], [-s, c]])  # W -> B
     goal = normalize_goal(goal_in_robot_frame(state, target))
     vel = normalize_velocity(state, RobotLimits(v_max=v_max, w_max=w_max))
-    sectors = np.array_split(normalize_lidar(ranges, max_range_m), BEAMS)
-    lidar = np.array([sec.min() for sec in sectors])
+    lidar = np.minimum.reduceat(normalize_lidar(ranges, max_range_m), _sector_starts(len(ranges)))
     agents = np.zeros((AGENTS, 5))
     if len(others):
         o = np.asarray(others, float)

@@ -200,6 +200,7 @@ class RolloutWorker:
         out = []
         with torch.no_grad():
             for a in range(0, len(obs), VALUE_BATCH):
-                x = obs_to_float(stack_obs(obs[a : a + VALUE_BATCH], self.keys))
+                # only what the critic reads: a privileged critic needs no depth images
+                x = obs_to_float(stack_obs(obs[a : a + VALUE_BATCH], self.model.critic_keys))
                 out.append(self.model.value(x).double().numpy())
         return np.concatenate(out)
