@@ -8,6 +8,7 @@ import pytest
 import torch
 from tests_helpers import straight_and_resumed
 
+from crowdsteer.learn.checkpoint import load_checkpoint
 from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.ppo import PPOConfig, bc_loss, ppo_update, presquash_targets
 from crowdsteer.learn.rollout import RolloutWorker, WorkerTask
@@ -158,6 +159,19 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path):
     assert all(r["labelled_frac"] > 0 for r in straight.history)
     assert [r["label_buffer"] for r in straight.history] == [24.0, 40.0, 40.0]  # ring of 40
     assert (run / "checkpoints" / "labels.pt").is_file()
+    # The model card of the best validated checkpoint, from the run's own records.
+    import crowdsteer.learn.modelcard as modelcard
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(modelcard, "models_dir", lambda: tmp_path)  # not the shipped models/
+        pt, md = modelcard.package(run, "campaign-test", checkpoint="best.pt")
+    card = md.read_text()
+    assert "- Stages: g generated 'static' scenes, 2 per block from seed 5, a new block every " \
+           "2 iterations x3" in card  # fmt: skip
+    v = straight.validation[0]
+    assert f"| **2** (this) | {v['env_steps']} | 1 | {v['success']:.3f} |" in card
+    assert "- Accounted compute in all: " in card
+    assert load_checkpoint(pt)["validation"] == straight.validation
 
 
 def test_label_buffer_is_a_ring_that_survives_a_checkpoint():

@@ -98,6 +98,9 @@ def test_resuming_with_another_critic_keeps_the_actor_and_fits_the_new_critic_fi
     resumed = Trainer(cfg("privileged"), tmp_path, resume=True, quiet=True)
     assert resumed.model.privileged_dim == PRIVILEGED_DIM and len(resumed.labels) > 0
     assert resumed.counters["critic_only_until"] == 3
+    assert resumed.config_changes == [
+        {"iteration": 2, "changes": {"ppo.critic": ["sensors", "privileged"]}}
+    ]
     actor_keys = [k for k in before if not k.startswith(("critic.", "value_head."))]
     for k in actor_keys:
         assert torch.equal(before[k], resumed.model.state_dict()[k]), k

@@ -1,8 +1,8 @@
 """Package a training run as a shipped model: a slim checkpoint and a model card, both derived
 from the run's own records (never typed by hand).
 
-    python -m crowdsteer.learn.modelcard RUN_DIR NAME [--eval EVAL_DIR] [--eval-command "..."]
-        [--hardware "..."] [--notes "..."]
+    python -m crowdsteer.learn.modelcard RUN_DIR NAME [--checkpoint best.pt] [--eval EVAL_DIR]
+        [--eval-command "..."] [--hardware "..."] [--notes "..."]
 
 writes ``models/NAME.pt`` (weights, network sizes, config, counters, history; no optimizer) and
 ``models/NAME.md`` (method, config, seed, env steps, wall-clock time, hardware, warm start,
@@ -60,6 +60,44 @@ def _eval_table(summary: dict, method: str) -> list[str]:
     return rows
 
 
+def _stage_text(s: dict) -> str:
+    gen = s.get("generated")
+    parts = [repr(s["scenarios"])] if s["scenarios"] or not gen else []
+    if gen:
+        parts.append(
+            f"generated '{gen['preset']}' scenes, {gen['count']} per block from seed "
+            f"{gen['seed']}" + (f", a new block every {gen['refresh_every']} iterations"
+                                if gen.get("refresh_every") else "")
+        )  # fmt: skip
+    return f"{s['name']} {' + '.join(parts)} x{s['iterations']}"
+
+
+def _validation_lines(rows: list[dict], chosen: int) -> list[str]:
+    """The run's validation history; ``chosen``: the iteration this checkpoint is."""
+    if not rows:
+        return []
+    cats = sorted({k for r in rows for k in r if k.startswith("success/")})
+    head = ["iteration", "env steps", "episodes/scene", "success", *(c[8:] for c in cats)]
+    out = ["", "## Validation during training (model selection)", "",
+           "| " + " | ".join(head) + " |", "|---" * len(head) + "|"]  # fmt: skip
+    for r in rows:
+        it = f"**{r['iteration']}** (this)" if r["iteration"] == chosen else str(r["iteration"])
+        vals = [it, str(r["env_steps"]), str(r.get("episodes", "-")), f"{r['success']:.3f}"]
+        vals += [f"{r[c]:.3f}" if c in r else "-" for c in cats]
+        out.append("| " + " | ".join(vals) + " |")
+    return out
+
+
+def _changes_lines(changes: list[dict]) -> list[str]:
+    if not changes:
+        return []
+    out = ["", "## Recipe changes between pieces of the run (recorded at each resume)", ""]
+    for c in changes:
+        items = "; ".join(f"`{k}` {a!r} -> {b!r}" for k, (a, b) in c["changes"].items())
+        out.append(f"- from iteration {c['iteration']}: {items}")
+    return out
+
+
 def package(
     run: Path,
     name: str,
@@ -68,8 +106,10 @@ def package(
     eval_command: str = "",
     hardware: str = "",
     notes: str = "",
+    checkpoint: str = "latest.pt",
 ) -> tuple[Path, Path]:
-    data = load_checkpoint(run / "checkpoints" / "latest.pt")
+    """``checkpoint``: which of the run's checkpoints ships (``best.pt``: the best validated)."""
+    data = load_checkpoint(run / "checkpoints" / checkpoint)
     history = data.get("history", [])
     slim = {
         k: data[k]
@@ -77,10 +117,15 @@ def package(
         if k in data
     }
     slim["history"] = history
+    for k in ("validation", "config_changes"):
+        slim[k] = data.get(k, [])
     pt = save_checkpoint(models_dir() / f"{name}.pt", slim)
     cfg = data["config"]
     c = data["counters"]
     wall = sum(h["rollout_s"] + h["update_s"] for h in history)
+    val_s = sum(v.get("seconds", 0.0) for v in data.get("validation", []))
+    warm_s = float(data.get("pretrain_info", {}).get("seconds", 0.0))
+    hours = (wall + val_s + warm_s) / 3600
     pre = cfg.get("pretrain", {})
     lines = [
         f"# Model card: `{name}`",
@@ -105,19 +150,30 @@ def package(
             else "none (pure PPO, the paper's path)"
         ),
         f"- Reward: r_osc {'on' if cfg['reward'].get('use_osc', True) else 'OFF (ablation)'}",
+        f"- Critic: {cfg.get('ppo', {}).get('critic', 'sensors')} (at the end of the run)",
         ("- Stages: " if c["iteration"] else "- Stages (configured, none run; warm start only): ")
-        + ", ".join(f"{s['name']} {s['scenarios']} x{s['iterations']}" for s in cfg["stages"]),
+        + ", ".join(_stage_text(s) for s in cfg["stages"]),
         f"- Wall-clock time of the PPO iterations: {wall / 60:.1f} min "
         "(rollouts + updates; the warm start and process start-up come on top)",
+        f"- Accounted compute in all: {hours:.2f} h = PPO iterations {wall / 3600:.2f} h + "
+        f"validation {val_s / 3600:.2f} h + warm start {warm_s / 3600:.2f} h",
         f"- Hardware: {hardware or platform.machine() + ', CPU'}",
         f"- Last iteration: mean return {history[-1]['ep_return']:.2f}, "
         f"success {history[-1]['goal_rate']:.2f} (stochastic policy, training scenes)"
         if history
         else "- No PPO iterations",
         "",
-        "This checkpoint had minutes of CPU training, not the paper's GPU days: treat it as a",
-        "working artifact of the pipeline, not as the paper's policy.",
+        f"This checkpoint had {hours:.1f} h of CPU training, not the paper's 6 GPU days: treat "
+        "it as what this recipe reaches at that budget, not as the paper's policy.",
     ]
+    # The whole run's validation history: a best.pt written before its own row was added (or
+    # long before the run ended) holds only part of it.
+    rows = data.get("validation", [])
+    latest = run / "checkpoints" / "latest.pt"
+    if checkpoint != "latest.pt" and latest.is_file():
+        rows = load_checkpoint(latest).get("validation", rows)
+    lines += _validation_lines(rows, c["iteration"])
+    lines += _changes_lines(data.get("config_changes", []))
     if notes:
         lines += ["", notes]
     if eval_dir is not None:
@@ -140,8 +196,10 @@ def main() -> None:
     p.add_argument("--eval-command", default="")
     p.add_argument("--hardware", default="")
     p.add_argument("--notes", default="")
+    p.add_argument("--checkpoint", default="latest.pt", help="of the run's checkpoints/ folder")
     a = p.parse_args()
-    for f in package(a.run, a.name, a.eval, a.eval_method, a.eval_command, a.hardware, a.notes):
+    for f in package(a.run, a.name, a.eval, a.eval_method, a.eval_command, a.hardware, a.notes,
+                     a.checkpoint):  # fmt: skip
         print(f"wrote {f}")
 
 

@@ -14,6 +14,7 @@ each stage's end; the next stage starts from them), ``tensorboard/``, ``metrics.
 from __future__ import annotations
 
 import csv
+import json
 import time
 from pathlib import Path
 
@@ -133,6 +134,7 @@ class Trainer:
         self.demos_path = self.ckpt_dir / "demos.pt"
         self.pretrain_info: dict = {}  # per cloning/DAgger round: samples, goal rate, losses
         self.validation: list[dict] = []  # one row per validation run
+        self.config_changes: list[dict] = []  # fields a resumed run changed, with the iteration
         self.labels_path = self.ckpt_dir / "labels.pt"
         self.labels = LabelBuffer(cfg.ppo.label_buffer) if cfg.ppo.label_buffer else None
         if resume:
@@ -167,6 +169,7 @@ class Trainer:
             "worker_restarts": self.worker_restarts,
             "pretrain_info": self.pretrain_info,
             "validation": self.validation,
+            "config_changes": self.config_changes,
         }
 
     def _resume(self) -> None:
@@ -202,6 +205,11 @@ class Trainer:
         self.worker_restarts = int(data.get("worker_restarts", 0))
         self.pretrain_info = dict(data.get("pretrain_info", {}))
         self.validation = list(data.get("validation", []))
+        self.config_changes = list(data.get("config_changes", []))
+        changed = config_diff(_plain(data["config"]), _plain(self.cfg.to_dict()))
+        if changed:  # a recipe change between pieces of a long run: kept for the model card
+            it = self.counters["iteration"]
+            self.config_changes.append({"iteration": it, "changes": changed})
         if self.labels is not None:
             if self.labels_path.is_file():
                 self.labels = LabelBuffer.from_state(
@@ -513,9 +521,9 @@ class Trainer:
         }
         self.validation.append(row)
         best = max((r["success"] for r in self.validation[:-1]), default=-1.0)
-        if row["success"] > best:
-            copy_atomic(snap, self.ckpt_dir / "best.pt")
+        if row["success"] > best:  # the snapshot's weights, with its own validation row
             self.counters["best_validation_iteration"] = it
+            save_checkpoint(self.ckpt_dir / "best.pt", self.payload())
         snap.unlink(missing_ok=True)
         self.save()
         if writer is not None:
@@ -571,6 +579,26 @@ def _first_scenario(cfg: TrainConfig):
     g = stage.generated
     with tempfile.TemporaryDirectory() as tmp:
         return load_scenario(generate(g.seed, PRESETS[g.preset], name="first").write(tmp))
+
+
+def _plain(d: dict) -> dict:
+    """Tuples as lists, as a stored config holds them."""
+    return json.loads(json.dumps(d, default=str))
+
+
+def config_diff(old: dict, new: dict, prefix: str = "") -> dict[str, list]:
+    """Dotted field -> [old, new] for every leaf of two config dicts that differs (the config
+    file's path, ``source``, is not a setting)."""
+    out: dict[str, list] = {}
+    for k in sorted(set(old) | set(new)):
+        if not prefix and k == "source":
+            continue
+        a, b = old.get(k), new.get(k)
+        if isinstance(a, dict) and isinstance(b, dict):
+            out |= config_diff(a, b, f"{prefix}{k}.")
+        elif a != b:
+            out[f"{prefix}{k}"] = [a, b]
+    return out
 
 
 def teacher_config(cfg: TrainConfig):
