@@ -13,8 +13,6 @@ each stage's end; the next stage starts from them), ``tensorboard/``, ``metrics.
 
 from __future__ import annotations
 
-import csv
-import json
 import time
 from pathlib import Path
 
@@ -35,13 +33,11 @@ from crowdsteer.learn.imitation import LabelBuffer
 from crowdsteer.learn.networks import make_network
 from crowdsteer.learn.ppo import Batch, ppo_update
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
-from crowdsteer.learn.reward import TERMS
 from crowdsteer.learn.rollout import WorkerTask
+from crowdsteer.learn.run_records import config_diff, episode_stats, log_row, plain, write_tables
 from crowdsteer.learn.train_config import TrainConfig, config_from_dict
 from crowdsteer.learn.workers import make_pool
 from crowdsteer.world.scenario import load_scenario
-
-OUTCOMES = ("goal", "collision", "timeout")
 
 
 def merge_results(results: list[dict]) -> Batch:
@@ -57,45 +53,6 @@ def merge_results(results: list[dict]) -> Batch:
         obs, cat("actions"), cat("log_probs"), cat("means"), cat("advantages"), cat("returns"),
         expert,
     )  # fmt: skip
-
-
-def episode_stats(episodes: list[dict]) -> dict[str, float]:
-    """Means over the episodes that ended inside one iteration (NaN when none did)."""
-    n = len(episodes)
-    out: dict[str, float] = {"episodes": float(n)}
-    for o in OUTCOMES:
-        out[f"{o}_rate"] = sum(e["outcome"] == o for e in episodes) / n if n else float("nan")
-    for k in ("return", "length", *TERMS):
-        out[f"ep_{k}"] = float(np.mean([e[k] for e in episodes])) if n else float("nan")
-    return out
-
-
-def write_reward_curve(history: list[dict], path: Path, title: str) -> Path:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(7, 4), dpi=110)
-    stages = sorted({h["stage"] for h in history})
-    for s in stages:
-        rows = [h for h in history if h["stage"] == s and np.isfinite(h["ep_return"])]
-        if rows:
-            ax.plot(
-                [h["iteration"] for h in rows],
-                [h["ep_return"] for h in rows],
-                label=f"stage {s}: {rows[0]['stage_name']}",
-            )
-    ax.set_xlabel("iteration")
-    ax.set_ylabel("mean episode return")
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend()
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path
 
 
 class Trainer:
@@ -206,7 +163,7 @@ class Trainer:
         self.pretrain_info = dict(data.get("pretrain_info", {}))
         self.validation = list(data.get("validation", []))
         self.config_changes = list(data.get("config_changes", []))
-        changed = config_diff(_plain(data["config"]), _plain(self.cfg.to_dict()))
+        changed = config_diff(plain(data["config"]), plain(self.cfg.to_dict()))
         if changed:  # a recipe change between pieces of a long run: kept for the model card
             it = self.counters["iteration"]
             self.config_changes.append({"iteration": it, "changes": changed})
@@ -541,29 +498,10 @@ class Trainer:
         self.save()
 
     def _log(self, writer, row: dict) -> None:
-        step = row["iteration"]
-        for key, value in row.items():
-            if isinstance(value, float | int) and key not in ("stage", "iteration"):
-                if np.isfinite(value):
-                    writer.add_scalar(_tb_name(key), value, step)
-        writer.flush()
+        log_row(writer, row)
 
     def _write_tables(self) -> None:
-        keys = list(self.history[0].keys())
-        with open(self.out / "metrics.csv", "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=keys)
-            w.writeheader()
-            for h in self.history:
-                w.writerow({k: h.get(k) for k in keys})
-        write_reward_curve(self.history, self.out / "reward_curve.png", f"{self.cfg.method} PPO")
-        if self.validation:
-            keys = sorted(
-                {k for r in self.validation for k in r}, key=lambda k: (k != "iteration", k)
-            )
-            with open(self.out / "validation.csv", "w", newline="") as f:
-                w = csv.DictWriter(f, fieldnames=keys)
-                w.writeheader()
-                w.writerows(self.validation)
+        write_tables(self.out, self.history, self.validation, f"{self.cfg.method} PPO")
 
 
 def _first_scenario(cfg: TrainConfig):
@@ -581,26 +519,6 @@ def _first_scenario(cfg: TrainConfig):
         return load_scenario(generate(g.seed, PRESETS[g.preset], name="first").write(tmp))
 
 
-def _plain(d: dict) -> dict:
-    """Tuples as lists, as a stored config holds them."""
-    return json.loads(json.dumps(d, default=str))
-
-
-def config_diff(old: dict, new: dict, prefix: str = "") -> dict[str, list]:
-    """Dotted field -> [old, new] for every leaf of two config dicts that differs (the config
-    file's path, ``source``, is not a setting)."""
-    out: dict[str, list] = {}
-    for k in sorted(set(old) | set(new)):
-        if not prefix and k == "source":
-            continue
-        a, b = old.get(k), new.get(k)
-        if isinstance(a, dict) and isinstance(b, dict):
-            out |= config_diff(a, b, f"{prefix}{k}.")
-        elif a != b:
-            out[f"{prefix}{k}"] = [a, b]
-    return out
-
-
 def teacher_config(cfg: TrainConfig):
     """The teacher's settings from a config's ``pretrain`` block (demonstrations and labels)."""
     from crowdsteer.learn.teacher import TeacherConfig
@@ -611,18 +529,3 @@ def teacher_config(cfg: TrainConfig):
         sensed_only=pre.teacher_sensed_only, constant_velocity=pre.teacher_constant_velocity,
         turn_change_weight=pre.teacher_turn_change_weight,
     )  # fmt: skip
-
-
-PPO_STATS = ("policy_loss", "value_loss", "entropy", "kl", "beta", "clip_frac", "bc_loss",
-             "bc_weight", "log_std_v", "log_std_w", "label_loss", "label_weight", "label_buffer",
-             "labelled_frac")  # fmt: skip
-
-
-def _tb_name(key: str) -> str:
-    if key.startswith("ep_r_"):
-        return f"reward_terms/{key[3:]}"
-    if key.startswith("ep_") or key.endswith("_rate") or key == "episodes":
-        return f"episode/{key}"
-    if key in PPO_STATS:
-        return f"ppo/{key}"
-    return f"speed/{key}"

@@ -1,0 +1,136 @@
+"""What a training run records besides its checkpoints: per-iteration episode statistics,
+TensorBoard scalars, ``metrics.csv``, ``validation.csv``, the reward curve, and the config
+changes a resumed run makes."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+from crowdsteer.learn.reward import TERMS
+
+OUTCOMES = ("goal", "collision", "timeout")
+
+
+def episode_stats(episodes: list[dict]) -> dict[str, float]:
+    """Means over the episodes that ended inside one iteration (NaN when none did)."""
+    n = len(episodes)
+    out: dict[str, float] = {"episodes": float(n)}
+    for o in OUTCOMES:
+        out[f"{o}_rate"] = sum(e["outcome"] == o for e in episodes) / n if n else float("nan")
+    for k in ("return", "length", *TERMS):
+        out[f"ep_{k}"] = float(np.mean([e[k] for e in episodes])) if n else float("nan")
+    return out
+
+
+def write_reward_curve(
+    history: list[dict], path: Path, title: str, validation: list[dict] | None = None
+) -> Path:
+    """Mean episode return per iteration (and its 10-iteration running mean once a stage is that
+    long); with ``validation`` rows, a second panel of validation success per category."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows_v = validation or []
+    fig, axes = plt.subplots(2 if rows_v else 1, 1, figsize=(7, 6.5 if rows_v else 4), dpi=110,
+                             sharex=True, squeeze=False)  # fmt: skip
+    ax = axes[0, 0]
+    for s in sorted({h["stage"] for h in history}):
+        rows = [h for h in history if h["stage"] == s and np.isfinite(h["ep_return"])]
+        if not rows:
+            continue
+        its, ret = [h["iteration"] for h in rows], np.array([h["ep_return"] for h in rows])
+        (line,) = ax.plot(its, ret, lw=0.8, alpha=0.5 if len(rows) >= 10 else 1.0,
+                          label=f"stage {s}: {rows[0]['stage_name']}")  # fmt: skip
+        if len(rows) >= 10:
+            run = np.convolve(ret, np.ones(10) / 10, mode="valid")
+            ax.plot(its[9:], run, color=line.get_color(), lw=2.0, label="running mean (10)")
+    ax.set_ylabel("mean episode return")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=7)
+    if rows_v:
+        bx = axes[1, 0]
+        its = [r["iteration"] for r in rows_v]
+        bx.plot(its, [r["success"] for r in rows_v], "k-o", lw=2, ms=4, label="all")
+        for c in sorted({k for r in rows_v for k in r if k.startswith("success/")}):
+            bx.plot(its, [r.get(c, np.nan) for r in rows_v], "-", marker=".", lw=0.9,
+                    label=c.split("/", 1)[1])  # fmt: skip
+        bx.set_ylabel("validation success")
+        bx.set_ylim(-0.02, 1.02)
+        bx.grid(alpha=0.3)
+        bx.legend(fontsize=7, ncol=3)
+    axes[-1, 0].set_xlabel("iteration")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def write_tables(out: Path, history: list[dict], validation: list[dict], title: str) -> None:
+    """``metrics.csv`` (one row per iteration), ``reward_curve.png`` and, once the run has
+    validated, ``validation.csv`` in ``out``."""
+    keys = list(history[0].keys())
+    with open(out / "metrics.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        for h in history:
+            w.writerow({k: h.get(k) for k in keys})
+    write_reward_curve(history, out / "reward_curve.png", title, validation)
+    if validation:
+        keys = sorted({k for r in validation for k in r}, key=lambda k: (k != "iteration", k))
+        with open(out / "validation.csv", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=keys)
+            w.writeheader()
+            w.writerows(validation)
+
+
+def log_row(writer, row: dict) -> None:
+    """One iteration's finite numbers as TensorBoard scalars, grouped by kind."""
+    step = row["iteration"]
+    for key, value in row.items():
+        if isinstance(value, float | int) and key not in ("stage", "iteration"):
+            if np.isfinite(value):
+                writer.add_scalar(_tb_name(key), value, step)
+    writer.flush()
+
+
+def plain(d: dict) -> dict:
+    """Tuples as lists, as a stored config holds them."""
+    return json.loads(json.dumps(d, default=str))
+
+
+def config_diff(old: dict, new: dict, prefix: str = "") -> dict[str, list]:
+    """Dotted field -> [old, new] for every leaf of two config dicts that differs (the config
+    file's path, ``source``, is not a setting)."""
+    out: dict[str, list] = {}
+    for k in sorted(set(old) | set(new)):
+        if not prefix and k == "source":
+            continue
+        a, b = old.get(k), new.get(k)
+        if isinstance(a, dict) and isinstance(b, dict):
+            out |= config_diff(a, b, f"{prefix}{k}.")
+        elif a != b:
+            out[f"{prefix}{k}"] = [a, b]
+    return out
+
+
+PPO_STATS = ("policy_loss", "value_loss", "entropy", "kl", "beta", "clip_frac", "bc_loss",
+             "bc_weight", "log_std_v", "log_std_w", "label_loss", "label_weight", "label_buffer",
+             "labelled_frac")  # fmt: skip
+
+
+def _tb_name(key: str) -> str:
+    if key.startswith("ep_r_"):
+        return f"reward_terms/{key[3:]}"
+    if key.startswith("ep_") or key.endswith("_rate") or key == "episodes":
+        return f"episode/{key}"
+    if key in PPO_STATS:
+        return f"ppo/{key}"
+    return f"speed/{key}"
