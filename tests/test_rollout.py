@@ -60,7 +60,7 @@ def test_onnx_actor_matches_eager_and_takes_new_weights_on_sync(method):
         torch.testing.assert_close(actor(one), model.mean(one), rtol=1e-5, atol=1e-6)
         torch.manual_seed(1)
         model.load_state_dict(make_network(method).state_dict())
-        assert torch.equal(actor(obs), before)  # the session holds copies until sync
+        assert torch.equal(actor(obs), before)  # onnxruntime holds copies until sync
         actor.sync()
         after = actor(obs)
         torch.testing.assert_close(after, model.mean(obs), rtol=1e-5, atol=1e-6)

@@ -49,8 +49,8 @@ class OnnxActor:
     ~0.8 ms for the TorchScript trace (``networks.traced_mean``): the convolutions are tiny and
     the cost is per-op overhead. The graph is exported once, without constant folding, so that
     every weight stays an initializer named after its parameter; :meth:`sync` writes ``model``'s
-    current weights into those initializers and rebuilds the session (~6 ms); it must follow
-    each ``load_state_dict``. (Overriding them through ``SessionOptions.add_initializer`` was
+    current weights into those initializers and rebuilds the InferenceSession (~6 ms); it must
+    follow each ``load_state_dict``. (Overriding them through ``SessionOptions.add_initializer`` was
     tried: outputs then drifted ~1e-5 from PyTorch's, as if some weights stayed stale.) Means
     agree with PyTorch's to float32 rounding (~3e-8 here).
     """
@@ -74,7 +74,7 @@ class OnnxActor:
         self.sync()
 
     def sync(self) -> None:
-        """Rebuild the session from the model's current weights."""
+        """Rebuild the InferenceSession from the model's current weights."""
         import onnxruntime as ort
         from onnx import numpy_helper
 
@@ -83,11 +83,11 @@ class OnnxActor:
             init.CopyFrom(numpy_helper.from_array(array, init.name))
         opts = ort.SessionOptions()
         opts.intra_op_num_threads = opts.inter_op_num_threads = self.threads
-        self._session = ort.InferenceSession(
+        self._ort = ort.InferenceSession(
             self._proto.SerializeToString(), opts, providers=["CPUExecutionProvider"]
         )
 
     def __call__(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """Action mean (B, 2) of normalized observations with a batch dimension."""
         feed = {k: np.ascontiguousarray(obs[k].numpy(), np.float32) for k in self.keys}
-        return torch.from_numpy(self._session.run(None, feed)[0])
+        return torch.from_numpy(self._ort.run(None, feed)[0])
