@@ -45,7 +45,12 @@ pretrain:
   expert: teacher
   teacher_margin_m: 0.15
   teacher_wall_margin_m: 0.13
-  teacher_sensed_only: true
+  # From iteration 250 false (was true): the student had matched its sensed-only teacher on
+  # validation (0.44 against the teacher's 0.44 on the same 48 episodes, iterations 150-225)
+  # while the privileged teacher scores 0.96 there; the online labels now come from the
+  # privileged teacher (DAgger with a privileged expert; the actor still sees only the paper's
+  # observation). The warm start and iterations 1-250 were labelled sensed-only.
+  teacher_sensed_only: false
   teacher_turn_change_weight: 0.05
   log_std: -1.6
   value_iterations: 3
