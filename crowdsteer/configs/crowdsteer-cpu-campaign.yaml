@@ -45,12 +45,12 @@ pretrain:
   expert: teacher
   teacher_margin_m: 0.15
   teacher_wall_margin_m: 0.13
-  # From iteration 250 false (was true): the student had matched its sensed-only teacher on
-  # validation (0.44 against the teacher's 0.44 on the same 48 episodes, iterations 150-225)
-  # while the privileged teacher scores 0.96 there; the online labels now come from the
-  # privileged teacher (DAgger with a privileged expert; the actor still sees only the paper's
-  # observation). The warm start and iterations 1-250 were labelled sensed-only.
-  teacher_sensed_only: false
+  # Tried and dropped: labels from the privileged teacher (false) for iterations 250-300, after
+  # the student had matched this sensed-only labeller on validation (0.44, iterations 150-225).
+  # Validation fell to 0.23 (iteration 275) and 0.08 (300); the run went back to the committed
+  # iteration-250 state with sensed-only labels and an empty label buffer. The branch's records:
+  # experiments/campaign/crowdsteer-cpu-campaign/branches/privileged-labels-250-300/.
+  teacher_sensed_only: true
   teacher_turn_change_weight: 0.05
   log_std: -1.6
   value_iterations: 3
