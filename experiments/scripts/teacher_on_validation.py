@@ -2,6 +2,7 @@
 success its students imitate, per scene, on the seeds `train` validates with.
 
     python experiments/scripts/teacher_on_validation.py [--episodes 4] [--seed 7000]
+        [--scenes val-narrow-0,...]   (default: the 12 validation scenes)
 """
 
 from __future__ import annotations
@@ -25,10 +26,11 @@ def main() -> None:
     p.add_argument("--episodes", type=int, default=4)
     p.add_argument("--seed", type=int, default=7000)
     p.add_argument("--config", default="crowdsteer-cpu-campaign")
+    p.add_argument("--scenes", default=",".join(SCENES), help="comma-separated scenario names")
     args = p.parse_args()
     tcfg = teacher_config(load_train_config(args.config))
     out = {}
-    for name in SCENES:
+    for name in args.scenes.split(","):
         world = build_world(load_scenario(name), lidar=True, depth=False)
         commander = TeacherCommander(world, tcfg)
         t0 = time.perf_counter()
