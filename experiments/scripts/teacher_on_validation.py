@@ -3,11 +3,13 @@ success its students imitate, per scene, on the seeds `train` validates with.
 
     python experiments/scripts/teacher_on_validation.py [--episodes 4] [--seed 7000]
         [--scenes val-narrow-0,...]   (default: the 12 validation scenes)
+        [--wall-margin M]             (override the config's teacher_wall_margin_m, m)
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import time
 
@@ -27,8 +29,11 @@ def main() -> None:
     p.add_argument("--seed", type=int, default=7000)
     p.add_argument("--config", default="crowdsteer-cpu-campaign")
     p.add_argument("--scenes", default=",".join(SCENES), help="comma-separated scenario names")
+    p.add_argument("--wall-margin", type=float, help="teacher_wall_margin_m override (m)")
     args = p.parse_args()
     tcfg = teacher_config(load_train_config(args.config))
+    if args.wall_margin is not None:
+        tcfg = dataclasses.replace(tcfg, wall_margin_m=args.wall_margin)
     out = {}
     for name in args.scenes.split(","):
         world = build_world(load_scenario(name), lidar=True, depth=False)
