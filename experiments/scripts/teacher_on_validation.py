@@ -1,5 +1,6 @@
 """The campaign's labelling teacher (sensed-only, its margins) on the validation episodes: the
-success its students imitate, per scene, on the seeds `train` validates with.
+success its students imitate, per scene, on the seeds `train` validates with. ``--scenes`` runs
+other scenarios (to diagnose a labeller, never to select a model).
 
     python experiments/scripts/teacher_on_validation.py [--episodes 4] [--seed 7000]
         [--scenes val-narrow-0,...]   (default: the 12 validation scenes)
