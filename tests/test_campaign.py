@@ -131,7 +131,7 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
         with pytest.raises(ConfigError, match=match):
             load_train_config(cfg)
     c = load_train_config("crowdsteer-cpu-campaign")
-    assert len(c.validation.scenarios) == 12 and c.stages[0].generated.count == 24
+    assert len(c.validation.scenarios) == 15 and c.stages[0].generated.count == 24
 
 
 def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path):
@@ -194,3 +194,15 @@ def test_label_buffer_is_a_ring_that_survives_a_checkpoint():
     buf.add(*batch(7, 1))
     assert torch.equal(again.view()[1], buf.view()[1])
     assert torch.equal(again.view()[0]["depth"], buf.view()[0]["depth"])
+
+
+def test_best_validation_compares_only_rows_over_the_same_scene_categories():
+    from crowdsteer.learn.train import best_validation
+
+    old = [{"success": 0.44, "success/val-static": 1.0, "success/val-dense": 0.1},
+           {"success": 0.30, "success/val-static": 0.5, "success/val-dense": 0.1}]  # fmt: skip
+    grown = {"success": 0.35, "success/val-static": 1.0, "success/val-dense": 0.1,
+             "success/val-chicane": 0.0}  # fmt: skip
+    assert best_validation(old, grown) == -1.0  # the first row of a grown suite is its best
+    assert best_validation([*old, grown], {**grown, "success": 0.2}) == 0.35
+    assert best_validation(old, old[1]) == 0.44

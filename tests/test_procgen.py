@@ -8,7 +8,7 @@ import pytest
 from crowdsteer.evaluation.lps import least_passage_space
 from crowdsteer.world.builder import build_world
 from crowdsteer.world.geometry import min_distance
-from crowdsteer.world.procgen import GenConfig, generate, wall_boxes
+from crowdsteer.world.procgen import GenConfig, generate, passage_m, wall_boxes
 from crowdsteer.world.scenario import load_scenario
 
 SEEDS = range(0, 12)
@@ -61,6 +61,36 @@ def test_config_is_checked():
         GenConfig(width_m=(3.0, 2.0))
 
 
+def test_chicanes_alternate_sides_and_leave_a_turtlebot_room():
+    from crowdsteer.world import procgen
+
+    cfg = procgen.PRESETS["chicane"]
+    seen = 0
+    for seed in range(8):
+        rng = np.random.default_rng(seed)
+        legs = [procgen.Leg(np.zeros(2), np.array([1.0, 0.0]), 12.0, 2.4)]
+        b = procgen._Builder(rng, cfg, legs)
+        b.chicanes()
+        blocks = sorted(b.obstacles)  # along +x: (x0, x1, y0, y1)
+        assert 2 <= len(blocks) <= 3
+        seen += len(blocks)
+        gap_sides = []
+        for x0, x1, y0, y1 in blocks:
+            assert 0.3 - 1e-9 <= x1 - x0 <= 1.0 + 1e-9  # depth
+            at_right = abs(y0 + 1.2) < 1e-9  # the block stands on the right wall
+            gap = 1.2 - y1 if at_right else y0 + 1.2
+            assert cfg.pinch_gap_m[0] - 1e-9 <= gap <= cfg.pinch_gap_m[1] + 1e-9
+            gap_sides.append(at_right)
+        assert all(a != c for a, c in zip(gap_sides, gap_sides[1:], strict=False))
+        assert all(n[0] - p[1] >= 1.2 - 1e-9 for p, n in zip(blocks, blocks[1:], strict=False))
+    assert seen >= 16
+    # Whole scenes keep a way through (older presets keep their scenes: the suite test below).
+    for seed in range(3):
+        scene = generate(seed, cfg)
+        goal = scene.scenario["robots"][0]["goal"]
+        assert passage_m(scene.boxes, np.array([goal["x"], goal["y"]])) >= 0.65
+
+
 def test_robot_aware_share_and_pattern_choice_are_honoured():
     blind = [generate(s, GenConfig(robot_aware_share=0.0)) for s in range(6)]
     aware = [generate(s, GenConfig(robot_aware_share=1.0)) for s in range(6)]
@@ -79,8 +109,8 @@ def test_the_shipped_validation_suite_is_what_the_generator_writes(tmp_path):
     from crowdsteer.world.scenario import expand_scenarios
 
     names = expand_scenarios(["val-*"])
-    assert len(names) == 12 and {n.rsplit("-", 1)[0] for n in names} == {
-        "val-narrow", "val-occluded", "val-dense", "val-static"}  # fmt: skip
+    assert len(names) == 15 and {n.rsplit("-", 1)[0] for n in names} == {
+        "val-narrow", "val-occluded", "val-dense", "val-static", "val-chicane"}  # fmt: skip
     for name in names:
         preset, k = name.split("-")[1], int(name.rsplit("-", 1)[1])
         path = generate(VALIDATION_SEED + k, PRESETS[preset], name=name).write(tmp_path)

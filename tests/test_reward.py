@@ -30,6 +30,11 @@ def test_goal_term_progress_waypoint_goal():
 
 def test_collision_oscillation_safedist():
     assert collision_term(0.29, CFG) == -20.0 and collision_term(0.31, CFG) == 0.0
+    assert collision_term(1.0, CFG, static_dist_m=0.29) == -20.0  # one 0.3 m for everything
+    split = RewardConfig(collision_dist_static_m=0.2)
+    assert collision_term(1.0, split, static_dist_m=0.25) == 0.0
+    assert collision_term(1.0, split, static_dist_m=0.19) == -20.0
+    assert collision_term(0.29, split, static_dist_m=5.0) == -20.0
     assert oscillation_term(0.3, CFG) == 0.0
     assert oscillation_term(-0.4, CFG) == pytest.approx(-0.04)
     assert oscillation_term(0.4, RewardConfig(use_osc=False)) == 0.0

@@ -12,23 +12,26 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from crowdsteer.systems.pedestrian_body import CONTACT_RADIUS_M
 
 from crowdsteer.learn.env import CrowdCore, EnvConfig
+from crowdsteer.learn.reward import RewardConfig
 
 WALL_X = 8.0  # inner face of the open room's east wall (sdf/worlds/make_worlds.py)
 
 
-def _core(tmp_path, start, goal, waypoints=(), yaw=0.0, terminate=True) -> CrowdCore:
+def _core(tmp_path, start, goal, waypoints=(), yaw=0.0, terminate=True, reward=None, extra=""):
     wp = f"    waypoints: {[list(p) for p in waypoints]}\n" if waypoints else ""
     text = (
         "name: paid\ndescription: reward test\nworld: worlds/open.sdf\ntime_limit_s: 30\n"
         "robots:\n  - profile: turtlebot2\n"
         f"    start: {{x: {start[0]}, y: {start[1]}, yaw: {yaw}}}\n"
-        f"    goal: {{x: {goal[0]}, y: {goal[1]}}}\n{wp}"
+        f"    goal: {{x: {goal[0]}, y: {goal[1]}}}\n{wp}{extra}"
     )
     path = tmp_path / "paid.yaml"
     path.write_text(text)
-    core = CrowdCore(EnvConfig(str(path), depth=False, terminate_on_r_c=terminate))
+    reward = reward or RewardConfig()
+    core = CrowdCore(EnvConfig(str(path), depth=False, reward=reward, terminate_on_r_c=terminate))
     core.reset(0)
     return core
 
@@ -100,6 +103,27 @@ def test_collision_term_fires_at_the_papers_0_3_m(tmp_path):
             break
     assert fired_at is not None and 0.27 < fired_at < 0.3
     assert term and info["outcome"] == "collision"
+
+
+def _first_r_c(core, target_x: float) -> float:
+    """Drive +x at 0.3 m/s; the centre's distance (m) to ``target_x`` when r_c first fires."""
+    for _ in range(80):
+        _, after, _, term, info = _step(core, 0.3)
+        if info["reward_terms"]["r_c"]:
+            assert term and info["reward_terms"]["r_c"] == -20.0
+            return target_x - after[0, 0]
+    raise AssertionError("r_c never fired")
+
+
+def test_a_static_r_c_distance_applies_to_walls_only(tmp_path):
+    # collision_dist_static_m: walls fire at 0.2 m, walkers (standing one here) still at 0.3 m.
+    cfg = RewardConfig(collision_dist_static_m=0.2)
+    wall = _first_r_c(_core(tmp_path, (6.8, 0.0), (6.8, 5.0), reward=cfg), WALL_X)
+    assert 0.17 < wall < 0.2
+    person = "pedestrians:\n  - {count: 1, behaviour: stand, spawn: {x: 3.0, y: 0.0}}\n"
+    core = _core(tmp_path, (1.5, 0.0), (1.5, 5.0), reward=cfg, extra=person)
+    surface = 3.0 - CONTACT_RADIUS_M  # the walker's contact disc
+    assert 0.27 < _first_r_c(core, surface) < 0.3
 
 
 def test_oscillation_term_is_minus_0_1_w_above_0_3(tmp_path):

@@ -44,7 +44,10 @@ pretrain:
   action_noise: 0.1
   expert: teacher
   teacher_margin_m: 0.15
-  teacher_wall_margin_m: 0.13
+  # 0.03 from iteration 300 (was 0.13): with 13 cm the labeller times out in every 0.65 m gap
+  # (0.65 - 2 x (0.177 + 0.13) leaves 3.6 cm); with 3 cm it solves val-static 12/12 (9/12).
+  # The static r_c distance below moved with it, so labelled paths no longer end at r_c.
+  teacher_wall_margin_m: 0.03
   # Tried and dropped: labels from the privileged teacher (false) for iterations 250-300, after
   # the student had matched this sensed-only labeller on validation (0.44, iterations 150-225).
   # Validation fell to 0.23 (iteration 275) and 0.08 (300); the run went back to the committed
@@ -70,9 +73,19 @@ ppo:
   kl_target: 0.05
   bc_space: presquash
   critic: privileged
+# From iteration 300 r_c fires 0.2 m from walls and boxes (2.3 cm of clearance for a Turtlebot)
+# and keeps the paper's 0.3 m for walkers and other robots: the paper's 0.3 m leaves a centred
+# Turtlebot 2.5 cm of slack in a 0.65 m gap, so PPO episodes ended at r_c in nearly every tight
+# gap. Evaluation counts contact as collision either way.
+reward:
+  collision_dist_static_m: 0.2
+# val-* has five categories from iteration 300 (val-chicane added; 60 episodes); best.pt is
+# chosen among validations over the same categories.
 validation: {every: 25, scenarios: [val-*], episodes: 4, seed: 7000}
 stages:
   - name: generated-worlds
     iterations: 1500
     steps_per_iteration: 4096
-    generated: {preset: train, count: 24, seed: 0, refresh_every: 25}
+    # preset tight from iteration 300 (was train): gaps from 0.65 m and chicanes on a quarter
+    # of the legs up to 3.2 m wide.
+    generated: {preset: tight, count: 24, seed: 0, refresh_every: 25}

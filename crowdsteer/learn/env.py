@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from crowdsteer.evaluation.events import Outcome
+from crowdsteer.evaluation.events import Outcome, clearances
 from crowdsteer.learn.observation import (
     FRAMES,
     GOAL_CLIP,
@@ -34,7 +34,9 @@ from crowdsteer.learn.reward import (
     safedist_term,
 )
 from crowdsteer.systems.controllers import go_to_goal
+from crowdsteer.systems.pedestrian_body import CONTACT_RADIUS_M
 from crowdsteer.world.builder import advance_one_step, build_world
+from crowdsteer.world.geometry import min_distance
 from crowdsteer.world.robots import RobotLimits, get_profile
 from crowdsteer.world.scenario import Scenario, load_scenario
 
@@ -183,6 +185,7 @@ class CrowdCore:
         outcome = self._outcome.Eval(self.ctx).astype(int)
         clearance = self._clearance.Eval(self.ctx)
         rc = self.cfg.reward
+        split_dist = self._split_distances(states) if rc.collision_dist_static_m else None
         rewards = np.zeros(self.num_robots)
         terminated = np.zeros(self.num_robots, bool)
         truncated = np.zeros(self.num_robots, bool)
@@ -193,13 +196,16 @@ class CrowdCore:
                 reached_goal = outcome[i] == Outcome.GOAL
                 reached_wp = (not reached_goal) and not np.allclose(targets[i], prev_targets[i])
                 centre_dist = float(clearance[i] + self.radii[i])
+                static_dist = np.inf
+                if rc.collision_dist_static_m is not None:
+                    centre_dist, static_dist = split_dist[0][i], split_dist[1][i]
                 r_min = float(np.min(np.where(np.isfinite(ranges[i]), ranges[i], np.inf)))
                 terms = {
                     "r_g": goal_term_from_events(
                         reached_goal, reached_wp, prev_states[i, :2], states[i, :2],
                         prev_targets[i], rc,
                     ),
-                    "r_c": collision_term(centre_dist, rc),
+                    "r_c": collision_term(centre_dist, rc, static_dist),
                     "r_osc": oscillation_term(float(cmds[i][1]), rc),
                     "r_safedist": safedist_term(r_min, rc),
                 }  # fmt: skip
@@ -214,6 +220,15 @@ class CrowdCore:
             infos.append(info)
         self.done = self.done | terminated | truncated
         return obs, rewards, terminated, truncated, infos
+
+    def _split_distances(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Distances (R,) from each robot centre to the nearest moving obstacle surface (walkers,
+        other robots) and to the nearest wall or box, m."""
+        xy = states[:, :2]
+        agents = np.zeros((0, 5)) if self._agents is None else self._agents.Eval(self.ctx)
+        none = np.zeros((0, 5)), np.zeros((0, 3))
+        moving = clearances(xy, self.radii, *none, agents.reshape(-1, 5), CONTACT_RADIUS_M)
+        return moving + self.radii, min_distance(xy, *self.world.static_map)
 
     @property
     def all_done(self) -> bool:

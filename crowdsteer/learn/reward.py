@@ -7,7 +7,9 @@ Decisions where the paper is silent or ambiguous (all configurable in ``RewardCo
   Goal takes precedence over a waypoint in the same step.
 - r_c: ``r_collision`` when the distance from the robot centre to the nearest obstacle surface is
   below ``collision_dist_m`` (the paper's 0.3 m, measured like the paper from the robot position;
-  for a Turtlebot, radius 0.177 m, that is 0.123 m of free space).
+  for a Turtlebot, radius 0.177 m, that is 0.123 m of free space). ``collision_dist_static_m``
+  (default None: the same 0.3 m) sets another distance for walls and boxes: a 0.65 m gap leaves a
+  centred Turtlebot 2.5 cm inside the paper's 0.3 m, so with it r_c fires in every such gap.
 - r_osc: -``osc_gain`` |w| when |w| > ``osc_threshold_rad_s``.
 - r_safedist: -``safedist_gain`` |R_Smax - R_min| with R_min the smallest lidar range of the
   step, applied only while R_min < R_Smax (otherwise the term would punish open space).
@@ -30,6 +32,7 @@ class RewardConfig:
     progress_gain: float = 2.5
     r_collision: float = -20.0
     collision_dist_m: float = 0.3
+    collision_dist_static_m: float | None = None  # walls and boxes; None: collision_dist_m
     osc_gain: float = 0.1
     osc_threshold_rad_s: float = 0.3
     safedist_gain: float = 0.1
@@ -56,9 +59,21 @@ def goal_term(
     return cfg.progress_gain * (float(np.linalg.norm(prev_xy - goal)) - d_goal)
 
 
-def collision_term(obstacle_dist_m: float, cfg: RewardConfig) -> float:
-    """r_c from the distance (m) between the robot position and the nearest obstacle surface."""
-    return cfg.r_collision if obstacle_dist_m < cfg.collision_dist_m else 0.0
+def collision_term(
+    obstacle_dist_m: float, cfg: RewardConfig, static_dist_m: float = float("inf")
+) -> float:
+    """r_c from the distance (m) between the robot position and the nearest obstacle surface.
+
+    With ``cfg.collision_dist_static_m`` set, ``obstacle_dist_m`` is the distance to the nearest
+    moving obstacle (walker, other robot) and ``static_dist_m`` the distance to walls and boxes,
+    each held to its own threshold; otherwise ``obstacle_dist_m`` covers everything.
+    """
+    static_lim = cfg.collision_dist_static_m
+    if static_lim is None:
+        near = min(obstacle_dist_m, static_dist_m) < cfg.collision_dist_m
+    else:
+        near = obstacle_dist_m < cfg.collision_dist_m or static_dist_m < static_lim
+    return cfg.r_collision if near else 0.0
 
 
 def oscillation_term(w_rad_s: float, cfg: RewardConfig) -> float:

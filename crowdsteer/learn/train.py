@@ -55,6 +55,14 @@ def merge_results(results: list[dict]) -> Batch:
     )  # fmt: skip
 
 
+def best_validation(rows: list[dict], row: dict) -> float:
+    """The best mean success among earlier validation ``rows`` over the same scene categories
+    as ``row`` (-1 if none): a validation suite that grew is not compared with the old one."""
+    cats = {k for k in row if k.startswith("success/")}
+    same = [r["success"] for r in rows if {k for k in r if k.startswith("success/")} == cats]
+    return max(same, default=-1.0)
+
+
 class Trainer:
     """Owns the model, optimizer, counters and outputs of one training run."""
 
@@ -477,8 +485,9 @@ class Trainer:
             "seconds": time.perf_counter() - t0,
         }
         self.validation.append(row)
-        best = max((r["success"] for r in self.validation[:-1]), default=-1.0)
-        if row["success"] > best:  # the snapshot's weights, with its own validation row
+        if row["success"] > best_validation(
+            self.validation[:-1], row
+        ):  # the snapshot's weights, with its own validation row
             self.counters["best_validation_iteration"] = it
             save_checkpoint(self.ckpt_dir / "best.pt", self.payload())
         snap.unlink(missing_ok=True)

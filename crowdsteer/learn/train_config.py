@@ -240,6 +240,11 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     for f in ("teacher_margin_m", "teacher_wall_margin_m"):
         if not 0.0 <= getattr(pre, f) <= 1.0:
             raise ConfigError(src, f"pretrain.{f}", f"must be in [0, 1] m, got {getattr(pre, f)}")
+    reward = _flat(ld, RewardConfig, raw.get("reward", {}), "reward")
+    static_rc = reward.collision_dist_static_m
+    if static_rc is not None and not 0.0 < static_rc <= 1.0:
+        raise ConfigError(src, "reward.collision_dist_static_m",
+                          f"must be in (0, 1] m, got {static_rc}")  # fmt: skip
     if not 0.0 <= pre.dagger_beta <= 1.0:
         raise ConfigError(src, "pretrain.dagger_beta", f"must be in [0, 1], got {pre.dagger_beta}")
     if ppo.critic not in ("sensors", "privileged"):
@@ -272,7 +277,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
         backend=ld.string(raw.get("backend", "local"), "backend", ("local", "serial", "ray")),
         checkpoint_every=ld.integer(raw.get("checkpoint_every", 5), "checkpoint_every", 1, 10**6),
         ppo=ppo,
-        reward=_flat(ld, RewardConfig, raw.get("reward", {}), "reward"),
+        reward=reward,
         init_checkpoint=None if init is None else ld.string(init, "init_checkpoint"),
         pretrain=pre,
         validation=val,

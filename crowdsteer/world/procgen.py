@@ -45,6 +45,7 @@ class GenConfig:
     branch_prob: float = 0.5  # a leg gets a side branch (T) or two (X)
     pinch_prob: float = 0.4
     pinch_gap_m: tuple[float, float] = (0.7, 1.2)
+    chicane_prob: float = 0.0  # a leg up to 3.2 m wide gets 2-3 partitions on alternate sides
     boxes: tuple[int, int] = (0, 2)
     standing: tuple[int, int] = (0, 3)
     groups: tuple[int, int] = (1, 4)
@@ -63,8 +64,10 @@ class GenConfig:
                 raise ValueError(f"GenConfig.{name}: range ({lo}, {hi}) out of order or < 0")
         if self.pinch_gap_m[0] < 0.6:
             raise ValueError("GenConfig.pinch_gap_m: gaps under 0.6 m stop a Turtlebot")
-        if not 0.0 <= self.robot_aware_share <= 1.0:
-            raise ValueError("GenConfig.robot_aware_share: must be in [0, 1]")
+        for name in ("robot_aware_share", "chicane_prob", "pinch_prob", "room_prob",
+                     "branch_prob"):  # fmt: skip
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ValueError(f"GenConfig.{name}: must be in [0, 1]")
 
 
 # Validation categories, after the kinds of test scene (never their layouts). Validation scenes
@@ -83,6 +86,14 @@ PRESETS: dict[str, GenConfig] = {
                        patterns=("rank", "pairs", "scatter", "overtake")),
     "static": GenConfig(width_m=(2.0, 3.0), turns=(0, 1), branch_prob=0.0, pinch_prob=1.0,
                         pinch_gap_m=(0.65, 0.8), boxes=(1, 3), standing=(0, 0), groups=(0, 0)),
+    # Chicanes: deep partitions on alternate sides, so the robot must cross the corridor
+    # between tight gaps (added 2026-12-16: thin single partitions did not predict it).
+    "chicane": GenConfig(width_m=(1.8, 3.0), turns=(0, 1), room_prob=0.0, branch_prob=0.0,
+                         pinch_prob=0.0, chicane_prob=1.0, pinch_gap_m=(0.7, 0.85), boxes=(0, 1),
+                         standing=(0, 0), groups=(0, 0)),
+    # Training with gaps from 0.65 m and chicanes on a quarter of the legs (campaign, from
+    # iteration 300).
+    "tight": GenConfig(pinch_gap_m=(0.65, 1.2), chicane_prob=0.25),
 }  # fmt: skip
 
 
@@ -246,6 +257,8 @@ class _Builder:
                     self._box(leg, along, -half, at - gap / 2, 0.3)
                 if at + gap / 2 < half - 0.05:
                     self._box(leg, along, at + gap / 2, half, 0.3)
+        if self.cfg.chicane_prob:  # no draw otherwise: older presets keep their scenes
+            self.chicanes()
         for _ in range(int(self.rng.integers(self.cfg.boxes[0], self.cfg.boxes[1] + 1))):
             k = int(self.rng.integers(len(self.legs)))
             leg = self.legs[k]
@@ -256,6 +269,24 @@ class _Builder:
             across *= self.rng.choice([1.0, -1.0])
             along = self.u(2.0, leg.length - 1.0) if k else self.u(3.0, leg.length - 1.0)
             self._box(leg, along, across - size / 2, across + size / 2, size)
+
+    def chicanes(self) -> None:
+        """2-3 partitions 0.3-1.0 m deep, each leaving one gap at alternating walls, with
+        1.2-2.5 m of free corridor between them."""
+        for k, leg in enumerate(self.legs):
+            if leg.width > 3.2 or leg.length < 6.0 or self.rng.random() >= self.cfg.chicane_prob:
+                continue
+            along = self.u(2.0, 3.0) if k else self.u(3.0, 4.0)
+            side = float(self.rng.choice([1.0, -1.0]))  # +1: the gap at the leg's left wall
+            half = leg.width / 2
+            for _ in range(int(self.rng.integers(2, 4))):
+                depth, gap = self.u(0.3, 1.0), self.u(*self.cfg.pinch_gap_m)
+                if along + depth > leg.length - 1.5:
+                    break
+                lo, hi = (-half, half - gap) if side > 0 else (-half + gap, half)
+                self._box(leg, along + depth / 2, lo, hi, depth)
+                along += depth + self.u(1.2, 2.5)
+                side = -side
 
     def _box(self, leg: Leg, along: float, lo: float, hi: float, depth: float) -> None:
         a, b = leg.point(along - depth / 2, lo), leg.point(along + depth / 2, hi)
