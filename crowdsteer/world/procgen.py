@@ -2,12 +2,13 @@
 
 A scene is a Manhattan route of 1-4 corridor legs (0-3 sharp turns), 1.2-6 m wide, some legs
 widened into rooms, with side branches (T- and X-junctions whose corners hide walkers), pinch
-points (a partition or a mid-corridor pillar leaving 0.7-1.2 m gaps), boxes and standing people,
-and a crowd drawn from patterns: oncoming ranks, single files keeping to one side, pairs, cross
-flows out of the branches, overtaking walkers and scattered walkers, at 0.5-1.5 m/s, robot-blind
-unless a configurable share of groups is robot-aware. The same seed gives the same scene; no
-layout of the Table 1 scenes is copied (their corridors have fixed widths and turn sequences,
-these are drawn).
+points (a partition or a mid-corridor pillar leaving 0.7-1.2 m gaps), chicanes (2-3 deep
+partitions leaving gaps at alternate walls; presets ``chicane`` and ``tight``), boxes and
+standing people, and a crowd drawn from patterns: oncoming ranks, single files keeping to one
+side, pairs, cross flows out of the branches, overtaking walkers and scattered walkers, at
+0.5-1.5 m/s, robot-blind unless a configurable share of groups is robot-aware. The same seed
+gives the same scene; no layout of the Table 1 scenes is copied (their corridors have fixed
+widths and turn sequences, these are drawn).
 
 Frames: world frame W, metres. The robot starts at the origin facing +x; the walls are the
 boundary band of the union of the route's rectangles (0.2 m thick), decomposed into boxes.
@@ -16,7 +17,7 @@ boundary band of the union of the route's rectangles (0.2 m thick), decomposed i
 
 The validation suite (crowdsteer/scenarios/val-*.yaml, worlds in sdf/worlds/) was written with
 ``--preset P --seed 1000000 --count 3 --prefix val-P --out crowdsteer/scenarios
---worlds sdf/worlds`` for each preset but ``train``.
+--worlds sdf/worlds`` for each preset but ``train`` and ``tight`` (val-chicane since 2026-12-16).
 """
 
 from __future__ import annotations
