@@ -206,3 +206,12 @@ def test_best_validation_compares_only_rows_over_the_same_scene_categories():
     assert best_validation(old, grown) == -1.0  # the first row of a grown suite is its best
     assert best_validation([*old, grown], {**grown, "success": 0.2}) == 0.35
     assert best_validation(old, old[1]) == 0.44
+
+
+def test_compute_hours_accumulate_rollout_and_update_time():
+    from crowdsteer.learn.run_records import compute_hours
+
+    rows = [{"iteration": i, "rollout_s": 1800.0, "update_s": 0.0} for i in range(3)]
+    its, hours = compute_hours(rows)
+    assert list(its) == [0, 1, 2] and np.allclose(hours, [0.5, 1.0, 1.5])
+    assert compute_hours(rows[:1]) is None and compute_hours([{"iteration": 0}] * 3) is None

@@ -67,10 +67,28 @@ def write_reward_curve(
         bx.grid(alpha=0.3)
         bx.legend(fontsize=7, ncol=3)
     axes[-1, 0].set_xlabel("iteration")
+    hours = compute_hours(history)
+    if hours is not None:  # the run's own compute clock over the iterations, for long runs
+        its, h = hours
+        top = axes[0, 0].secondary_xaxis(
+            "top", functions=(lambda x: np.interp(x, its, h), lambda y: np.interp(y, h, its))
+        )
+        top.set_xlabel("PPO compute, h (rollouts + updates)", fontsize=8)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
     return path
+
+
+def compute_hours(history: list[dict]) -> tuple[np.ndarray, np.ndarray] | None:
+    """(iterations, cumulative rollout + update hours at their ends), or None without timings
+    or with fewer than two rows."""
+    rows = [h for h in history if "rollout_s" in h and "update_s" in h]
+    if len(rows) < 2:
+        return None
+    its = np.array([h["iteration"] for h in rows], float)
+    secs = np.array([h["rollout_s"] + h["update_s"] for h in rows], float)
+    return its, np.cumsum(np.nan_to_num(secs)) / 3600.0
 
 
 def write_tables(out: Path, history: list[dict], validation: list[dict], title: str) -> None:
