@@ -4,12 +4,14 @@
 # Recipe:
 # - Worlds: procedurally generated scenes (crowdsteer/world/procgen.py, preset "train": corridors and
 #   rooms 1.2-6 m wide, 0-3 turns, junctions, pinch points, boxes, standing people, six crowd
-#   patterns at 0.5-1.5 m/s), 24 per block, a new block of 24 seeds every 25 iterations. No
-#   Table 1 or validation layout is used.
+#   patterns at 0.5-1.5 m/s), 24 per block, a new block of 24 seeds every 25 iterations; from
+#   iteration 300 preset "tight" (gaps from 0.65 m, chicanes). No Table 1 or validation layout
+#   is used.
 # - Warm start: cloning the teacher (crowdsteer/learn/teacher.py) on the first block. The teacher plans
 #   only against walkers the lidar sees now (so labels rest on what a student can sense), and
 #   breaks left/right ties toward the turn it has started (labels that flip sides from one step
-#   to the next average to a head-on course). It keeps 15 cm from walkers and 13 cm from walls:
+#   to the next average to a head-on course). It keeps 15 cm from walkers and (up to iteration
+#   300; 3 cm since, with r_c at 0.2 m from walls, see below) 13 cm from walls:
 #   PPO episodes end where the paper's r_c fires (robot centre within 0.3 m of a surface, i.e.
 #   12 cm of clearance), so labels closer than that would steer the student into terminations.
 #   (The run's first 5 iterations and its warm start were labelled with 5 cm / 1 cm; in those
