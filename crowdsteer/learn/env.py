@@ -185,7 +185,10 @@ class CrowdCore:
         outcome = self._outcome.Eval(self.ctx).astype(int)
         clearance = self._clearance.Eval(self.ctx)
         rc = self.cfg.reward
-        split_dist = self._split_distances(states) if rc.collision_dist_static_m else None
+        if rc.collision_dist_static_m is None:  # one r_c distance: the monitor's clearance
+            centre_dist, static_dist = clearance + self.radii, np.full(self.num_robots, np.inf)
+        else:
+            centre_dist, static_dist = self._split_distances(states)
         rewards = np.zeros(self.num_robots)
         terminated = np.zeros(self.num_robots, bool)
         truncated = np.zeros(self.num_robots, bool)
@@ -195,17 +198,13 @@ class CrowdCore:
             if active[i]:
                 reached_goal = outcome[i] == Outcome.GOAL
                 reached_wp = (not reached_goal) and not np.allclose(targets[i], prev_targets[i])
-                centre_dist = float(clearance[i] + self.radii[i])
-                static_dist = np.inf
-                if rc.collision_dist_static_m is not None:
-                    centre_dist, static_dist = split_dist[0][i], split_dist[1][i]
                 r_min = float(np.min(np.where(np.isfinite(ranges[i]), ranges[i], np.inf)))
                 terms = {
                     "r_g": goal_term_from_events(
                         reached_goal, reached_wp, prev_states[i, :2], states[i, :2],
                         prev_targets[i], rc,
                     ),
-                    "r_c": collision_term(centre_dist, rc, static_dist),
+                    "r_c": collision_term(float(centre_dist[i]), rc, float(static_dist[i])),
                     "r_osc": oscillation_term(float(cmds[i][1]), rc),
                     "r_safedist": safedist_term(r_min, rc),
                 }  # fmt: skip

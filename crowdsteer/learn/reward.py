@@ -8,8 +8,8 @@ Decisions where the paper is silent or ambiguous (all configurable in ``RewardCo
 - r_c: ``r_collision`` when the distance from the robot centre to the nearest obstacle surface is
   below ``collision_dist_m`` (the paper's 0.3 m, measured like the paper from the robot position;
   for a Turtlebot, radius 0.177 m, that is 0.123 m of free space). ``collision_dist_static_m``
-  (default None: the same 0.3 m) sets another distance for walls and boxes: a 0.65 m gap leaves a
-  centred Turtlebot 2.5 cm inside the paper's 0.3 m, so with it r_c fires in every such gap.
+  (default None: the same 0.3 m) sets another distance for walls and boxes: a centred Turtlebot
+  in a 0.65 m gap is 0.325 m from each side, so under the paper's 0.3 m it has 2.5 cm of slack.
 - r_osc: -``osc_gain`` |w| when |w| > ``osc_threshold_rad_s``.
 - r_safedist: -``safedist_gain`` |R_Smax - R_min| with R_min the smallest lidar range of the
   step, applied only while R_min < R_Smax (otherwise the term would punish open space).

@@ -485,9 +485,8 @@ class Trainer:
             "seconds": time.perf_counter() - t0,
         }
         self.validation.append(row)
-        if row["success"] > best_validation(
-            self.validation[:-1], row
-        ):  # the snapshot's weights, with its own validation row
+        best = best_validation(self.validation[:-1], row)
+        if row["success"] > best:  # the snapshot's weights, with its own validation row
             self.counters["best_validation_iteration"] = it
             save_checkpoint(self.ckpt_dir / "best.pt", self.payload())
         snap.unlink(missing_ok=True)

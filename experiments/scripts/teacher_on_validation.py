@@ -3,7 +3,7 @@ success its students imitate, per scene, on the seeds `train` validates with. ``
 other scenarios (to diagnose a labeller, never to select a model).
 
     python experiments/scripts/teacher_on_validation.py [--episodes 4] [--seed 7000]
-        [--scenes val-narrow-0,...]   (default: the 12 validation scenes)
+        [--scenes val-narrow-0,...]   (default: the validation suite, val-*)
         [--wall-margin M]             (override the config's teacher_wall_margin_m, m)
 """
 
@@ -19,9 +19,7 @@ from crowdsteer.learn.teacher import TeacherCommander
 from crowdsteer.learn.train import teacher_config
 from crowdsteer.learn.train_config import load_train_config
 from crowdsteer.world.builder import build_world
-from crowdsteer.world.scenario import load_scenario
-
-SCENES = [f"val-{c}-{i}" for c in ("narrow", "occluded", "dense", "static") for i in range(3)]
+from crowdsteer.world.scenario import expand_scenarios, load_scenario
 
 
 def main() -> None:
@@ -29,7 +27,8 @@ def main() -> None:
     p.add_argument("--episodes", type=int, default=4)
     p.add_argument("--seed", type=int, default=7000)
     p.add_argument("--config", default="crowdsteer-cpu-campaign")
-    p.add_argument("--scenes", default=",".join(SCENES), help="comma-separated scenario names")
+    p.add_argument("--scenes", default=",".join(expand_scenarios(["val-*"])),
+                   help="comma-separated scenario names")  # fmt: skip
     p.add_argument("--wall-margin", type=float, help="teacher_wall_margin_m override (m)")
     args = p.parse_args()
     tcfg = teacher_config(load_train_config(args.config))
