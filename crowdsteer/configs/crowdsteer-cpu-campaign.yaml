@@ -18,16 +18,17 @@
 #   iterations every PPO episode ended at r_c. See docs/training-log.md.)
 # - PPO with the paper's reward and adaptive-KL objective plus online teacher labels on every
 #   third step of the states the policy itself visits (DAgger inside PPO), weighted 2.0 and
-#   decaying by 0.997 per iteration, the imitation minibatches drawn from the last 30,000 labels
-#   (a bounded DAgger aggregate, ~1.8 GB in memory; from iteration 20 on, before that from the
-#   current batch only). Imitation in pre-squash space: the teacher's many v = v_max labels no
+#   decaying by 0.997 per iteration up to iteration 445 (constant 2.0 since), the imitation
+#   minibatches drawn from the last 30,000 labels (60,000 since iteration 445; a bounded DAgger
+#   aggregate, ~1.8 GB per 30,000; from iteration 20 on, before that from the current batch only). Imitation in pre-squash space: the teacher's many v = v_max labels no
 #   longer saturate the sigmoid.
 # - After cloning: log-std -1.6 (w spread ~20% of its range, was -1.0, ~37%) and 3 critic-only
 #   iterations so the first policy steps follow a fitted value.
 # - Model selection: the validation suite (val-*, seed 7000) every 20 iterations with 2 episodes
 #   per scene up to iteration 100; from iteration 105 every 25 iterations (at the end of each
 #   block of generated scenes) with 4 episodes per scene, since one 24-episode validation differs
-#   from the next by several episodes. The best mean success is kept as checkpoints/best.pt.
+#   from the next by several episodes; from iteration 450 every 50 with 8 per scene (120
+#   episodes). The best mean success is kept as checkpoints/best.pt.
 # - From iteration 105 the critic is the privileged MLP (ppo.critic: privileged: the goal and the
 #   nearest walkers' true positions and velocities; the actor keeps the paper's observation):
 #   the actor is kept, the critic and the optimizer start fresh, and 3 critic-only iterations
@@ -67,8 +68,12 @@ ppo:
   entropy_coef: 0.0
   label_every: 3
   label_coef: 2.0
-  label_decay: 0.997
-  label_buffer: 30000
+  # 1.0 from iteration 445 (was 0.997, weight 0.53 by then): the student still lagged its
+  # labeller by ~15 of 60 validation episodes while its label loss sat at 0.41-0.49 since
+  # iteration 100; fitting the buffer offline lowers the held-out loss (0.46 -> 0.40 in 8
+  # epochs), so the imitation term gets its full weight back and a buffer twice as large.
+  label_decay: 1.0
+  label_buffer: 60000
   # From iteration 45 (was the default 0.015): the adaptive-KL trust region held every
   # iteration's change at the target while the label loss fell only 0.60 -> 0.57 in 20
   # iterations; a wider one lets the imitation term move the policy faster.
@@ -83,7 +88,9 @@ reward:
   collision_dist_static_m: 0.2
 # val-* has five categories from iteration 300 (val-chicane added; 60 episodes); best.pt is
 # chosen among validations over the same categories.
-validation: {every: 25, scenarios: [val-*], episodes: 4, seed: 7000}
+# From iteration 450: 8 episodes per scene every 50 iterations (was 4 every 25; same cost per
+# iteration): successive 60-episode points differed by up to 6 episodes with no recipe change.
+validation: {every: 50, scenarios: [val-*], episodes: 8, seed: 7000}
 stages:
   - name: generated-worlds
     iterations: 1500
