@@ -125,6 +125,8 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
          r"ppo\.label_every.*teacher"),
         ("validation: {scenarios: [val-nothing-*]}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"validation\.scenarios"),
+        ("pretrain: {teacher_memory_s: -1}\nstages:\n  - {name: a, iterations: 1, "
+         "scenarios: [empty]}\n", r"pretrain\.teacher_memory_s.*\[0, 60\] s"),
     ]  # fmt: skip
     for body, match in cases:
         cfg.write_text("method: lidar\n" + body)
@@ -196,7 +198,7 @@ def test_label_buffer_is_a_ring_that_survives_a_checkpoint():
     assert torch.equal(again.view()[0]["depth"], buf.view()[0]["depth"])
 
 
-def test_best_validation_compares_only_rows_over_the_same_scene_categories():
+def test_best_validation_compares_only_rows_over_the_same_scenes_and_episodes():
     from crowdsteer.learn.train import best_validation
 
     old = [{"success": 0.44, "success/val-static": 1.0, "success/val-dense": 0.1},
@@ -206,6 +208,9 @@ def test_best_validation_compares_only_rows_over_the_same_scene_categories():
     assert best_validation(old, grown) == -1.0  # the first row of a grown suite is its best
     assert best_validation([*old, grown], {**grown, "success": 0.2}) == 0.35
     assert best_validation(old, old[1]) == 0.44
+    more = [{**r, "episodes": 8} for r in old]  # 8 seeds per scene: not compared with 4
+    assert best_validation([*more[:1], {**old[0], "episodes": 4}], more[1]) == 0.44
+    assert best_validation([{**old[0], "episodes": 4}], more[1]) == -1.0
 
 
 def test_compute_hours_accumulate_rollout_and_update_time():

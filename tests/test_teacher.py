@@ -117,6 +117,18 @@ def test_visibility_follows_the_real_scan_range_field_of_view_and_occlusion():
         np.zeros(2), np.pi, ranges, walkers, 0.25, np.deg2rad(cfg.fov_deg), cfg.max_range_m
     )
     assert seen[2] and not seen[0]
+    # The depth camera's view (60 deg, 5 m) adds the walker at 4.5 m ahead, whose bearing the
+    # scan shows clear (no return), unless something nearer on that bearing hides it.
+    ranges = scan(np.zeros(2), 0.0, wall, circles, cfg)
+    view = (np.deg2rad(60.0), 5.0)
+    seen = visible_walkers(np.zeros(2), 0.0, ranges, walkers, 0.25, np.deg2rad(cfg.fov_deg),
+                           cfg.max_range_m, view=view)  # fmt: skip
+    assert seen.tolist() == [True, False, False, True, False]
+    post = np.array([[3.0, 0.65, 0.0, 0.05, 0.3]])  # on the bearing to walker 3
+    ranges = scan(np.zeros(2), 0.0, np.vstack([wall, post]), circles, cfg)
+    seen = visible_walkers(np.zeros(2), 0.0, ranges, walkers, 0.25, np.deg2rad(cfg.fov_deg),
+                           cfg.max_range_m, view=view)  # fmt: skip
+    assert seen.tolist() == [True, False, False, False, False]
 
 
 def test_sensed_only_teacher_plans_against_the_walkers_its_lidar_sees():
@@ -137,6 +149,29 @@ def test_sensed_only_teacher_plans_against_the_walkers_its_lidar_sees():
     np.testing.assert_allclose(straight[0], some[0], atol=0.05)  # 1 step: ~13 cm walked
     command = seen.commands()
     assert command.shape == (1, 2) and 0.0 <= command[0, 0] <= core.limits.v_max
+
+
+def test_teacher_memory_keeps_walkers_seen_within_its_window_and_forgets_a_new_episode():
+    core = CrowdCore(EnvConfig(scenario="dense-ped", depth=False, terminate_on_r_c=False))
+    t = Teacher(core, TeacherConfig(sensed_only=True, memory_s=0.25))
+    core.reset(1000)
+    n = t.crowd.count
+    first = np.zeros(n, bool)
+    first[[0, 3]] = True
+    assert t._remembered(0, first).tolist() == first.tolist()
+    none = np.zeros(n, bool)
+    for k, kept in ((1, True), (2, True), (3, False)):  # 0.1 s steps: kept through 0.25 s only
+        core.step(np.zeros((core.num_robots, 2)))
+        mask = t._remembered(0, none)
+        assert mask[[0, 3]].tolist() == [kept, kept] and mask.sum() == 2 * kept, k
+    core.reset(1001)  # a new episode starts with an empty memory
+    assert not t._remembered(0, none).any()
+    # In planning: after a step, a remembering teacher plans against at least the walkers seen now.
+    steps = np.arange(1, t.horizon + 1)[:, None, None] * core.dt
+    plain = Teacher(core, TeacherConfig(sensed_only=True))
+    t._walkers_for(0, steps, None)
+    core.step(np.zeros((core.num_robots, 2)))
+    assert t._walkers_for(0, steps, None).shape[1] >= plain._walkers_for(0, steps, None).shape[1]
 
 
 def test_reused_forecast_equals_a_fresh_one(monkeypatch):

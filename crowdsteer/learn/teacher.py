@@ -55,6 +55,13 @@ class TeacherConfig:
     # rolling the crowd's own model forward.
     sensed_only: bool = False
     constant_velocity: bool = False
+    # With ``sensed_only``: also plan against the walkers the lidar reached within the last
+    # ``memory_s`` seconds (of the steps the teacher was asked at), so that a walker hidden for a
+    # moment by another one or by a corner is not forgotten.
+    memory_s: float = 0.0
+    # With ``sensed_only``: also the walkers inside the depth camera's view out to its range
+    # (5 m against the lidar's 4 m) where the scan shows nothing nearer on their bearing.
+    depth_view: bool = False
 
 
 class StaticField:
@@ -270,12 +277,15 @@ def visible_walkers(
     fov_rad: float,
     max_range: float,
     tol: float = 0.15,
+    view: tuple[float, float] | None = None,
 ) -> np.ndarray:
     """Mask (N,) of walkers (centres (N, 2) in W, body ``radius`` m) that some beam of the scan
     ``ranges`` (beam 0 rightmost, as geometry.beam_directions) taken at ``origin`` (W) with heading
     ``yaw`` (rad) reaches: the walker lies within the field of view and range and the beam's return
     is not nearer than the walker's near side by more than ``tol`` m (else a wall or another body
-    hides it)."""
+    hides it). ``view`` (horizontal field of view rad, range m) of a sensor looking along ``yaw``
+    from about the same place (the depth camera) adds the walkers inside it whose bearing the
+    scan shows clear up to them (a beam without a return counts as clear)."""
     if centres.shape[0] == 0:
         return np.zeros(0, bool)
     rel = centres - origin
@@ -284,8 +294,15 @@ def visible_walkers(
     half = np.arcsin(np.clip(radius / np.maximum(d, 1e-6), 0.0, 1.0))
     angles = beam_angles(fov_rad, len(ranges))
     inside = np.abs(angles[None, :] - bearing[:, None]) <= half[:, None]  # (N, B)
-    reaches = ranges[None, :] >= (d - radius - tol)[:, None]
-    return (d - radius <= max_range) & (inside & reaches).any(axis=1)
+    # Within the scan's range this is "the return is not nearer than the walker"; beyond it, a
+    # beam that hit nothing (max range) leaves the bearing clear for a longer-ranged sensor.
+    near_side = np.minimum(d - radius - tol, max_range - 1e-6)
+    clear = (inside & (ranges[None, :] >= near_side[:, None])).any(axis=1)
+    seen = (d - radius <= max_range) & clear
+    if view is not None:
+        fov, reach = view
+        seen |= (np.abs(bearing) <= 0.5 * fov + half) & (d - radius <= reach) & clear
+    return seen
 
 
 class Teacher:
@@ -309,6 +326,10 @@ class Teacher:
             check_teacher_scenario(sc)
         self.horizon = int(sum(round(s / core.dt) for s in cfg.segments_s))
         self._forecast = None  # (plan, time, states (H, N, PED_STATE)) of the last forecast
+        self._last_seen: tuple = (None, {})  # (episode, {robot: time (N,) each walker was seen})
+        cam = sc.sensors.depth
+        hfov = 2.0 * np.arctan(np.tan(np.deg2rad(cam.fov_y_deg) / 2.0) * cam.width / cam.height)
+        self._depth_view = (float(hfov), cam.max_range_m)  # the camera's (horizontal fov, range)
 
     def predict_crowd(self) -> np.ndarray:
         """Walker centres (H, N, 2) at steps 1..H, robots held where they are now."""
@@ -386,10 +407,27 @@ class Teacher:
             seen = visible_walkers(
                 origin, float(yaw), np.asarray(core.raw_readings[2][i]), ped[:, :2],
                 CONTACT_RADIUS_M, np.deg2rad(lidar.fov_deg), lidar.max_range_m,
+                view=self._depth_view if self.cfg.depth_view else None,
             )  # fmt: skip
+            if self.cfg.memory_s > 0.0:
+                seen = self._remembered(i, seen)
         if rolled is not None:
             return rolled[:, seen]
         return ped[None, seen, :2] + steps * ped[None, seen, 2:4]
+
+    def _remembered(self, i: int, seen: np.ndarray) -> np.ndarray:
+        """``seen`` (N,) or-ed with the walkers robot ``i`` saw within ``cfg.memory_s`` s of
+        this episode (a new episode, or time running backwards, forgets all)."""
+        t = self.core.ctx.get_time()
+        episode, times = self._last_seen
+        if episode is not self.core.episode:
+            episode, times = self.core.episode, {}
+            self._last_seen = (episode, times)
+        last = times.get(i)
+        if last is None or last.shape != seen.shape or np.any(last > t + 1e-9):
+            last = times[i] = np.full(seen.shape, -np.inf)
+        last[seen] = t
+        return t - last <= self.cfg.memory_s + 1e-9
 
     def _remaining_targets(self, i: int) -> np.ndarray:
         targets = self.core.episode.targets[i]
@@ -488,11 +526,13 @@ def main() -> None:
     p.add_argument("--wall-margin", type=float, default=TeacherConfig.wall_margin_m, help="m")
     p.add_argument("--sensed-only", action="store_true", help="plan against seen walkers only")
     p.add_argument("--constant-velocity", action="store_true", help="walkers keep their velocity")
+    p.add_argument("--memory", type=float, default=0.0, help="s a seen walker is remembered")
+    p.add_argument("--depth-view", action="store_true", help="also walkers the camera sees")
     a = p.parse_args()
     core = CrowdCore(EnvConfig(scenario=a.scenario, depth=False, terminate_on_r_c=False))
     cfg = TeacherConfig(
         ped_margin_m=a.ped_margin, wall_margin_m=a.wall_margin, sensed_only=a.sensed_only,
-        constant_velocity=a.constant_velocity,
+        constant_velocity=a.constant_velocity, memory_s=a.memory, depth_view=a.depth_view,
     )  # fmt: skip
     teacher = Teacher(core, cfg)
     counts: dict[str, int] = {}

@@ -57,10 +57,14 @@ def merge_results(results: list[dict]) -> Batch:
 
 def best_validation(rows: list[dict], row: dict) -> float:
     """The best mean success among earlier validation ``rows`` over the same scene categories
-    as ``row`` (-1 if none): a validation suite that grew is not compared with the old one."""
-    cats = {k for k in row if k.startswith("success/")}
-    same = [r["success"] for r in rows if {k for k in r if k.startswith("success/")} == cats]
-    return max(same, default=-1.0)
+    and episodes per scene as ``row`` (-1 if none): a suite that grew, or one run with more
+    seeds per scene (which adds other, not equally hard, episodes), is not compared with the
+    old one."""
+
+    def kind(r: dict) -> tuple:
+        return frozenset(k for k in r if k.startswith("success/")), r.get("episodes")
+
+    return max((r["success"] for r in rows if kind(r) == kind(row)), default=-1.0)
 
 
 class Trainer:
@@ -535,5 +539,6 @@ def teacher_config(cfg: TrainConfig):
     return TeacherConfig(
         ped_margin_m=pre.teacher_margin_m, wall_margin_m=pre.teacher_wall_margin_m,
         sensed_only=pre.teacher_sensed_only, constant_velocity=pre.teacher_constant_velocity,
-        turn_change_weight=pre.teacher_turn_change_weight,
+        turn_change_weight=pre.teacher_turn_change_weight, memory_s=pre.teacher_memory_s,
+        depth_view=pre.teacher_depth_view,
     )  # fmt: skip
