@@ -4,9 +4,9 @@
 # Recipe:
 # - Worlds: procedurally generated scenes (crowdsteer/world/procgen.py, preset "train": corridors and
 #   rooms 1.2-6 m wide, 0-3 turns, junctions, pinch points, boxes, standing people, six crowd
-#   patterns at 0.5-1.5 m/s), 24 per block, a new block of 24 seeds every 25 iterations; from
-#   iteration 300 preset "tight" (gaps from 0.65 m, chicanes). No Table 1 or validation layout
-#   is used.
+#   patterns at 0.5-1.5 m/s), 24 per block, a new block of 24 seeds every 25 iterations (every
+#   10 from iteration 460); from iteration 300 preset "tight" (gaps from 0.65 m, chicanes). No
+#   Table 1 or validation layout is used.
 # - Warm start: cloning the teacher (crowdsteer/learn/teacher.py) on the first block. The teacher plans
 #   only against walkers the lidar sees now (so labels rest on what a student can sense), and
 #   breaks left/right ties toward the turn it has started (labels that flip sides from one step
@@ -96,5 +96,8 @@ stages:
     iterations: 1500
     steps_per_iteration: 4096
     # preset tight from iteration 300 (was train): gaps from 0.65 m and chicanes on a quarter
-    # of the legs up to 3.2 m wide.
-    generated: {preset: tight, count: 24, seed: 0, refresh_every: 25}
+    # of the legs up to 3.2 m wide. From iteration 460 a new block every 10 iterations (was 25;
+    # blocks 46 on, generator seeds from 1104, none used before): fitting the actor to its label
+    # buffer lowers the loss on the labels it fits (0.37 -> 0.32) but hardly on the newest ones
+    # (0.493 -> 0.487), so the labels need more worlds rather than more fitting.
+    generated: {preset: tight, count: 24, seed: 0, refresh_every: 10}
