@@ -15,7 +15,7 @@ from pydrake.systems.framework import (
     ValueProducer,
 )
 
-from crowdsteer.evaluation.events import Outcome, advance_waypoints, classify, clearances
+from crowdsteer.evaluation.events import Outcome, advance_waypoints, classify, clearance_parts
 
 MONITOR_STATE = 3  # per robot: outcome, waypoint index, outcome time
 
@@ -42,7 +42,9 @@ class MonitorConfig:
 
 class EpisodeMonitor(LeafSystem):
     """Inputs ``robot_states`` (R x 5) and ``agents`` (N x 5). Outputs per robot:
-    ``outcome`` (Outcome codes), ``clearance`` (m), ``target`` (current waypoint or goal, x y).
+    ``outcome`` (Outcome codes), ``clearance`` (m), ``target`` (current waypoint or goal, x y),
+    and the clearance's two parts, ``static_clearance`` (to walls and boxes) and
+    ``moving_clearance`` (to walkers and the other robots; inf where there are none), m.
 
     The outputs combine the latched discrete state with the current configuration, so an event is
     visible in the same step it happens; the latch keeps it (and the waypoint progress) afterwards.
@@ -71,14 +73,16 @@ class EpisodeMonitor(LeafSystem):
         # The three outputs and the update share one evaluation per context (a cache entry).
         self._events = self.DeclareCacheEntry(
             "events",
-            ValueProducer(
-                allocate=lambda: AbstractValue.Make((None, None, None)), calc=self._calc_events
-            ),
+            ValueProducer(allocate=lambda: AbstractValue.Make((None,) * 5), calc=self._calc_events),
             {self.all_sources_ticket()},
         )
         self.DeclareVectorOutputPort("outcome", num_robots, self.CalcOutcome)
         self.DeclareVectorOutputPort("clearance", num_robots, self.CalcClearance)
         self.DeclareVectorOutputPort("target", 2 * num_robots, self.CalcTarget)
+        for k, name in ((3, "static_clearance"), (4, "moving_clearance")):
+            self.DeclareVectorOutputPort(
+                name, num_robots, lambda ctx, out, k=k: out.SetFromVector(self._events_now(ctx)[k])
+            )
 
     @property
     def config(self) -> MonitorConfig:
@@ -88,7 +92,7 @@ class EpisodeMonitor(LeafSystem):
         context.get_mutable_abstract_parameter(self._targets_index).set_value(targets)
         context.SetDiscreteState(self._state_index, np.zeros(self._r * MONITOR_STATE))
 
-    def _evaluate(self, context: Context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _evaluate(self, context: Context) -> tuple[np.ndarray, ...]:
         latched = context.get_discrete_state(self._state_index).value().reshape(self._r, -1)
         robots = self._robot_port.Eval(context).reshape(self._r, 5)
         agents = (
@@ -98,7 +102,10 @@ class EpisodeMonitor(LeafSystem):
         )
         targets = context.get_abstract_parameter(self._targets_index).get_value()
         xy = robots[:, :2]
-        clear = clearances(xy, self._radius, *self._static, agents, self._cfg.pedestrian_radius_m)
+        static, moving = clearance_parts(
+            xy, self._radius, *self._static, agents, self._cfg.pedestrian_radius_m
+        )
+        clear = np.minimum(static, moving)
         wp = advance_waypoints(
             xy, targets.targets, latched[:, 1].astype(int), self._cfg.waypoint_tolerance_m
         )
@@ -113,17 +120,17 @@ class EpisodeMonitor(LeafSystem):
             c.goal_tolerance_m,
             c.collision_clearance_m,
         )
-        return outcome, clear, wp
+        return outcome, clear, wp, static, moving
 
     def _calc_events(self, context: Context, value: AbstractValue) -> None:
         value.set_value(self._evaluate(context))
 
-    def _events_now(self, context: Context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _events_now(self, context: Context) -> tuple[np.ndarray, ...]:
         return self._events.Eval(context)
 
     def Update(self, context: Context, discrete_state: DiscreteValues) -> None:
         latched = context.get_discrete_state(self._state_index).value().reshape(self._r, -1)
-        outcome, _, wp = self._events_now(context)
+        outcome, _, wp = self._events_now(context)[:3]
         t = np.where(
             (latched[:, 0] == Outcome.RUNNING) & (outcome != Outcome.RUNNING),
             context.get_time(),

@@ -3,7 +3,13 @@
 import numpy as np
 
 from crowdsteer.evaluation.episode import run_episode
-from crowdsteer.evaluation.events import Outcome, advance_waypoints, classify, clearances
+from crowdsteer.evaluation.events import (
+    Outcome,
+    advance_waypoints,
+    classify,
+    clearance_parts,
+    clearances,
+)
 from crowdsteer.world.builder import build_world
 from crowdsteer.world.scenario import load_scenario
 
@@ -15,6 +21,31 @@ def test_clearances_to_walls_people_and_robots():
     c = clearances(xy, np.array([0.2, 0.2]), rects, np.zeros((0, 3)), agents, 0.25)
     # Robot 0: person 1 m away -> 1 - 0.2 - 0.25; robot 1 is 1 m away -> 0.6; wall 2.9 - 0.2.
     np.testing.assert_allclose(c, [0.55, 0.6])
+    static, moving = clearance_parts(
+        xy, np.array([0.2, 0.2]), rects, np.zeros((0, 3)), agents, 0.25
+    )
+    np.testing.assert_allclose(static, [2.7, 2.7])
+    np.testing.assert_allclose(moving, [0.55, 0.6])
+    alone = clearance_parts(xy[:1], np.array([0.2]), rects, np.zeros((0, 3)), agents[1:], 0.25)
+    assert alone[1][0] == np.inf  # no walker present, no other robot
+
+
+def test_monitor_alone_reports_the_clearance_and_its_two_parts():
+    from systems.episode_monitor import EpisodeMonitor, MonitorConfig
+
+    rects = np.array([[3.0, 0.0, 0.0, 0.1, 2.0]])
+    mon = EpisodeMonitor(2, 2, np.array([0.2, 0.2]), (rects, np.zeros((0, 3))),
+                         MonitorConfig(60.0, 0.3, 0.5, 0.0, 0.25))  # fmt: skip
+    ctx = mon.CreateDefaultContext()
+    states = np.array([[0.0, 0.0, 0, 0, 0], [0.0, -1.0, 0, 0, 0]])
+    mon.GetInputPort("robot_states").FixValue(ctx, states.ravel())
+    agents = np.array([[0.0, 1.0, 0, 0, 1.0], [0.0, 0.3, 0, 0, 0.0]])
+    mon.GetInputPort("agents").FixValue(ctx, agents.ravel())
+    static = mon.GetOutputPort("static_clearance").Eval(ctx)
+    moving = mon.GetOutputPort("moving_clearance").Eval(ctx)
+    np.testing.assert_allclose(static, [2.7, 2.7])
+    np.testing.assert_allclose(moving, [0.55, 0.6])
+    np.testing.assert_allclose(mon.GetOutputPort("clearance").Eval(ctx), np.minimum(static, moving))
 
 
 def test_classify_latches_and_prefers_collision():

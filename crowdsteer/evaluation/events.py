@@ -22,6 +22,36 @@ class Outcome(IntEnum):
         return self.name.lower()
 
 
+def clearance_parts(
+    robot_xy: np.ndarray,
+    robot_radius: np.ndarray,
+    static_rects: np.ndarray,
+    static_circles: np.ndarray,
+    agents: np.ndarray,
+    ped_radius: float,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Free distances (R,) in metres between each robot's footprint and (walls and boxes, moving
+    bodies: walkers and the other robots); inf where there is none of a kind.
+
+    ``agents`` (N, 5) rows x, y, vx, vy, active; robots are discs of ``robot_radius`` (R,).
+    Negative values mean overlap.
+    """
+    n = robot_xy.shape[0]
+    static = min_distance(robot_xy, static_rects, static_circles) - robot_radius
+    moving = np.full(n, np.inf)
+    if agents.shape[0]:
+        act = agents[agents[:, 4] > 0.5]
+        if act.shape[0]:
+            d = np.linalg.norm(robot_xy[:, None, :] - act[None, :, :2], axis=-1)
+            moving = d.min(axis=1) - robot_radius - ped_radius
+    if n > 1:
+        d = np.linalg.norm(robot_xy[:, None, :] - robot_xy[None, :, :], axis=-1)
+        d = d - robot_radius[:, None] - robot_radius[None, :]
+        np.fill_diagonal(d, np.inf)
+        moving = np.minimum(moving, d.min(axis=1))
+    return static, moving
+
+
 def clearances(
     robot_xy: np.ndarray,
     robot_radius: np.ndarray,
@@ -30,24 +60,11 @@ def clearances(
     agents: np.ndarray,
     ped_radius: float,
 ) -> np.ndarray:
-    """Free distance (R,) in metres between each robot's footprint and anything else.
-
-    ``agents`` (N, 5) rows x, y, vx, vy, active; robots are discs of ``robot_radius`` (R,).
-    Negative values mean overlap.
-    """
-    n = robot_xy.shape[0]
-    out = min_distance(robot_xy, static_rects, static_circles) - robot_radius
-    if agents.shape[0]:
-        act = agents[agents[:, 4] > 0.5]
-        if act.shape[0]:
-            d = np.linalg.norm(robot_xy[:, None, :] - act[None, :, :2], axis=-1)
-            out = np.minimum(out, d.min(axis=1) - robot_radius - ped_radius)
-    if n > 1:
-        d = np.linalg.norm(robot_xy[:, None, :] - robot_xy[None, :, :], axis=-1)
-        d = d - robot_radius[:, None] - robot_radius[None, :]
-        np.fill_diagonal(d, np.inf)
-        out = np.minimum(out, d.min(axis=1))
-    return out
+    """Free distance (R,) in metres between each robot's footprint and anything else (the
+    smaller of :func:`clearance_parts`)."""
+    return np.minimum(
+        *clearance_parts(robot_xy, robot_radius, static_rects, static_circles, agents, ped_radius)
+    )
 
 
 def nearest_pedestrian_distance(robot_xy: np.ndarray, agents: np.ndarray) -> np.ndarray:

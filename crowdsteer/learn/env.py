@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from crowdsteer.evaluation.events import Outcome, clearances
+from crowdsteer.evaluation.events import Outcome
 from crowdsteer.learn.observation import (
     FRAMES,
     GOAL_CLIP,
@@ -34,9 +34,7 @@ from crowdsteer.learn.reward import (
     safedist_term,
 )
 from crowdsteer.systems.controllers import go_to_goal
-from crowdsteer.systems.pedestrian_body import CONTACT_RADIUS_M
 from crowdsteer.world.builder import advance_one_step, build_world
-from crowdsteer.world.geometry import min_distance
 from crowdsteer.world.robots import RobotLimits, get_profile
 from crowdsteer.world.scenario import Scenario, load_scenario
 
@@ -95,6 +93,8 @@ class CrowdCore:
         self._targets = d.GetOutputPort("target")
         self._outcome = d.GetOutputPort("outcome")
         self._clearance = d.GetOutputPort("clearance")
+        self._static_clearance = d.GetOutputPort("static_clearance")
+        self._moving_clearance = d.GetOutputPort("moving_clearance")
         self._agents = d.GetOutputPort("agents") if d.HasOutputPort("agents") else None
         self._builders: list[ObservationBuilder] = []
         self.done = np.ones(self.num_robots, bool)
@@ -187,8 +187,9 @@ class CrowdCore:
         rc = self.cfg.reward
         if rc.collision_dist_static_m is None:  # one r_c distance: the monitor's clearance
             centre_dist, static_dist = clearance + self.radii, np.full(self.num_robots, np.inf)
-        else:
-            centre_dist, static_dist = self._split_distances(states)
+        else:  # centre distances to moving bodies and to walls and boxes, apart
+            centre_dist = self._moving_clearance.Eval(self.ctx) + self.radii
+            static_dist = self._static_clearance.Eval(self.ctx) + self.radii
         rewards = np.zeros(self.num_robots)
         terminated = np.zeros(self.num_robots, bool)
         truncated = np.zeros(self.num_robots, bool)
@@ -219,15 +220,6 @@ class CrowdCore:
             infos.append(info)
         self.done = self.done | terminated | truncated
         return obs, rewards, terminated, truncated, infos
-
-    def _split_distances(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Distances (R,) from each robot centre to the nearest moving obstacle surface (walkers,
-        other robots) and to the nearest wall or box, m."""
-        xy = states[:, :2]
-        agents = np.zeros((0, 5)) if self._agents is None else self._agents.Eval(self.ctx)
-        none = np.zeros((0, 5)), np.zeros((0, 3))
-        moving = clearances(xy, self.radii, *none, agents.reshape(-1, 5), CONTACT_RADIUS_M)
-        return moving + self.radii, min_distance(xy, *self.world.static_map)
 
     @property
     def all_done(self) -> bool:

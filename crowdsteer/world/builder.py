@@ -301,7 +301,8 @@ def _add_monitor(b: _Build, crowd, states) -> EpisodeMonitor:
         builder.Connect(crowd.GetOutputPort("agents"), monitor.GetInputPort("agents"))
         builder.ExportOutput(crowd.GetOutputPort("agents"), "agents")
     builder.ExportOutput(monitor.GetOutputPort("outcome"), "outcome")
-    builder.ExportOutput(monitor.GetOutputPort("clearance"), "clearance")
+    for name in ("clearance", "static_clearance", "moving_clearance"):
+        builder.ExportOutput(monitor.GetOutputPort(name), name)
     builder.ExportOutput(monitor.GetOutputPort("target"), "target")
     builder.ExportOutput(states.get_output_port(), "robot_states")
     return monitor
