@@ -9,6 +9,11 @@ other scenarios (to diagnose a labeller, never to select a model).
                                        instead of the crowd model's forecast)
         [--memory S]                  (teacher_memory_s override: seen walkers kept S s)
         [--depth-view]                (teacher_depth_view: also walkers in the camera's view)
+        [--turn-change-weight W]      (teacher_turn_change_weight override, m per w range)
+
+Besides outcomes it prints, per scene, how often the labeller's consecutive commands flip the
+sign of w (|w| > 5% of w_max both times) and change v by more than a quarter of v_max: the
+inconsistency a student that regresses its labels averages over.
 """
 
 from __future__ import annotations
@@ -18,12 +23,43 @@ import dataclasses
 import json
 import time
 
+import numpy as np
+
 from crowdsteer.evaluation.episode import run_episode
 from crowdsteer.learn.teacher import TeacherCommander
 from crowdsteer.learn.train import teacher_config
 from crowdsteer.learn.train_config import load_train_config
 from crowdsteer.world.builder import build_world
 from crowdsteer.world.scenario import expand_scenarios, load_scenario
+
+
+class _Recording(TeacherCommander):
+    """The teacher as the episode's controller, keeping robot 0's commands."""
+
+    def __init__(self, world, cfg):
+        super().__init__(world, cfg)
+        self.log: list[np.ndarray] = []
+        self.done: list[np.ndarray] = []
+
+    def commands(self) -> np.ndarray:
+        out = super().commands()
+        self.log.append(out[0].copy())
+        return out
+
+
+def _inconsistency(episodes: list[np.ndarray], limits) -> tuple[float, float]:
+    """Shares of consecutive command pairs (over all ``episodes``, each (T, 2)) that flip the
+    sign of w, and that change v by more than v_max / 4."""
+    flips = jumps = pairs = 0
+    for c in episodes:
+        if len(c) < 2:
+            continue
+        w = c[:, 1] / limits.w_max
+        turn = np.abs(w) > 0.05
+        flips += int(np.sum(turn[1:] & turn[:-1] & (np.sign(w[1:]) != np.sign(w[:-1]))))
+        jumps += int(np.sum(np.abs(np.diff(c[:, 0])) > 0.25 * limits.v_max))
+        pairs += len(c) - 1
+    return flips / max(pairs, 1), jumps / max(pairs, 1)
 
 
 def main() -> None:
@@ -41,6 +77,7 @@ def main() -> None:
     )
     p.add_argument("--memory", type=float, help="teacher_memory_s override (s)")
     p.add_argument("--depth-view", action="store_true", help="teacher_depth_view override")
+    p.add_argument("--turn-change-weight", type=float, help="teacher_turn_change_weight override")
     args = p.parse_args()
     tcfg = teacher_config(load_train_config(args.config))
     if args.wall_margin is not None:
@@ -51,15 +88,23 @@ def main() -> None:
         tcfg = dataclasses.replace(tcfg, depth_view=True)
     if args.constant_velocity:
         tcfg = dataclasses.replace(tcfg, constant_velocity=True)
+    if args.turn_change_weight is not None:
+        tcfg = dataclasses.replace(tcfg, turn_change_weight=args.turn_change_weight)
     out = {}
     for name in args.scenes.split(","):
         world = build_world(load_scenario(name), lidar=True, depth=False)
-        commander = TeacherCommander(world, tcfg)
+        commander = _Recording(world, tcfg)
         t0 = time.perf_counter()
-        outcomes = [run_episode(world, args.seed + k, False, commander).outcomes[0]
-                    for k in range(args.episodes)]  # fmt: skip
+        outcomes = []
+        for k in range(args.episodes):
+            commander.log = []
+            outcomes.append(run_episode(world, args.seed + k, False, commander).outcomes[0])
+            commander.done.append(np.array(commander.log))
+        flips, jumps = _inconsistency(commander.done, commander.core.limits)
+        commander.done = []
         out[name] = outcomes
-        print(name, outcomes, f"{time.perf_counter() - t0:.0f} s", flush=True)
+        print(name, outcomes, f"w flips {flips:.3f}, v jumps {jumps:.3f} per step,",
+              f"{time.perf_counter() - t0:.0f} s", flush=True)  # fmt: skip
     goals = sum(o == "goal" for v in out.values() for o in v)
     print(json.dumps({"teacher": vars(tcfg) if hasattr(tcfg, "__dict__") else str(tcfg),
                       "goal": goals, "episodes": sum(map(len, out.values())), "outcomes": out},
