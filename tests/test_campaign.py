@@ -115,6 +115,9 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
     assert list(g.seeds(0)) == list(g.seeds(3)) == [10, 11, 12]
     assert list(g.seeds(4)) == [13, 14, 15]
     assert list(GeneratedScenes("train", 3, 10, 0).seeds(99)) == [10, 11, 12]
+    mixed = GeneratedScenes("tight", 4, 10, 4, mix_preset="crowd", mix_share=0.25)
+    assert mixed.scenes(4) == [("tight", 14), ("tight", 15), ("tight", 16), ("crowd", 17)]
+    assert g.scenes(0) == [("train", 10), ("train", 11), ("train", 12)]
     cfg = tmp_path / "c.yaml"
     cases = [
         ("stages:\n  - {name: g, iterations: 2, generated: {preset: train, count: 4, "
@@ -125,6 +128,10 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
          r"ppo\.label_every.*teacher"),
         ("validation: {scenarios: [val-nothing-*]}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"validation\.scenarios"),
+        ("stages:\n  - {name: g, iterations: 2, generated: {preset: tight, mix_share: 0.3}}\n",
+         r"generated\.mix_share.*mix_preset"),
+        ("stages:\n  - {name: g, iterations: 2, generated: {preset: tight, mix_preset: nope, "
+         "mix_share: 0.3}}\n", r"generated\.mix_preset"),
         ("pretrain: {teacher_memory_s: -1}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"pretrain\.teacher_memory_s.*\[0, 60\] s"),
     ]  # fmt: skip

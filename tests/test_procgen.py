@@ -8,7 +8,7 @@ import pytest
 from crowdsteer.evaluation.lps import least_passage_space
 from crowdsteer.world.builder import build_world
 from crowdsteer.world.geometry import min_distance
-from crowdsteer.world.procgen import GenConfig, generate, passage_m, wall_boxes
+from crowdsteer.world.procgen import PRESETS, GenConfig, generate, passage_m, wall_boxes
 from crowdsteer.world.scenario import load_scenario
 
 SEEDS = range(0, 12)
@@ -32,9 +32,11 @@ def test_walls_enclose_a_rectangle_with_a_0_2_m_band():
     assert not inside_any([2.0, 1.3])  # and only 0.2 m thick
 
 
-@pytest.mark.parametrize("seed", SEEDS)
-def test_generated_scene_is_valid_placeable_and_passable(tmp_path, seed):
-    scene = generate(seed)
+@pytest.mark.parametrize(
+    ("preset", "seed"), [("train", s) for s in SEEDS] + [("crowd", 3000), ("crowd", 3001)]
+)
+def test_generated_scene_is_valid_placeable_and_passable(tmp_path, preset, seed):
+    scene = generate(seed, PRESETS[preset])
     scenario = load_scenario(scene.write(tmp_path))  # the scenario validator
     world = build_world(scenario, lidar=False, depth=False)
     rects, circles = world.static_map

@@ -5,8 +5,9 @@
 # - Worlds: procedurally generated scenes (crowdsteer/world/procgen.py, preset "train": corridors and
 #   rooms 1.2-6 m wide, 0-3 turns, junctions, pinch points, boxes, standing people, six crowd
 #   patterns at 0.5-1.5 m/s), 24 per block, a new block of 24 seeds every 25 iterations (every
-#   10 from iteration 460); from iteration 300 preset "tight" (gaps from 0.65 m, chicanes). No
-#   Table 1 or validation layout is used.
+#   10 from iteration 460); from iteration 300 preset "tight" (gaps from 0.65 m, chicanes), from
+#   iteration 510 with a quarter of each block from preset "crowd" (denser walkers). No Table 1
+#   or validation layout is used.
 # - Warm start: cloning the teacher (crowdsteer/learn/teacher.py) on the first block. The teacher plans
 #   only against walkers the lidar sees now (so labels rest on what a student can sense), and
 #   breaks left/right ties toward the turn it has started (labels that flip sides from one step
@@ -38,7 +39,9 @@ method: crowdsteer-cpu
 seed: 20261216
 workers: 2
 backend: local
-checkpoint_every: 5
+# 10 from iteration 510 (was 5): each checkpoint also writes the label buffer (up to 3.6 GB),
+# 11-23 s per save.
+checkpoint_every: 10
 pretrain:
   steps: 24000
   epochs: 10
@@ -100,4 +103,9 @@ stages:
     # blocks 46 on, generator seeds from 1104, none used before): fitting the actor to its label
     # buffer lowers the loss on the labels it fits (0.37 -> 0.32) but hardly on the newest ones
     # (0.493 -> 0.487), so the labels need more worlds rather than more fitting.
-    generated: {preset: tight, count: 24, seed: 0, refresh_every: 10}
+    # From iteration 510 the last 6 of each block's 24 worlds are preset crowd (the train
+    # layouts 3-5 m wide with 3-6 groups: a median of 7.7 people per 10 m of route, against
+    # 3.9 in tight and 7-12 in the dense validation scenes, none of whose layouts it copies);
+    # walker categories had not moved on validation while the walker-free ones did.
+    generated: {preset: tight, count: 24, seed: 0, refresh_every: 10, mix_preset: crowd,
+                mix_share: 0.25}

@@ -450,11 +450,11 @@ class Trainer:
             return []
         folder = self.out / "scenes" / f"stage{k}-block{self._block(stage)}"
         paths = []
-        for seed in g.seeds(self.counters["stage_iteration"]):
-            name = f"gen-{g.preset}-{seed}"
+        for preset, seed in g.scenes(self.counters["stage_iteration"]):
+            name = f"gen-{preset}-{seed}"
             path = folder / f"{name}.yaml"
             if not path.is_file():
-                path = generate(seed, PRESETS[g.preset], name=name).write(folder)
+                path = generate(seed, PRESETS[preset], name=name).write(folder)
             paths.append(str(path))
         return paths
 

@@ -29,17 +29,27 @@ class GeneratedScenes:
     """Procedurally generated training scenes (crowdsteer/world/procgen.py) for a stage: ``count``
     scenes of ``preset`` from generator seed ``seed`` on, replaced by the next ``count`` seeds
     every ``refresh_every`` iterations (0: never), so that a long stage keeps meeting new worlds.
-    Seeds stay below ``procgen.VALIDATION_SEED`` (the validation suite's)."""
+    Seeds stay below ``procgen.VALIDATION_SEED`` (the validation suite's). ``mix_preset``: a
+    second preset for the last ``round(count * mix_share)`` seeds of every block."""
 
     preset: str = "train"
     count: int = 16
     seed: int = 0
     refresh_every: int = 0
+    mix_preset: str = ""
+    mix_share: float = 0.0
 
     def seeds(self, stage_iteration: int) -> range:
         block = stage_iteration // self.refresh_every if self.refresh_every else 0
         first = self.seed + block * self.count
         return range(first, first + self.count)
+
+    def scenes(self, stage_iteration: int) -> list[tuple[str, int]]:
+        """(preset, generator seed) of each scene of the block in use at ``stage_iteration``."""
+        seeds = self.seeds(stage_iteration)
+        k = round(self.count * self.mix_share) if self.mix_preset else 0
+        return [(self.preset if j < self.count - k else self.mix_preset, s)
+                for j, s in enumerate(seeds)]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -296,6 +306,11 @@ def _generated(ld: _Loader, src: str, v: Any, f: str) -> GeneratedScenes:
     g = _flat(ld, GeneratedScenes, v, f)
     if g.preset not in PRESETS:
         raise ConfigError(src, f"{f}.preset", f"must be one of {sorted(PRESETS)}, got {g.preset!r}")
+    if g.mix_preset and g.mix_preset not in PRESETS:
+        raise ConfigError(src, f"{f}.mix_preset",
+                          f"must be one of {sorted(PRESETS)}, got {g.mix_preset!r}")  # fmt: skip
+    if not 0.0 <= g.mix_share <= 1.0 or (g.mix_share > 0.0 and not g.mix_preset):
+        raise ConfigError(src, f"{f}.mix_share", "must be in [0, 1], with a mix_preset when > 0")
     if g.seed + g.count > VALIDATION_SEED:
         raise ConfigError(src, f"{f}.seed", f"training seeds must stay below {VALIDATION_SEED} "
                           "(the validation suite's)")  # fmt: skip
