@@ -8,7 +8,6 @@ from crowdsteer.evaluation.events import (
     advance_waypoints,
     classify,
     clearance_parts,
-    clearances,
 )
 from crowdsteer.world.builder import build_world
 from crowdsteer.world.scenario import load_scenario
@@ -18,12 +17,10 @@ def test_clearances_to_walls_people_and_robots():
     rects = np.array([[3.0, 0.0, 0.0, 0.1, 2.0]])
     agents = np.array([[0.0, 1.0, 0, 0, 1.0], [0.0, 0.3, 0, 0, 0.0]])  # second one absent
     xy = np.array([[0.0, 0.0], [0.0, -1.0]])
-    c = clearances(xy, np.array([0.2, 0.2]), rects, np.zeros((0, 3)), agents, 0.25)
-    # Robot 0: person 1 m away -> 1 - 0.2 - 0.25; robot 1 is 1 m away -> 0.6; wall 2.9 - 0.2.
-    np.testing.assert_allclose(c, [0.55, 0.6])
     static, moving = clearance_parts(
         xy, np.array([0.2, 0.2]), rects, np.zeros((0, 3)), agents, 0.25
     )
+    # Robot 0: person 1 m away -> 1 - 0.2 - 0.25; robot 1 is 1 m away -> 0.6; wall 2.9 - 0.2.
     np.testing.assert_allclose(static, [2.7, 2.7])
     np.testing.assert_allclose(moving, [0.55, 0.6])
     alone = clearance_parts(xy[:1], np.array([0.2]), rects, np.zeros((0, 3)), agents[1:], 0.25)

@@ -52,21 +52,6 @@ def clearance_parts(
     return static, moving
 
 
-def clearances(
-    robot_xy: np.ndarray,
-    robot_radius: np.ndarray,
-    static_rects: np.ndarray,
-    static_circles: np.ndarray,
-    agents: np.ndarray,
-    ped_radius: float,
-) -> np.ndarray:
-    """Free distance (R,) in metres between each robot's footprint and anything else (the
-    smaller of :func:`clearance_parts`)."""
-    return np.minimum(
-        *clearance_parts(robot_xy, robot_radius, static_rects, static_circles, agents, ped_radius)
-    )
-
-
 def nearest_pedestrian_distance(robot_xy: np.ndarray, agents: np.ndarray) -> np.ndarray:
     """Centre-to-centre distance (R,) to the nearest present pedestrian (inf if none)."""
     act = agents[agents[:, 4] > 0.5] if agents.shape[0] else agents
