@@ -28,7 +28,7 @@ def test_clearances_to_walls_people_and_robots():
 
 
 def test_monitor_alone_reports_the_clearance_and_its_two_parts():
-    from systems.episode_monitor import EpisodeMonitor, MonitorConfig
+    from crowdsteer.systems.episode_monitor import EpisodeMonitor, MonitorConfig
 
     rects = np.array([[3.0, 0.0, 0.0, 0.1, 2.0]])
     mon = EpisodeMonitor(2, 2, np.array([0.2, 0.2]), (rects, np.zeros((0, 3))),
