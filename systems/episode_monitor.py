@@ -70,7 +70,7 @@ class EpisodeMonitor(LeafSystem):
         self._targets_index = self.DeclareAbstractParameter(AbstractValue.Make(default))
         self._state_index = self.DeclareDiscreteState(num_robots * MONITOR_STATE)
         self.DeclarePeriodicDiscreteUpdateEvent(dt, 0.0, self.Update)
-        # The three outputs and the update share one evaluation per context (a cache entry).
+        # The outputs and the update share one evaluation per context (a cache entry).
         self._events = self.DeclareCacheEntry(
             "events",
             ValueProducer(allocate=lambda: AbstractValue.Make((None,) * 5), calc=self._calc_events),

@@ -21,8 +21,9 @@
 #   third step of the states the policy itself visits (DAgger inside PPO), weighted 2.0 and
 #   decaying by 0.997 per iteration up to iteration 445 (constant 2.0 since), the imitation
 #   minibatches drawn from the last 30,000 labels (60,000 since iteration 445; a bounded DAgger
-#   aggregate, ~1.8 GB per 30,000; from iteration 20 on, before that from the current batch only). Imitation in pre-squash space: the teacher's many v = v_max labels no
-#   longer saturate the sigmoid.
+#   aggregate, ~1.8 GB per 30,000; from iteration 20 on, before that from the current batch
+#   only). Imitation in pre-squash space: the teacher's many v = v_max labels no longer
+#   saturate the sigmoid.
 # - After cloning: log-std -1.6 (w spread ~20% of its range, was -1.0, ~37%) and 3 critic-only
 #   iterations so the first policy steps follow a fitted value.
 # - Model selection: the validation suite (val-*, seed 7000) every 20 iterations with 2 episodes
@@ -105,7 +106,8 @@ stages:
     # (0.493 -> 0.487), so the labels need more worlds rather than more fitting.
     # From iteration 510 the last 6 of each block's 24 worlds are preset crowd (the train
     # layouts 3-5 m wide with 3-6 groups: a median of 7.7 people per 10 m of route, against
-    # 3.9 in tight and 7-12 in the dense validation scenes, none of whose layouts it copies);
+    # 3.9 in tight (both on generator seeds 3000-3015; 2.5 in the campaign's blocks 46-49) and
+    # 7-12 in the dense validation scenes, none of whose layouts it copies);
     # walker categories had not moved on validation while the walker-free ones did.
     generated: {preset: tight, count: 24, seed: 0, refresh_every: 10, mix_preset: crowd,
                 mix_share: 0.25}

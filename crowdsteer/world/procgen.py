@@ -95,9 +95,9 @@ PRESETS: dict[str, GenConfig] = {
     # Training with gaps from 0.65 m and chicanes on a quarter of the legs (campaign, from
     # iteration 300).
     "tight": GenConfig(pinch_gap_m=(0.65, 1.2), chicane_prob=0.25),
-    # Training crowds: the "train" layouts at 3-5 m wide with twice its groups, every pattern
-    # (the campaign mixes it into its blocks from iteration 510: its training worlds had a median
-    # of 2.5 people per 10 m of route, the dense validation scenes 7-12).
+    # Training crowds: the "train" layouts at 3-5 m wide with 3-6 groups (train: 1-4), every
+    # pattern; a median of 7.7 people per 10 m of route, against 3.9 for "tight" and 7-12 in the
+    # dense validation scenes (the campaign mixes it into its blocks from iteration 510).
     "crowd": GenConfig(width_m=(3.0, 5.0), turns=(0, 2), pinch_prob=0.2, groups=(3, 6)),
 }  # fmt: skip
 

@@ -38,8 +38,7 @@ class _Recording(TeacherCommander):
 
     def __init__(self, world, cfg):
         super().__init__(world, cfg)
-        self.log: list[np.ndarray] = []
-        self.done: list[np.ndarray] = []
+        self.log: list[np.ndarray] = []  # the current episode's commands
 
     def commands(self) -> np.ndarray:
         out = super().commands()
@@ -95,13 +94,12 @@ def main() -> None:
         world = build_world(load_scenario(name), lidar=True, depth=False)
         commander = _Recording(world, tcfg)
         t0 = time.perf_counter()
-        outcomes = []
+        outcomes, logs = [], []
         for k in range(args.episodes):
             commander.log = []
             outcomes.append(run_episode(world, args.seed + k, False, commander).outcomes[0])
-            commander.done.append(np.array(commander.log))
-        flips, jumps = _inconsistency(commander.done, commander.core.limits)
-        commander.done = []
+            logs.append(np.array(commander.log))
+        flips, jumps = _inconsistency(logs, commander.core.limits)
         out[name] = outcomes
         print(name, outcomes, f"w flips {flips:.3f}, v jumps {jumps:.3f} per step,",
               f"{time.perf_counter() - t0:.0f} s", flush=True)  # fmt: skip
