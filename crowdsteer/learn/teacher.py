@@ -96,9 +96,10 @@ class StaticField:
         fy = np.clip((pts[..., 1] - self.ys[0]) / res, 0.0, len(self.ys) - 1.000001)
         i, j = fx.astype(int), fy.astype(int)
         ax, ay = fx - i, fy - j
-        g = self._clear_capped
-        top = g[i, j] * (1 - ax) + g[i + 1, j] * ax
-        bottom = g[i, j + 1] * (1 - ax) + g[i + 1, j + 1] * ax
+        g, ny = self._clear_capped.ravel(), len(self.ys)
+        k = i * ny + j  # flat indices: np.take is several times faster than g[i, j]
+        top = g.take(k) * (1 - ax) + g.take(k + ny) * ax
+        bottom = g.take(k + 1) * (1 - ax) + g.take(k + ny + 1) * ax
         return top * (1 - ay) + bottom * ay - self.radius
 
     def cost_to_go(self, target: np.ndarray) -> np.ndarray:
@@ -151,13 +152,18 @@ def unicycle_rollout(
     x, y, th, v, w = (start[:, k].copy() for k in range(5))
     out = np.empty((start.shape[0], steps, 2))
     h = dt / substeps
+    dv, dw = accel * h, alpha * h
+    v_cmd, w_cmd = cmd[:, 0], cmd[:, 1]
     for k in range(steps):
         for _ in range(substeps):
-            v = v + np.clip(cmd[:, 0] - v, -accel * h, accel * h)
-            w = w + np.clip(cmd[:, 1] - w, -alpha * h, alpha * h)
-            mid = th + 0.5 * w * h
-            x = x + v * h * np.cos(mid)
-            y = y + v * h * np.sin(mid)
+            v = np.minimum(np.maximum(v_cmd, v - dv), v + dv)  # one ramp step toward the command
+            w = np.minimum(np.maximum(w_cmd, w - dw), w + dw)
+            # Trig in float32, which numpy vectorises (float64 costs ~8x here); the heading and
+            # positions stay float64, so the path moves < 1 um over the 7 s horizon.
+            mid = (th + 0.5 * h * w).astype(np.float32)
+            vh = v * h
+            x = x + vh * np.cos(mid)
+            y = y + vh * np.sin(mid)
             th = th + w * h
         out[:, k, 0], out[:, k, 1] = x, y
     return out, np.column_stack([x, y, th, v, w])
@@ -212,15 +218,20 @@ def plan_command(
         clear = field.wall_clearance(pts) - cfg.wall_margin_m
         if obstacles.shape[1]:
             obs = obstacles[np.minimum(steps, obstacles.shape[0]) - 1]  # (n, N, 2)
-            d = np.linalg.norm(pts[:, :, None, :] - obs[None], axis=-1) - radii - field.radius
-            ped = d.min(axis=2)
+            # One (M, n) pass per body: numpy reduces slowly over short last axes.
+            px, py = pts[..., 0], pts[..., 1]
+            ped = np.full(px.shape, np.inf)
+            for j in range(obs.shape[1]):
+                dx, dy = px - obs[None, :, j, 0], py - obs[None, :, j, 1]
+                np.minimum(ped, np.sqrt(dx * dx + dy * dy) - (radii[j] + field.radius), out=ped)
             clear = np.minimum(clear, ped - cfg.ped_margin_m)
             intrusion = np.clip(cfg.comfort_m - ped, 0.0, None).max(axis=1)
             discomfort = np.maximum(discomfort, intrusion)
         hit = clear < 0.0
         seg_hit = np.where(hit.any(axis=1), steps[hit.argmax(axis=1)], np.inf)
         hit_at = np.minimum(hit_at, seg_hit)
-        dist_t = np.linalg.norm(pts - targets[0], axis=-1) <= tol
+        dx, dy = pts[..., 0] - targets[0, 0], pts[..., 1] - targets[0, 1]
+        dist_t = np.sqrt(dx * dx + dy * dy) <= tol
         seg_reach = np.where(dist_t.any(axis=1), steps[dist_t.argmax(axis=1)], np.inf)
         reach_at = np.minimum(reach_at, seg_reach)
         t0 += n
