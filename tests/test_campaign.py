@@ -132,6 +132,8 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
          r"generated\.mix_share.*mix_preset"),
         ("stages:\n  - {name: g, iterations: 2, generated: {preset: tight, mix_preset: nope, "
          "mix_share: 0.3}}\n", r"generated\.mix_preset"),
+        ("validation: {average: 1.0}\nstages:\n  - {name: a, iterations: 1, "
+         "scenarios: [empty]}\n", r"validation\.average.*\[0, 1\)"),
         ("pretrain: {teacher_memory_s: -1}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"pretrain\.teacher_memory_s.*\[0, 60\] s"),
     ]  # fmt: skip
@@ -143,9 +145,22 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
     assert len(c.validation.scenarios) == 15 and c.stages[0].generated.count == 24
 
 
-def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path):
+@pytest.mark.parametrize("average", [0.0, 0.5])
+def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path, monkeypatch, average):
     """Two blocks of generated scenes (a new pool at the block change), validation after
-    iteration 2 keeping best.pt, and a resumed run that ends with the same weights."""
+    iteration 2 keeping best.pt, and a resumed run that ends with the same weights (and the
+    same weight average); with ``validation.average`` best.pt holds the averaged weights."""
+    from crowdsteer.learn.train import Trainer
+
+    weights = []  # the straight run's weights after each iteration (it runs first)
+    iteration = Trainer.iteration
+
+    def spy(self, pool, k):
+        row = iteration(self, pool, k)
+        weights.append({n: v.clone() for n, v in self.model.state_dict().items()})
+        return row
+
+    monkeypatch.setattr(Trainer, "iteration", spy)
 
     def cfg():
         return TrainConfig(
@@ -155,10 +170,19 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path):
             ppo=PPOConfig(epochs=1, minibatch=48, label_every=2, label_coef=1.0,
                           bc_space="presquash", label_buffer=40),
             pretrain=PretrainConfig(expert="teacher"),
-            validation=ValidationConfig(every=2, scenarios=("val-static-0",), episodes=1),
+            validation=ValidationConfig(every=2, scenarios=("val-static-0",), episodes=1,
+                                        average=average),
         )  # fmt: skip
 
     straight = straight_and_resumed(cfg, tmp_path, stop_after=1)
+    best = load_checkpoint(tmp_path / "a" / "checkpoints" / "best.pt")
+    w1, w2 = weights[0], weights[1]
+    for n, v in best["model"].items():
+        # the average starts at the first update's weights: a2 = 0.5 * w1 + 0.5 * w2
+        want = 0.5 * w1[n] + 0.5 * w2[n] if average and v.is_floating_point() else w2[n]
+        assert torch.allclose(v, want, atol=1e-7), n
+    assert ("model_current" in best) == bool(average)
+    assert (straight.average is not None) == bool(average)
     run = tmp_path / "a"
     assert sorted(p.name for p in (run / "scenes").iterdir()) == ["stage0-block0",
                                                                   "stage0-block1"]  # fmt: skip
@@ -180,6 +204,7 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path):
     v = straight.validation[0]
     assert f"| **2** (this) | {v['env_steps']} | 1 | {v['success']:.3f} |" in card
     assert "- Accounted compute in all: " in card
+    assert ("- Weights: moving average, decay 0.5" in card) == bool(average)
     assert load_checkpoint(pt)["validation"] == straight.validation
 
 
@@ -227,3 +252,19 @@ def test_compute_hours_accumulate_rollout_and_update_time():
     its, hours = compute_hours(rows)
     assert list(its) == [0, 1, 2] and np.allclose(hours, [0.5, 1.0, 1.5])
     assert compute_hours(rows[:1]) is None and compute_hours([{"iteration": 0}] * 3) is None
+
+
+def test_weight_average_blends_floats_and_copies_the_rest():
+    from crowdsteer.learn.averaging import update_average
+
+    a = {"w": torch.tensor([1.0, 3.0]), "n": torch.tensor(2)}
+    b = {"w": torch.tensor([3.0, 7.0]), "n": torch.tensor(5)}
+    first = update_average(None, a, 0.75)
+    assert torch.equal(first["w"], a["w"]) and first["w"] is not a["w"]
+    avg = update_average(first, b, 0.75)
+    assert torch.allclose(avg["w"], torch.tensor([1.5, 4.0]))  # 0.75 * a + 0.25 * b
+    assert avg["n"].item() == 5 and torch.equal(first["w"], a["w"])  # inputs untouched
+    with pytest.raises(ValueError, match="decay"):
+        update_average(first, b, 1.0)
+    with pytest.raises(ValueError, match="w: average"):
+        update_average({"w": torch.zeros(3), "n": torch.tensor(0)}, b, 0.5)

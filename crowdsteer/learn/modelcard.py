@@ -113,7 +113,7 @@ def package(
     history = data.get("history", [])
     slim = {
         k: data[k]
-        for k in ("method", "net", "model", "config", "counters", "pretrain_info")
+        for k in ("method", "net", "model", "config", "counters", "pretrain_info", "weights")
         if k in data
     }
     slim["history"] = history
@@ -151,6 +151,7 @@ def package(
         ),
         f"- Reward: r_osc {'on' if cfg['reward'].get('use_osc', True) else 'OFF (ablation)'}",
         f"- Critic: {cfg.get('ppo', {}).get('critic', 'sensors')} (at the end of the run)",
+        f"- Weights: {data.get('weights', 'the policy at that iteration')}",
         ("- Stages: " if c["iteration"] else "- Stages (configured, none run; warm start only): ")
         + ", ".join(_stage_text(s) for s in cfg["stages"]),
         f"- Wall-clock time of the PPO iterations: {wall / 60:.1f} min "

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from crowdsteer.learn.averaging import update_average
 from crowdsteer.learn.checkpoint import (
     CheckpointError,
     copy_atomic,
@@ -103,6 +104,7 @@ class Trainer:
         self.demos_path = self.ckpt_dir / "demos.pt"
         self.pretrain_info: dict = {}  # per cloning/DAgger round: samples, goal rate, losses
         self.validation: list[dict] = []  # one row per validation run
+        self.average: dict[str, torch.Tensor] | None = None  # validation.average's weights
         self.config_changes: list[dict] = []  # fields a resumed run changed, with the iteration
         self.labels_path = self.ckpt_dir / "labels.pt"
         self.labels = LabelBuffer(cfg.ppo.label_buffer) if cfg.ppo.label_buffer else None
@@ -139,6 +141,7 @@ class Trainer:
             "pretrain_info": self.pretrain_info,
             "validation": self.validation,
             "config_changes": self.config_changes,
+            "model_average": self.average,
         }
 
     def _resume(self) -> None:
@@ -175,6 +178,9 @@ class Trainer:
         self.pretrain_info = dict(data.get("pretrain_info", {}))
         self.validation = list(data.get("validation", []))
         self.config_changes = list(data.get("config_changes", []))
+        # A new critic changes the weights' keys: the average starts again from the next update.
+        average = data.get("model_average")
+        self.average = average if self.cfg.validation.average and not switch else None
         changed = config_diff(plain(data["config"]), plain(self.cfg.to_dict()))
         if changed:  # a recipe change between pieces of a long run: kept for the model card
             it = self.counters["iteration"]
@@ -240,6 +246,10 @@ class Trainer:
             label_weight=label_weight, label_buffer=buffer,
         )  # fmt: skip
         stats["label_buffer"] = float(len(self.labels)) if self.labels is not None else 0.0
+        if cfg.validation.average:
+            self.average = update_average(
+                self.average, self.model.state_dict(), cfg.validation.average
+            )
         stats["bc_weight"] = bc_weight
         stats["label_weight"] = label_weight
         self.model.eval()
@@ -469,7 +479,10 @@ class Trainer:
         v, it = self.cfg.validation, self.counters["iteration"]
         self.save()
         snap = self.ckpt_dir / f"val-{it:06d}.pt"
-        copy_atomic(self.latest, snap)
+        if self.average is None:
+            copy_atomic(self.latest, snap)
+        else:
+            save_checkpoint(snap, self._validated_payload())
         t0 = time.perf_counter()
         summary = evaluate(
             [f"policy:{snap}"], list(v.scenarios), v.episodes, v.seed,
@@ -492,7 +505,7 @@ class Trainer:
         best = best_validation(self.validation[:-1], row)
         if row["success"] > best:  # the snapshot's weights, with its own validation row
             self.counters["best_validation_iteration"] = it
-            save_checkpoint(self.ckpt_dir / "best.pt", self.payload())
+            save_checkpoint(self.ckpt_dir / "best.pt", self._validated_payload())
         snap.unlink(missing_ok=True)
         self.save()
         if writer is not None:
@@ -503,6 +516,16 @@ class Trainer:
         if not self.quiet:
             print(f"validation at iteration {it}: {row}")
         return row
+
+    def _validated_payload(self) -> dict:
+        """The checkpoint of what validation evaluates: the current weights, or their average
+        (``validation.average``) as ``model``, with the current ones kept as ``model_current``."""
+        data = self.payload()
+        if self.average is not None:
+            decay = self.cfg.validation.average
+            data = {**data, "model": self.average, "model_current": data["model"],
+                    "weights": f"moving average, decay {decay} per iteration"}  # fmt: skip
+        return data
 
     def _next_stage(self, k: int) -> None:
         self.counters["stage"] = k + 1

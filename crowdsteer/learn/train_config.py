@@ -65,12 +65,16 @@ class StageConfig:
 class ValidationConfig:
     """Evaluation of the current policy on held-out scenes during training (model selection):
     every ``every`` iterations (0: never), ``episodes`` per scene from ``seed``; the best mean
-    success so far is kept as ``checkpoints/best.pt``."""
+    success so far is kept as ``checkpoints/best.pt``. ``average`` > 0: validation (and so
+    ``best.pt``) evaluates an exponential moving average of the weights instead, updated after
+    every iteration with this decay (0.97: the last ~33 iterations), which smooths the
+    policy-to-policy jumps of PPO; training itself always uses the current weights."""
 
     every: int = 0
     scenarios: tuple[str, ...] = ("val-*",)
     episodes: int = 2
     seed: int = 7000
+    average: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -281,6 +285,8 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     _scenario_names(ld, src, val_scen, "validation.scenarios")
     val = ValidationConfig(**{**asdict(_flat(ld, ValidationConfig, val_raw, "validation")),
                               "scenarios": tuple(val_scen)})  # fmt: skip
+    if not 0.0 <= val.average < 1.0:
+        raise ConfigError(src, "validation.average", f"must be in [0, 1), got {val.average}")
     if pre.dagger_rounds and not pre.steps:
         raise ConfigError(src, "pretrain.dagger_rounds", "needs pretrain.steps > 0 (DAgger "
                           "starts from a cloned policy)")  # fmt: skip
