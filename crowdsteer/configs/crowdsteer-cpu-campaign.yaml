@@ -94,7 +94,11 @@ reward:
 # chosen among validations over the same categories.
 # From iteration 450: 8 episodes per scene every 50 iterations (was 4 every 25; same cost per
 # iteration): successive 60-episode points differed by up to 6 episodes with no recipe change.
-validation: {every: 50, scenarios: [val-*], episodes: 8, seed: 7000}
+# From iteration 620: validation (and best.pt) evaluates a moving average of the weights
+# (decay 0.97 per iteration, ~33 iterations): successive points swung by 16 of 120 episodes
+# (550 0.408, 600 0.275), and the plain mean of the weights at 550, 560, 580 and 610 scored
+# 0.483 (58/120), above every single point so far.
+validation: {every: 50, scenarios: [val-*], episodes: 8, seed: 7000, average: 0.97}
 stages:
   - name: generated-worlds
     iterations: 1500
