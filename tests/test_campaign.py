@@ -268,3 +268,25 @@ def test_weight_average_blends_floats_and_copies_the_rest():
         update_average(first, b, 1.0)
     with pytest.raises(ValueError, match="w: average"):
         update_average({"w": torch.zeros(3), "n": torch.tensor(0)}, b, 0.5)
+
+
+def test_mean_checkpoint_averages_runs_weights_and_rejects_another_network(tmp_path, capsys):
+    from crowdsteer.learn.averaging import main
+    from crowdsteer.learn.checkpoint import save_checkpoint
+
+    def ckpt(name, w, it, method="lidar"):
+        model = {"w": torch.tensor([w, 2 * w]), "steps": torch.tensor(it)}
+        return save_checkpoint(
+            tmp_path / name,
+            {"method": method, "model": model, "optimizer": {}, "counters": {"iteration": it}},
+        )
+
+    a, b = ckpt("a.pt", 1.0, 10), ckpt("b.pt", 3.0, 20)
+    assert main([str(tmp_path / "m.pt"), str(a), str(b)]) == 0
+    m = load_checkpoint(tmp_path / "m.pt")
+    assert torch.allclose(m["model"]["w"], torch.tensor([2.0, 4.0]))
+    assert m["model"]["steps"].item() == 20 and "optimizer" not in m
+    assert m["weights"] == "mean of the weights at iterations 10, 20"
+    c = ckpt("c.pt", 1.0, 30, method="depth-cpu")
+    assert main([str(tmp_path / "n.pt"), str(a), str(c)]) == 2
+    assert "a.pt: is not a 'depth-cpu' checkpoint" in capsys.readouterr().err

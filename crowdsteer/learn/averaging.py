@@ -28,3 +28,53 @@ def update_average(
                 raise ValueError(f"{k}: average {tuple(a.shape)} against weights {tuple(v.shape)}")
             out[k] = decay * a + (1.0 - decay) * v
     return out
+
+
+def mean_checkpoint(paths: list[str], out: str, note: str = "") -> dict:
+    """Write to ``out`` the last of ``paths`` (training checkpoints of one network) with its
+    ``model`` replaced by the plain mean of all their ``model`` weights (floating-point tensors;
+    others from the last), without optimizer state; returns the written payload."""
+    from crowdsteer.learn.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+
+    if not paths:
+        raise ValueError("no checkpoints to average")
+    data = [load_checkpoint(p) for p in paths]
+    last = data[-1]
+    keys = set(last["model"])
+    for p, d in zip(paths, data, strict=True):
+        if d.get("method") != last.get("method") or set(d["model"]) != keys:
+            raise CheckpointError(p, f"is not a '{last.get('method')}' checkpoint like {paths[-1]}")
+    mean = update_average(None, last["model"], 0.0)
+    for k, v in mean.items():
+        if v.is_floating_point():
+            mean[k] = sum(d["model"][k] for d in data) / len(data)
+    its = ", ".join(str(d.get("counters", {}).get("iteration", "?")) for d in data)
+    skip = ("optimizer", "model_average", "model_current", "torch_rng", "beta")
+    payload = {k: v for k, v in last.items() if k not in skip}
+    payload["model"] = mean
+    payload["weights"] = note or f"mean of the weights at iterations {its}"
+    save_checkpoint(out, payload)
+    return payload
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m crowdsteer.learn.averaging OUT CKPT [CKPT ...]``; bad input exits 2."""
+    import argparse
+    import sys
+
+    from crowdsteer.errors import InputError
+
+    ap = argparse.ArgumentParser(description="Average training checkpoints' weights (SWA).")
+    ap.add_argument("out")
+    ap.add_argument("checkpoints", nargs="+", help="the last one gives counters and records")
+    a = ap.parse_args(argv)
+    try:
+        print(f"wrote {a.out}: {mean_checkpoint(a.checkpoints, a.out)['weights']}")
+    except InputError as exc:
+        print(f"averaging: error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
