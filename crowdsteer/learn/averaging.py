@@ -30,7 +30,7 @@ def update_average(
     return out
 
 
-def mean_checkpoint(paths: list[str], out: str, note: str = "") -> dict:
+def mean_checkpoint(paths: list[str], out: str) -> dict:
     """Write to ``out`` the last of ``paths`` (training checkpoints of one network) with its
     ``model`` replaced by the plain mean of all their ``model`` weights (floating-point tensors;
     others from the last), without optimizer state; returns the written payload."""
@@ -44,15 +44,15 @@ def mean_checkpoint(paths: list[str], out: str, note: str = "") -> dict:
     for p, d in zip(paths, data, strict=True):
         if d.get("method") != last.get("method") or set(d["model"]) != keys:
             raise CheckpointError(p, f"is not a '{last.get('method')}' checkpoint like {paths[-1]}")
-    mean = update_average(None, last["model"], 0.0)
-    for k, v in mean.items():
-        if v.is_floating_point():
-            mean[k] = sum(d["model"][k] for d in data) / len(data)
+    mean = {
+        k: sum(d["model"][k] for d in data) / len(data) if v.is_floating_point() else v.clone()
+        for k, v in last["model"].items()
+    }
     its = ", ".join(str(d.get("counters", {}).get("iteration", "?")) for d in data)
     skip = ("optimizer", "model_average", "model_current", "torch_rng", "beta")
     payload = {k: v for k, v in last.items() if k not in skip}
     payload["model"] = mean
-    payload["weights"] = note or f"mean of the weights at iterations {its}"
+    payload["weights"] = f"mean of the weights at iterations {its}"
     save_checkpoint(out, payload)
     return payload
 

@@ -216,10 +216,10 @@ def plan_command(
         discomfort = np.repeat(discomfort, len(cmds))
         steps = np.arange(t0 + 1, t0 + n + 1)
         clear = field.wall_clearance(pts) - cfg.wall_margin_m
+        # x and y apart, one (M, n) pass per body: numpy reduces slowly over short last axes.
+        px, py = pts[..., 0], pts[..., 1]
         if obstacles.shape[1]:
             obs = obstacles[np.minimum(steps, obstacles.shape[0]) - 1]  # (n, N, 2)
-            # One (M, n) pass per body: numpy reduces slowly over short last axes.
-            px, py = pts[..., 0], pts[..., 1]
             ped = np.full(px.shape, np.inf)
             for j in range(obs.shape[1]):
                 dx, dy = px - obs[None, :, j, 0], py - obs[None, :, j, 1]
@@ -230,7 +230,7 @@ def plan_command(
         hit = clear < 0.0
         seg_hit = np.where(hit.any(axis=1), steps[hit.argmax(axis=1)], np.inf)
         hit_at = np.minimum(hit_at, seg_hit)
-        dx, dy = pts[..., 0] - targets[0, 0], pts[..., 1] - targets[0, 1]
+        dx, dy = px - targets[0, 0], py - targets[0, 1]
         dist_t = np.sqrt(dx * dx + dy * dy) <= tol
         seg_reach = np.where(dist_t.any(axis=1), steps[dist_t.argmax(axis=1)], np.inf)
         reach_at = np.minimum(reach_at, seg_reach)
