@@ -111,3 +111,26 @@ def test_resuming_with_another_critic_keeps_the_actor_and_fits_the_new_critic_fi
     resumed.run()  # iteration 3 trains both
     assert resumed.counters["iteration"] == 4 and resumed.history[-1]["kl"] > 0.0
     assert any(not torch.equal(before[k], resumed.model.state_dict()[k]) for k in actor_keys)
+
+
+def test_resuming_with_another_learning_rate_applies_it(tmp_path):
+    """Adam's stored state holds the lr it was saved with: a resumed run whose config changed
+    ppo.lr must train with the new rate, not silently with the old one."""
+    from crowdsteer.learn.ppo import PPOConfig
+    from crowdsteer.learn.train import Trainer
+    from crowdsteer.learn.train_config import StageConfig, TrainConfig
+
+    def cfg(lr: float):
+        return TrainConfig(
+            method="lidar", stages=(StageConfig("a", ("narrow-ped",), 3, 64),),
+            backend="serial", workers=0, checkpoint_every=1, seed=3,
+            ppo=PPOConfig(epochs=1, minibatch=32, lr=lr),
+        )  # fmt: skip
+
+    Trainer(cfg(3e-4), tmp_path, quiet=True).run(stop_after=1)
+    resumed = Trainer(cfg(1e-4), tmp_path, resume=True, quiet=True)
+    assert [g["lr"] for g in resumed.optimizer.param_groups] == [1e-4]
+    assert resumed.config_changes == [{"iteration": 1, "changes": {"ppo.lr": [3e-4, 1e-4]}}]
+    resumed.run()
+    saved = torch.load(tmp_path / "checkpoints" / "latest.pt", weights_only=False)
+    assert [g["lr"] for g in saved["optimizer"]["param_groups"]] == [1e-4]

@@ -162,6 +162,10 @@ class Trainer:
             else:
                 self.model.load_state_dict(data["model"])
                 self.optimizer.load_state_dict(data["optimizer"])
+                # The stored state carries the lr it was saved with; a resumed config's ppo.lr
+                # (a recipe change between pieces) has to win over it.
+                for group in self.optimizer.param_groups:
+                    group["lr"] = self.cfg.ppo.lr
         except (RuntimeError, ValueError, KeyError) as exc:
             raise CheckpointError(self.latest, f"does not fit this network: {exc}") from exc
         self.beta = float(data["beta"])
