@@ -68,7 +68,10 @@ ppo:
   objective: kl
   epochs: 4
   minibatch: 256
-  lr: 0.0003
+  # 0.00015 from iteration 700 (was 0.0003), with kl_target 0.025 (was 0.05): the policy's
+  # own churn is the largest noise left (plain weights swung 0.41 -> 0.28 -> 0.40 over 550-650
+  # with no recipe change, their moving average holds 0.475-0.49), so the steps are halved.
+  lr: 0.00015
   entropy_coef: 0.0
   label_every: 3
   label_coef: 2.0
@@ -80,8 +83,9 @@ ppo:
   label_buffer: 60000
   # From iteration 45 (was the default 0.015): the adaptive-KL trust region held every
   # iteration's change at the target while the label loss fell only 0.60 -> 0.57 in 20
-  # iterations; a wider one lets the imitation term move the policy faster.
-  kl_target: 0.05
+  # iterations; a wider one (0.05) lets the imitation term move the policy faster. 0.025 from
+  # iteration 700, with the lr above.
+  kl_target: 0.025
   bc_space: presquash
   critic: privileged
 # From iteration 300 r_c fires 0.2 m from walls and boxes (2.3 cm of clearance for a Turtlebot)
