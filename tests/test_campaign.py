@@ -136,6 +136,8 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
          "scenarios: [empty]}\n", r"validation\.average.*\[0, 1\)"),
         ("pretrain: {teacher_memory_s: -1}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"pretrain\.teacher_memory_s.*\[0, 60\] s"),
+        ("pretrain: {teacher_pass_side_weight: -0.1}\nstages:\n  - {name: a, iterations: 1, "
+         "scenarios: [empty]}\n", r"pretrain\.teacher_pass_side_weight.*\[0, 10\] m"),
     ]  # fmt: skip
     for body, match in cases:
         cfg.write_text("method: lidar\n" + body)

@@ -84,6 +84,33 @@ def test_a_walker_head_on_makes_it_swerve_and_stay_clear():
     assert still[1] == 0.0  # without the walker it would not have turned
 
 
+def test_pass_side_convention_decides_which_way_to_swerve():
+    """A head-on walker a little off either side of the robot's line: without the convention the
+    planner swerves away from its offset (the cheaper side); with a keep-right weight larger
+    than the difference it passes the walker with the walker on its left in both cases, and
+    the weight changes nothing without walkers."""
+    field = StaticField(np.zeros((0, 5)), np.zeros((0, 3)), (-1.0, 12.0, -4.0, 4.0), 0.177)
+    t = 0.1 * np.arange(1, 71)
+    state = np.array([0.0, 0.0, 0.0, 0.5, 0.0])
+    goal = np.array([[10.0, 0.0]])
+    keep_right = TeacherConfig(pass_side_weight=1.0)
+
+    def plan(offset: float, cfg: TeacherConfig) -> np.ndarray:
+        walker = np.column_stack([6.0 - 1.2 * t, np.full_like(t, offset)])[:, None, :]
+        cmd, _ = plan_command(state, goal, field, walker, np.array([0.25]), LIM, 1.0, 2.0, 0.1, cfg)
+        return cmd
+
+    assert plan(-0.1, TeacherConfig())[1] > 0.0  # walker slightly right: swerves left
+    assert plan(0.1, TeacherConfig())[1] < 0.0
+    assert plan(-0.1, keep_right)[1] < 0.0  # the convention: right of the walker in both
+    assert plan(0.1, keep_right)[1] < 0.0
+    _, free = plan_command(state, goal, field, np.zeros((70, 0, 2)), np.zeros(0), LIM, 1.0, 2.0,
+                           0.1)  # fmt: skip
+    _, free_kr = plan_command(state, goal, field, np.zeros((70, 0, 2)), np.zeros(0), LIM, 1.0,
+                              2.0, 0.1, keep_right)  # fmt: skip
+    assert free == free_kr
+
+
 def test_teacher_predicts_the_robot_blind_crowd_exactly_and_makes_progress():
     core = CrowdCore(EnvConfig(scenario="dense-ped", depth=False, terminate_on_r_c=False))
     teacher = Teacher(core)

@@ -49,6 +49,12 @@ class TeacherConfig:
     # regression averages the two: this cost (m per full w range) of a first command's turn rate
     # away from the robot's current one keeps the teacher on the side it has started to take.
     turn_change_weight: float = 0.0
+    # Near-ties between passing a walker on its left and on its right are the same averaging
+    # across similar states: this cost (m per body) of each walker or robot that a sequence
+    # passes within ``pass_range_m`` of clearance on the wrong side (the body on the robot's
+    # right, relative to their relative motion: a keep-right convention) decides them alike.
+    pass_side_weight: float = 0.0
+    pass_range_m: float = 1.0
     # Less privilege, so that labels depend more on what a student's three frames can tell:
     # plan only against the walkers the lidar reaches now (in range, in the field of view, not
     # hidden behind a nearer hit), and/or extrapolate walkers at their current velocity instead of
@@ -202,6 +208,13 @@ def plan_command(
     hit_at = np.full(1, np.inf)  # step of first contact
     reach_at = np.full(1, np.inf)  # step the current target is reached
     discomfort = np.zeros(1)
+    n_bodies = obstacles.shape[1]
+    sides = cfg.pass_side_weight > 0.0 and n_bodies > 0
+    if sides:  # per sequence and body: the closest clearance so far and the side it is on
+        closest = np.full((1, n_bodies), np.inf)
+        side = np.zeros((1, n_bodies))
+        # Body velocities (H, N, 2) for the relative motion; step 0 is ``obstacles[0]``'s.
+        body_vel = np.gradient(obstacles, dt, axis=0) if obstacles.shape[0] > 1 else 0 * obstacles
     t0 = 0
     for seg_s in cfg.segments_s:
         n = int(round(seg_s / dt))
@@ -214,6 +227,9 @@ def plan_command(
         hit_at = np.repeat(hit_at, len(cmds))
         reach_at = np.repeat(reach_at, len(cmds))
         discomfort = np.repeat(discomfort, len(cmds))
+        if sides:
+            closest = np.repeat(closest, len(cmds), axis=0)
+            side = np.repeat(side, len(cmds), axis=0)
         steps = np.arange(t0 + 1, t0 + n + 1)
         clear = field.wall_clearance(pts) - cfg.wall_margin_m
         # x and y apart, one (M, n) pass per body: numpy reduces slowly over short last axes.
@@ -221,9 +237,24 @@ def plan_command(
         if obstacles.shape[1]:
             obs = obstacles[np.minimum(steps, obstacles.shape[0]) - 1]  # (n, N, 2)
             ped = np.full(px.shape, np.inf)
+            if sides:
+                rvel = np.gradient(pts, dt, axis=1) if n > 1 else np.zeros_like(pts)
+                bvel = body_vel[np.minimum(steps, obstacles.shape[0]) - 1]  # (n, N, 2)
+                rows = np.arange(px.shape[0])
             for j in range(obs.shape[1]):
                 dx, dy = px - obs[None, :, j, 0], py - obs[None, :, j, 1]
-                np.minimum(ped, np.sqrt(dx * dx + dy * dy) - (radii[j] + field.radius), out=ped)
+                dj = np.sqrt(dx * dx + dy * dy) - (radii[j] + field.radius)
+                np.minimum(ped, dj, out=ped)
+                if sides:
+                    k = dj.argmin(axis=1)
+                    nearer = dj[rows, k] < closest[:, j]
+                    # Which side of the robot the body is on at the closest approach, relative
+                    # to their relative motion: + on the left (robot - body offset is -d).
+                    ux = rvel[rows, k, 0] - bvel[k, j, 0]
+                    uy = rvel[rows, k, 1] - bvel[k, j, 1]
+                    cross = ux * -dy[rows, k] - uy * -dx[rows, k]
+                    closest[:, j] = np.where(nearer, dj[rows, k], closest[:, j])
+                    side[:, j] = np.where(nearer, np.sign(cross), side[:, j])
             clear = np.minimum(clear, ped - cfg.ped_margin_m)
             intrusion = np.clip(cfg.comfort_m - ped, 0.0, None).max(axis=1)
             discomfort = np.maximum(discomfort, intrusion)
@@ -243,9 +274,14 @@ def plan_command(
             cost = cost + cfg.turn_change_weight * np.abs(first[:, 1] - state[4]) / (
                 2.0 * limits.w_max
             )
+        if sides:
+            wrong = (closest < cfg.pass_range_m) & (side < 0.0)
+            cost = cost + cfg.pass_side_weight * wrong.sum(axis=1)
         keep = _prune(cost, first_id, cfg.beam, cfg.per_first)
         nodes, first, first_id, hit_at = nodes[keep], first[keep], first_id[keep], hit_at[keep]
         reach_at, discomfort = reach_at[keep], discomfort[keep]
+        if sides:
+            closest, side = closest[keep], side[keep]
         best = float(cost[keep[0]])
     return first[0], best
 

@@ -567,5 +567,5 @@ def teacher_config(cfg: TrainConfig):
         ped_margin_m=pre.teacher_margin_m, wall_margin_m=pre.teacher_wall_margin_m,
         sensed_only=pre.teacher_sensed_only, constant_velocity=pre.teacher_constant_velocity,
         turn_change_weight=pre.teacher_turn_change_weight, memory_s=pre.teacher_memory_s,
-        depth_view=pre.teacher_depth_view,
+        depth_view=pre.teacher_depth_view, pass_side_weight=pre.teacher_pass_side_weight,
     )  # fmt: skip

@@ -10,6 +10,8 @@ other scenarios (to diagnose a labeller, never to select a model).
         [--memory S]                  (teacher_memory_s override: seen walkers kept S s)
         [--depth-view]                (teacher_depth_view: also walkers in the camera's view)
         [--turn-change-weight W]      (teacher_turn_change_weight override, m per w range)
+        [--pass-side-weight W]        (teacher_pass_side_weight override, m per body passed
+                                       on its wrong side: keep right)
 
 Besides outcomes it prints, per scene, how often the labeller's consecutive commands flip the
 sign of w (|w| > 5% of w_max both times) and change v by more than a quarter of v_max: the
@@ -77,6 +79,7 @@ def main() -> None:
     p.add_argument("--memory", type=float, help="teacher_memory_s override (s)")
     p.add_argument("--depth-view", action="store_true", help="teacher_depth_view override")
     p.add_argument("--turn-change-weight", type=float, help="teacher_turn_change_weight override")
+    p.add_argument("--pass-side-weight", type=float, help="teacher_pass_side_weight override")
     args = p.parse_args()
     tcfg = teacher_config(load_train_config(args.config))
     if args.wall_margin is not None:
@@ -89,6 +92,8 @@ def main() -> None:
         tcfg = dataclasses.replace(tcfg, constant_velocity=True)
     if args.turn_change_weight is not None:
         tcfg = dataclasses.replace(tcfg, turn_change_weight=args.turn_change_weight)
+    if args.pass_side_weight is not None:
+        tcfg = dataclasses.replace(tcfg, pass_side_weight=args.pass_side_weight)
     out = {}
     for name in args.scenes.split(","):
         world = build_world(load_scenario(name), lidar=True, depth=False)
