@@ -214,7 +214,10 @@ def plan_command(
         closest = np.full((1, n_bodies), np.inf)
         side = np.zeros((1, n_bodies))
         # Body velocities (H, N, 2) for the relative motion; step 0 is ``obstacles[0]``'s.
-        body_vel = np.gradient(obstacles, dt, axis=0) if obstacles.shape[0] > 1 else 0 * obstacles
+        if obstacles.shape[0] > 1:
+            body_vel = np.gradient(obstacles, dt, axis=0)
+        else:
+            body_vel = np.zeros_like(obstacles)
     t0 = 0
     for seg_s in cfg.segments_s:
         n = int(round(seg_s / dt))
@@ -235,11 +238,12 @@ def plan_command(
         # x and y apart, one (M, n) pass per body: numpy reduces slowly over short last axes.
         px, py = pts[..., 0], pts[..., 1]
         if obstacles.shape[1]:
-            obs = obstacles[np.minimum(steps, obstacles.shape[0]) - 1]  # (n, N, 2)
+            at = np.minimum(steps, obstacles.shape[0]) - 1  # held at the last forecast step
+            obs = obstacles[at]  # (n, N, 2)
             ped = np.full(px.shape, np.inf)
             if sides:
                 rvel = np.gradient(pts, dt, axis=1) if n > 1 else np.zeros_like(pts)
-                bvel = body_vel[np.minimum(steps, obstacles.shape[0]) - 1]  # (n, N, 2)
+                bvel = body_vel[at]  # (n, N, 2)
                 rows = np.arange(px.shape[0])
             for j in range(obs.shape[1]):
                 dx, dy = px - obs[None, :, j, 0], py - obs[None, :, j, 1]
@@ -249,10 +253,10 @@ def plan_command(
                     k = dj.argmin(axis=1)
                     nearer = dj[rows, k] < closest[:, j]
                     # Which side of the robot the body is on at the closest approach, relative
-                    # to their relative motion: + on the left (robot - body offset is -d).
+                    # to their relative motion u: u x (body - robot), + on the left.
                     ux = rvel[rows, k, 0] - bvel[k, j, 0]
                     uy = rvel[rows, k, 1] - bvel[k, j, 1]
-                    cross = ux * -dy[rows, k] - uy * -dx[rows, k]
+                    cross = uy * dx[rows, k] - ux * dy[rows, k]
                     closest[:, j] = np.where(nearer, dj[rows, k], closest[:, j])
                     side[:, j] = np.where(nearer, np.sign(cross), side[:, j])
             clear = np.minimum(clear, ped - cfg.ped_margin_m)
