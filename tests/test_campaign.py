@@ -138,13 +138,17 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
          "scenarios: [empty]}\n", r"pretrain\.teacher_memory_s.*\[0, 60\] s"),
         ("pretrain: {teacher_pass_side_weight: -0.1}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"pretrain\.teacher_pass_side_weight.*\[0, 10\] m"),
+        ("pretrain: {teacher_wall_comfort_m: 2}\nstages:\n  - {name: a, iterations: 1, "
+         "scenarios: [empty]}\n", r"pretrain\.teacher_wall_comfort_m.*\[0, 1\] m"),
+        ("stages:\n  - {name: g, iterations: 2, generated: {preset: tight-far}}\n",
+         r"generated\.preset.*tight-near"),
     ]  # fmt: skip
     for body, match in cases:
         cfg.write_text("method: lidar\n" + body)
         with pytest.raises(ConfigError, match=match):
             load_train_config(cfg)
     c = load_train_config("crowdsteer-cpu-campaign")
-    assert len(c.validation.scenarios) == 15 and c.stages[0].generated.count == 24
+    assert len(c.validation.scenarios) == 18 and c.stages[0].generated.count == 24
 
 
 @pytest.mark.parametrize("average", [0.0, 0.5])

@@ -33,7 +33,9 @@ def test_walls_enclose_a_rectangle_with_a_0_2_m_band():
 
 
 @pytest.mark.parametrize(
-    ("preset", "seed"), [("train", s) for s in SEEDS] + [("crowd", 3000), ("crowd", 3001)]
+    ("preset", "seed"),
+    [("train", s) for s in SEEDS]
+    + [("crowd", 3000), ("crowd", 3001), ("tight-near", 5000), ("tight-near", 5001), ("pinch", 7)],
 )
 def test_generated_scene_is_valid_placeable_and_passable(tmp_path, preset, seed):
     scene = generate(seed, PRESETS[preset])
@@ -51,7 +53,7 @@ def test_generated_scene_is_valid_placeable_and_passable(tmp_path, preset, seed)
             # Nobody spawns on the robot.
             assert np.linalg.norm(ep.pedestrians.start - start, axis=1).min() >= 0.6
         lps = least_passage_space(rects, circles, start, goal, bounds, 0.05)
-        assert 0.6 < lps < 20.0, (seed, lps)  # a Turtlebot fits; and the walls are closed
+        assert 0.6 - 1e-6 < lps < 20.0, (seed, lps)  # a Turtlebot fits; the walls are closed
 
 
 def test_config_is_checked():
@@ -61,6 +63,36 @@ def test_config_is_checked():
         GenConfig(pinch_gap_m=(0.3, 0.5))
     with pytest.raises(ValueError, match="width_m"):
         GenConfig(width_m=(3.0, 2.0))
+    with pytest.raises(ValueError, match="start_clear_m"):
+        GenConfig(start_clear_m=0.5)
+    with pytest.raises(ValueError, match="min_passage_m"):
+        GenConfig(min_passage_m=0.75)  # above the narrowest gap drawn (0.7 m by default)
+    with pytest.raises(ValueError, match="min_passage_m"):
+        GenConfig(min_passage_m=0.5)
+
+
+@pytest.mark.parametrize("preset", ["pinch", "tight-near"])
+def test_first_obstacles_come_as_near_as_start_clear_m_and_no_nearer(preset):
+    """Obstacles on the first leg (along +x from the origin) begin from ``start_clear_m``
+    ahead, less half a pinch's 0.3 m depth; presets "pinch" and "tight-near" draw them from
+    1.5 m, so some come nearer than the 3 m that every other preset keeps."""
+    from crowdsteer.world import procgen
+
+    cfg = procgen.PRESETS[preset]
+    assert cfg.start_clear_m == 1.5
+    nearest = []
+    for seed in range(12):
+        rng = np.random.default_rng([seed, 0x5CE9E])
+        legs = procgen._route(rng, cfg)
+        b = procgen._Builder(rng, cfg, legs)
+        b.rooms_and_branches()
+        b.pinches_and_boxes()
+        first = [o for o in b.obstacles if abs(o[2] + o[3]) / 2 < legs[0].width / 2 and o[1] <
+                 legs[0].length]  # fmt: skip
+        if first:
+            nearest.append(min(o[0] for o in first))
+    assert nearest and min(nearest) >= 1.5 - 0.15 - 1e-9
+    assert min(nearest) < 2.85  # nearer than the default's 3 m less half a partition
 
 
 def test_chicanes_alternate_sides_and_leave_a_turtlebot_room():
@@ -111,8 +143,9 @@ def test_the_shipped_validation_suite_is_what_the_generator_writes(tmp_path):
     from crowdsteer.world.scenario import expand_scenarios
 
     names = expand_scenarios(["val-*"])
-    assert len(names) == 15 and {n.rsplit("-", 1)[0] for n in names} == {
-        "val-narrow", "val-occluded", "val-dense", "val-static", "val-chicane"}  # fmt: skip
+    assert len(names) == 18 and {n.rsplit("-", 1)[0] for n in names} == {
+        "val-narrow", "val-occluded", "val-dense", "val-static", "val-chicane",
+        "val-pinch"}  # fmt: skip
     for name in names:
         preset, k = name.split("-")[1], int(name.rsplit("-", 1)[1])
         path = generate(VALIDATION_SEED + k, PRESETS[preset], name=name).write(tmp_path)

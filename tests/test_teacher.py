@@ -111,6 +111,22 @@ def test_pass_side_convention_decides_which_way_to_swerve():
     assert free == free_kr
 
 
+def test_wall_comfort_moves_a_path_off_a_wall_it_would_skim():
+    """A wall along the robot's way 12 cm from its footprint: the hard margin alone lets it
+    drive straight on, the soft wall cost below 25 cm steers it away; no cost at 0 m."""
+    wall = np.array([[5.0, 0.35, 0.0, 6.0, 0.05]])  # face at y = 0.30
+    field = StaticField(wall, np.zeros((0, 3)), (-2.0, 12.0, -3.0, 1.0), 0.177)
+    state, goal, none = np.array([0.0, 0.0, 0.0, 0.5, 0.0]), np.array([[10.0, 0.0]]), np.zeros(0)
+
+    def plan(cfg: TeacherConfig):
+        return plan_command(state, goal, field, np.zeros((70, 0, 2)), none, LIM, 1.0, 2.0, 0.1, cfg)
+
+    assert plan(TeacherConfig())[0][1] == 0.0
+    assert plan(TeacherConfig(wall_comfort_m=0.25))[0][1] < 0.0  # turns right, off the wall
+    (cmd, cost), (cmd0, cost0) = plan(TeacherConfig(wall_comfort_weight=5.0)), plan(TeacherConfig())
+    assert (cmd == cmd0).all() and cost == cost0
+
+
 def test_teacher_predicts_the_robot_blind_crowd_exactly_and_makes_progress():
     core = CrowdCore(EnvConfig(scenario="dense-ped", depth=False, terminate_on_r_c=False))
     teacher = Teacher(core)

@@ -43,6 +43,12 @@ class TeacherConfig:
     wall_margin_m: float = 0.01
     comfort_m: float = 0.35  # clearance to walkers below which a soft cost applies
     comfort_weight: float = 1.0  # metres of progress per metre of intrusion
+    # A soft cost for walls and boxes (off at 0), in metres of progress per metre-second spent
+    # inside ``wall_comfort_m`` of clearance: with a hard margin of a few cm, which tight gaps
+    # need, labels skim every corner they pass, and a student's few cm of error on such a path
+    # end in contact; this keeps labelled paths centred where the room allows.
+    wall_comfort_m: float = 0.0
+    wall_comfort_weight: float = 1.0
     heading_weight: float = 0.3
     hit_cost: float = 100.0
     # Near-ties between swerving left and right flip the label from one step to the next, and a
@@ -208,6 +214,7 @@ def plan_command(
     hit_at = np.full(1, np.inf)  # step of first contact
     reach_at = np.full(1, np.inf)  # step the current target is reached
     discomfort = np.zeros(1)
+    wall_discomfort = np.zeros(1)
     n_bodies = obstacles.shape[1]
     sides = cfg.pass_side_weight > 0.0 and n_bodies > 0
     if sides:  # per sequence and body: the closest clearance so far and the side it is on
@@ -230,11 +237,18 @@ def plan_command(
         hit_at = np.repeat(hit_at, len(cmds))
         reach_at = np.repeat(reach_at, len(cmds))
         discomfort = np.repeat(discomfort, len(cmds))
+        wall_discomfort = np.repeat(wall_discomfort, len(cmds))
         if sides:
             closest = np.repeat(closest, len(cmds), axis=0)
             side = np.repeat(side, len(cmds), axis=0)
         steps = np.arange(t0 + 1, t0 + n + 1)
-        clear = field.wall_clearance(pts) - cfg.wall_margin_m
+        wall = field.wall_clearance(pts)
+        if cfg.wall_comfort_m:
+            # Integrated, not the worst point: a robot that starts close to a wall is already
+            # at its worst, and only the time it stays there tells sequences apart.
+            wall_discomfort = wall_discomfort + dt * np.clip(cfg.wall_comfort_m - wall, 0.0,
+                                                             None).sum(axis=1)  # fmt: skip
+        clear = wall - cfg.wall_margin_m
         # x and y apart, one (M, n) pass per body: numpy reduces slowly over short last axes.
         px, py = pts[..., 0], pts[..., 1]
         if obstacles.shape[1]:
@@ -271,6 +285,8 @@ def plan_command(
         reach_at = np.minimum(reach_at, seg_reach)
         t0 += n
         cost = _cost(nodes, targets, rest, field, hit_at, reach_at, discomfort, t0, dt, limits, cfg)
+        if cfg.wall_comfort_m:
+            cost = cost + cfg.wall_comfort_weight * wall_discomfort
         # Ties (the ramp makes several first commands end alike): prefer faster, then straighter,
         # so the label a student learns is not an artefact of the command order.
         cost = cost + 1e-3 * (1.0 - first[:, 0] / limits.v_max + np.abs(first[:, 1]) / limits.w_max)
@@ -284,6 +300,7 @@ def plan_command(
         keep = _prune(cost, first_id, cfg.beam, cfg.per_first)
         nodes, first, first_id, hit_at = nodes[keep], first[keep], first_id[keep], hit_at[keep]
         reach_at, discomfort = reach_at[keep], discomfort[keep]
+        wall_discomfort = wall_discomfort[keep]
         if sides:
             closest, side = closest[keep], side[keep]
         best = float(cost[keep[0]])

@@ -104,6 +104,7 @@ class PretrainConfig:
     expert: str = "dwa"
     teacher_margin_m: float = 0.02  # the teacher's clearance kept to walkers (m)
     teacher_wall_margin_m: float = 0.01  # and to walls (m)
+    teacher_wall_comfort_m: float = 0.0  # soft cost below this wall clearance (m, teacher.py)
     teacher_sensed_only: bool = False  # the teacher plans only against walkers the lidar sees now
     teacher_constant_velocity: bool = False  # and extrapolates them at their current velocity
     teacher_turn_change_weight: float = 0.0  # tie-break toward its current turn (teacher.py)
@@ -254,7 +255,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
                             "scenarios": tuple(pre_scen)})  # fmt: skip
     if pre.expert not in EXPERTS:
         raise ConfigError(src, "pretrain.expert", f"must be one of {EXPERTS}, got {pre.expert!r}")
-    for f in ("teacher_margin_m", "teacher_wall_margin_m"):
+    for f in ("teacher_margin_m", "teacher_wall_margin_m", "teacher_wall_comfort_m"):
         if not 0.0 <= getattr(pre, f) <= 1.0:
             raise ConfigError(src, f"pretrain.{f}", f"must be in [0, 1] m, got {getattr(pre, f)}")
     for f in ("teacher_turn_change_weight", "teacher_pass_side_weight"):

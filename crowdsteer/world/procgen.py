@@ -3,12 +3,14 @@
 A scene is a Manhattan route of 1-4 corridor legs (0-3 sharp turns), 1.2-6 m wide, some legs
 widened into rooms, with side branches (T- and X-junctions whose corners hide walkers), pinch
 points (a partition or a mid-corridor pillar leaving 0.7-1.2 m gaps), chicanes (2-3 deep
-partitions leaving gaps at alternate walls; presets ``chicane`` and ``tight``), boxes and
-standing people, and a crowd drawn from patterns: oncoming ranks, single files keeping to one
-side, pairs, cross flows out of the branches, overtaking walkers and scattered walkers, at
-0.5-1.5 m/s, robot-blind unless a configurable share of groups is robot-aware. The same seed
-gives the same scene; no layout of the Table 1 scenes is copied (their corridors have fixed
-widths and turn sequences, these are drawn).
+partitions leaving gaps at alternate walls; presets ``chicane``, ``pinch``, ``tight`` and
+``tight-near``, the last two with gaps from 0.65 m), boxes and standing people (the first leg
+kept clear for 3 m ahead of the start, 1.5 m in ``pinch`` and ``tight-near``), and a crowd
+drawn from patterns: oncoming ranks, single files keeping to one side, pairs, cross flows out
+of the branches, overtaking walkers and scattered walkers, at 0.5-1.5 m/s, robot-blind unless
+a configurable share of groups is robot-aware. The same seed gives the same scene; no layout of
+the Table 1 scenes is copied (their corridors have fixed widths and turn sequences, these are
+drawn).
 
 Frames: world frame W, metres. The robot starts at the origin facing +x; the walls are the
 boundary band of the union of the route's rectangles (0.2 m thick), decomposed into boxes.
@@ -17,7 +19,8 @@ boundary band of the union of the route's rectangles (0.2 m thick), decomposed i
 
 The validation suite (crowdsteer/scenarios/val-*.yaml, worlds in sdf/worlds/) was written with
 ``--preset P --seed 1000000 --count 3 --prefix val-P --out crowdsteer/scenarios
---worlds sdf/worlds`` for each preset but ``train`` and ``tight`` (val-chicane since 2026-12-16).
+--worlds sdf/worlds`` for each preset but the training ones (``train``, ``tight``, ``tight-near``,
+``crowd``); val-chicane since 2026-12-16, val-pinch since 2026-12-17.
 """
 
 from __future__ import annotations
@@ -47,6 +50,12 @@ class GenConfig:
     pinch_prob: float = 0.4
     pinch_gap_m: tuple[float, float] = (0.7, 1.2)
     chicane_prob: float = 0.0  # a leg up to 3.2 m wide gets 2-3 partitions on alternate sides
+    # Where the first leg's pinches, chicanes and boxes may begin (m ahead of the start). The
+    # robot starts at rest: an obstacle close ahead asks it to turn before it gains speed.
+    start_clear_m: float = 3.0
+    # Obstacles are dropped (last first) until the least passage space, on a 5 cm grid that
+    # reads a 0.65 m gap as 0.60-0.65 m, is at least this (a Turtlebot is 0.354 m across).
+    min_passage_m: float = 0.65
     boxes: tuple[int, int] = (0, 2)
     standing: tuple[int, int] = (0, 3)
     groups: tuple[int, int] = (1, 4)
@@ -63,8 +72,13 @@ class GenConfig:
             lo, hi = getattr(self, name)
             if lo > hi or lo < 0:
                 raise ValueError(f"GenConfig.{name}: range ({lo}, {hi}) out of order or < 0")
+        if not 1.0 <= self.start_clear_m <= 5.0:
+            raise ValueError(f"GenConfig.start_clear_m: {self.start_clear_m} not in [1, 5] m")
         if self.pinch_gap_m[0] < 0.6:
             raise ValueError("GenConfig.pinch_gap_m: gaps under 0.6 m stop a Turtlebot")
+        if not 0.6 <= self.min_passage_m <= self.pinch_gap_m[0]:
+            msg = f"{self.min_passage_m} not in [0.6 m, the narrowest pinch gap]"
+            raise ValueError(f"GenConfig.min_passage_m: {msg}")
         for name in ("robot_aware_share", "chicane_prob", "pinch_prob", "room_prob",
                      "branch_prob"):  # fmt: skip
             if not 0.0 <= getattr(self, name) <= 1.0:
@@ -92,9 +106,20 @@ PRESETS: dict[str, GenConfig] = {
     "chicane": GenConfig(width_m=(1.8, 3.0), turns=(0, 1), room_prob=0.0, branch_prob=0.0,
                          pinch_prob=0.0, chicane_prob=1.0, pinch_gap_m=(0.7, 0.85), boxes=(0, 1),
                          standing=(0, 0), groups=(0, 0)),
+    # Static passages under 0.7 m (the LPS the paper gives its narrow static test), with the
+    # first obstacle from 1.5 m ahead of the start, so the robot turns before it gains speed:
+    # chicanes of 2-3 partitions and a box (added 2026-12-17: val-static's gaps of
+    # 0.65-0.8 m lie 3 m or more ahead and mostly mid-corridor, val-chicane's are 0.7-0.85 m).
+    "pinch": GenConfig(width_m=(1.6, 3.0), turns=(0, 1), room_prob=0.0, branch_prob=0.0,
+                       pinch_prob=0.0, chicane_prob=1.0, pinch_gap_m=(0.65, 0.7),
+                       start_clear_m=1.5, min_passage_m=0.6, boxes=(0, 1), standing=(0, 0),
+                       groups=(0, 0)),
     # Training with gaps from 0.65 m and chicanes on a quarter of the legs (campaign, from
     # iteration 300).
     "tight": GenConfig(pinch_gap_m=(0.65, 1.2), chicane_prob=0.25),
+    # "tight" with the first leg's obstacles from 1.5 m ahead and gaps of 0.65-1.0 m (campaign,
+    # from iteration 850).
+    "tight-near": GenConfig(pinch_gap_m=(0.65, 1.0), chicane_prob=0.25, start_clear_m=1.5),
     # Training crowds: the "train" layouts at 3-5 m wide with 3-6 groups (train: 1-4), every
     # pattern; a median of 7.7 people per 10 m of route, against 3.9 for "tight" and 7-12 in the
     # dense validation scenes (the campaign mixes it into its blocks from iteration 510).
@@ -251,7 +276,7 @@ class _Builder:
         for k, leg in enumerate(self.legs):
             if leg.length < 4.0 or self.rng.random() >= self.cfg.pinch_prob:
                 continue
-            along = self.u(2.0, leg.length - 1.5) if k else self.u(3.0, leg.length - 1.5)
+            along = self.u(2.0 if k else self.cfg.start_clear_m, leg.length - 1.5)
             gap = self.u(*self.cfg.pinch_gap_m)
             half = leg.width / 2
             if leg.width > 2 * gap + 0.3 and self.rng.random() < 0.4:  # a pillar: two gaps
@@ -272,7 +297,7 @@ class _Builder:
                 continue  # a box must leave at least 1 m to pass
             across = self.u(-leg.width / 2 + size / 2, leg.width / 2 - size / 2 - 1.0)
             across *= self.rng.choice([1.0, -1.0])
-            along = self.u(2.0, leg.length - 1.0) if k else self.u(3.0, leg.length - 1.0)
+            along = self.u(2.0 if k else self.cfg.start_clear_m, leg.length - 1.0)
             self._box(leg, along, across - size / 2, across + size / 2, size)
 
     def chicanes(self) -> None:
@@ -281,7 +306,8 @@ class _Builder:
         for k, leg in enumerate(self.legs):
             if leg.width > 3.2 or leg.length < 6.0 or self.rng.random() >= self.cfg.chicane_prob:
                 continue
-            along = self.u(2.0, 3.0) if k else self.u(3.0, 4.0)
+            c = self.cfg.start_clear_m
+            along = self.u(2.0, 3.0) if k else self.u(c, c + 1.0)
             side = float(self.rng.choice([1.0, -1.0]))  # +1: the gap at the leg's left wall
             half = leg.width / 2
             for _ in range(int(self.rng.integers(2, 4))):
@@ -455,8 +481,8 @@ def generate(seed: int, cfg: GenConfig = GenConfig(), name: str | None = None) -
     goal = legs[-1].point(legs[-1].length - 0.5, 0.0)
     obstacles = [tuple(round(v, 3) for v in o) for o in b.obstacles]
     # A partition and a box can together close the way: drop obstacles, last first, until a
-    # Turtlebot fits through everywhere (0.65 m least passage space).
-    while obstacles and passage_m(walls + obstacles, goal) < 0.65:
+    # Turtlebot fits through everywhere (GenConfig.min_passage_m).
+    while obstacles and passage_m(walls + obstacles, goal) < cfg.min_passage_m - 1e-6:
         obstacles.pop()
     boxes = walls + obstacles
     xs = [v for r in boxes for v in r[:2]]

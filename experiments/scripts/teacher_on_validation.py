@@ -12,6 +12,8 @@ other scenarios (to diagnose a labeller, never to select a model).
         [--turn-change-weight W]      (teacher_turn_change_weight override, m per w range)
         [--pass-side-weight W]        (teacher_pass_side_weight override, m per body passed
                                        on its wrong side: keep right)
+        [--wall-comfort M]            (teacher_wall_comfort_m override: soft cost below M m
+                                       of wall clearance)
 
 Besides outcomes it prints, per scene, how often the labeller's consecutive commands flip the
 sign of w (|w| > 5% of w_max both times) and change v by more than a quarter of v_max: the
@@ -32,6 +34,7 @@ from crowdsteer.learn.teacher import TeacherCommander
 from crowdsteer.learn.train import teacher_config
 from crowdsteer.learn.train_config import load_train_config
 from crowdsteer.world.builder import build_world
+from crowdsteer.world.geometry import min_distance
 from crowdsteer.world.scenario import expand_scenarios, load_scenario
 
 
@@ -41,10 +44,12 @@ class _Recording(TeacherCommander):
     def __init__(self, world, cfg):
         super().__init__(world, cfg)
         self.log: list[np.ndarray] = []  # the current episode's commands
+        self.path: list[np.ndarray] = []  # and robot 0's positions (m, world frame)
 
     def commands(self) -> np.ndarray:
         out = super().commands()
         self.log.append(out[0].copy())
+        self.path.append(self.core.robot_states[0, :2])
         return out
 
 
@@ -80,6 +85,7 @@ def main() -> None:
     p.add_argument("--depth-view", action="store_true", help="teacher_depth_view override")
     p.add_argument("--turn-change-weight", type=float, help="teacher_turn_change_weight override")
     p.add_argument("--pass-side-weight", type=float, help="teacher_pass_side_weight override")
+    p.add_argument("--wall-comfort", type=float, help="teacher_wall_comfort_m override (m)")
     args = p.parse_args()
     tcfg = teacher_config(load_train_config(args.config))
     if args.wall_margin is not None:
@@ -94,19 +100,25 @@ def main() -> None:
         tcfg = dataclasses.replace(tcfg, turn_change_weight=args.turn_change_weight)
     if args.pass_side_weight is not None:
         tcfg = dataclasses.replace(tcfg, pass_side_weight=args.pass_side_weight)
+    if args.wall_comfort is not None:
+        tcfg = dataclasses.replace(tcfg, wall_comfort_m=args.wall_comfort)
     out = {}
     for name in args.scenes.split(","):
         world = build_world(load_scenario(name), lidar=True, depth=False)
         commander = _Recording(world, tcfg)
         t0 = time.perf_counter()
-        outcomes, logs = [], []
+        outcomes, logs, least = [], [], []
+        rects, circles = world.static_map
         for k in range(args.episodes):
-            commander.log = []
+            commander.log, commander.path = [], []
             outcomes.append(run_episode(world, args.seed + k, False, commander).outcomes[0])
             logs.append(np.array(commander.log))
+            gaps = min_distance(np.array(commander.path), rects, circles)
+            least.append(float(gaps.min()) - commander.core.radii[0])
         flips, jumps = _inconsistency(logs, commander.core.limits)
         out[name] = outcomes
         print(name, outcomes, f"w flips {flips:.3f}, v jumps {jumps:.3f} per step,",
+              f"least wall clearance {np.median(least):.3f} m,",
               f"{time.perf_counter() - t0:.0f} s", flush=True)  # fmt: skip
     goals = sum(o == "goal" for v in out.values() for o in v)
     print(json.dumps({"teacher": vars(tcfg) if hasattr(tcfg, "__dict__") else str(tcfg),
