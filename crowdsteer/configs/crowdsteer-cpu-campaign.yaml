@@ -6,8 +6,9 @@
 #   rooms 1.2-6 m wide, 0-3 turns, junctions, pinch points, boxes, standing people, six crowd
 #   patterns at 0.5-1.5 m/s), 24 per block, a new block of 24 seeds every 25 iterations (every
 #   10 from iteration 460); from iteration 300 preset "tight" (gaps from 0.65 m, chicanes), from
-#   iteration 510 with a quarter of each block from preset "crowd" (denser walkers). No Table 1
-#   or validation layout is used.
+#   iteration 510 with a quarter of each block from preset "crowd" (denser walkers), from
+#   iteration 850 preset "tight-near" (obstacles from 1.5 m ahead of the start, gaps 0.65-1.0 m)
+#   in place of "tight". No Table 1 or validation layout is used.
 # - Warm start: cloning the teacher (crowdsteer/learn/teacher.py) on the first block. The teacher plans
 #   only against walkers the lidar sees now (so labels rest on what a student can sense), and
 #   breaks left/right ties toward the turn it has started (labels that flip sides from one step
@@ -102,6 +103,8 @@ reward:
 # (decay 0.97 per iteration, ~33 iterations): successive points swung by 16 of 120 episodes
 # (550 0.408, 600 0.275), and the plain mean of the weights at 550, 560, 580 and 610 scored
 # 0.483 (58/120), above every single point so far.
+# From iteration 850 val-* has six categories (val-pinch added: static passages under 0.7 m
+# from 1.5 m ahead; 144 episodes); best.pt is chosen among the 18-scene validations from then.
 validation: {every: 50, scenarios: [val-*], episodes: 8, seed: 7000, average: 0.97}
 stages:
   - name: generated-worlds
@@ -117,5 +120,9 @@ stages:
     # 3.9 in tight (both on generator seeds 3000-3015; 2.5 in the campaign's blocks 46-49) and
     # 7-12 in the dense validation scenes, none of whose layouts it copies);
     # walker categories had not moved on validation while the walker-free ones did.
-    generated: {preset: tight, count: 24, seed: 0, refresh_every: 10, mix_preset: crowd,
+    # From iteration 850 preset tight-near (was tight): the first leg's obstacles from 1.5 m
+    # ahead of the start (every other preset keeps 3 m) and gaps of 0.65-1.0 m (0.65-1.2):
+    # the moving average at 800 collided at the first gap of most val-pinch episodes, turning
+    # the right way but too late (docs/experiments.md, 2026-12-17).
+    generated: {preset: tight-near, count: 24, seed: 0, refresh_every: 10, mix_preset: crowd,
                 mix_share: 0.25}
