@@ -214,6 +214,36 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path, monkey
     assert load_checkpoint(pt)["validation"] == straight.validation
 
 
+def test_a_run_stops_checkpointed_when_its_package_changes_on_disk(tmp_path, monkeypatch):
+    """New workers import the package from disk at every block: a run whose sources changed
+    since it started stops before the next pool, with its state saved, and says so."""
+    import crowdsteer.learn.train as train_mod
+    from crowdsteer.learn.run_records import SourceChangedError, source_digest
+
+    pkg = tmp_path / "pkg"
+    (pkg / "sub").mkdir(parents=True)
+    (pkg / "a.py").write_text("x = 1\n")
+    (pkg / "sub" / "b.py").write_text("y = 2\n")
+    before = source_digest(pkg)
+    assert source_digest(pkg) == before
+    (pkg / "sub" / "b.py").write_text("y = 3\n")
+    assert source_digest(pkg) != before
+
+    digests = iter(["start", "start", "edited"])  # run start, block 0, block 1
+    monkeypatch.setattr(train_mod, "source_digest", lambda: next(digests))
+    cfg = TrainConfig(
+        method="lidar",
+        stages=(StageConfig("g", (), 3, 48, GeneratedScenes("static", 1, 5, 1)),),
+        backend="serial", workers=0, checkpoint_every=5, seed=4,
+        ppo=PPOConfig(epochs=1, minibatch=48),
+    )  # fmt: skip
+    trainer = train_mod.Trainer(cfg, tmp_path / "run", quiet=True)
+    with pytest.raises(SourceChangedError, match=r"changed on disk.*iteration 1 \(checkpointed\)"):
+        trainer.run()
+    saved = load_checkpoint(tmp_path / "run" / "checkpoints" / "latest.pt")
+    assert saved["counters"]["iteration"] == 1
+
+
 def test_label_buffer_is_a_ring_that_survives_a_checkpoint():
     from crowdsteer.learn.imitation import LabelBuffer
 

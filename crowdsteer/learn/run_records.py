@@ -1,15 +1,17 @@
 """What a training run records besides its checkpoints: per-iteration episode statistics,
-TensorBoard scalars, ``metrics.csv``, ``validation.csv``, the reward curve, and the config
-changes a resumed run makes."""
+TensorBoard scalars, ``metrics.csv``, ``validation.csv``, the reward curve, the config
+changes a resumed run makes, and a fingerprint of the code it runs."""
 
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 from pathlib import Path
 
 import numpy as np
 
+from crowdsteer.errors import InputError
 from crowdsteer.learn.reward import TERMS
 
 OUTCOMES = ("goal", "collision", "timeout")
@@ -152,3 +154,20 @@ def _tb_name(key: str) -> str:
     if key in PPO_STATS:
         return f"ppo/{key}"
     return f"speed/{key}"
+
+
+class SourceChangedError(InputError):
+    """The package's sources changed under a running training process."""
+
+
+def source_digest(root: Path | None = None) -> str:
+    """SHA-256 over the package's Python sources (``root``: the ``crowdsteer`` folder). Worker
+    processes are spawned afresh for every block of generated scenes and import the package
+    from disk, so an edit to it under a running campaign would reach its workers unrecorded."""
+    root = Path(root) if root is not None else Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for f in sorted(root.rglob("*.py")):
+        h.update(f.relative_to(root).as_posix().encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+

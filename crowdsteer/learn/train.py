@@ -35,7 +35,15 @@ from crowdsteer.learn.networks import make_network
 from crowdsteer.learn.ppo import Batch, ppo_update
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
 from crowdsteer.learn.rollout import WorkerTask
-from crowdsteer.learn.run_records import config_diff, episode_stats, log_row, plain, write_tables
+from crowdsteer.learn.run_records import (
+    SourceChangedError,
+    config_diff,
+    episode_stats,
+    log_row,
+    plain,
+    source_digest,
+    write_tables,
+)
 from crowdsteer.learn.train_config import TrainConfig, config_from_dict
 from crowdsteer.learn.workers import make_pool
 from crowdsteer.world.scenario import load_scenario
@@ -73,6 +81,7 @@ class Trainer:
 
     def __init__(self, cfg: TrainConfig, out: Path, resume: bool = False, quiet: bool = False):
         self.cfg, self.out, self.quiet = cfg, Path(out), quiet
+        self._source = source_digest()  # the code this process and its workers run
         self.ckpt_dir = self.out / "checkpoints"
         self.latest = self.ckpt_dir / "latest.pt"
         torch.manual_seed(cfg.seed)
@@ -324,6 +333,14 @@ class Trainer:
                     )
                     for s in [*stage.scenarios, *self._generated_scenes(k, stage)]
                 ]
+                if source_digest() != self._source:
+                    self.save()
+                    raise SourceChangedError(
+                        f"{self.out}: the crowdsteer package changed on disk since this run "
+                        "started; new workers would import the changed code unrecorded. "
+                        f"Stopped at iteration {self.counters['iteration']} (checkpointed): "
+                        "rerun with --resume to go on with the new code."
+                    )
                 pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
                 self._restarts_before = self.worker_restarts
                 try:
