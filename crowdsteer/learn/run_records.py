@@ -170,4 +170,3 @@ def source_digest(root: Path | None = None) -> str:
         h.update(f.relative_to(root).as_posix().encode())
         h.update(f.read_bytes())
     return h.hexdigest()
-
