@@ -481,7 +481,8 @@ def generate(seed: int, cfg: GenConfig = GenConfig(), name: str | None = None) -
     goal = legs[-1].point(legs[-1].length - 0.5, 0.0)
     obstacles = [tuple(round(v, 3) for v in o) for o in b.obstacles]
     # A partition and a box can together close the way: drop obstacles, last first, until a
-    # Turtlebot fits through everywhere (GenConfig.min_passage_m).
+    # Turtlebot fits through everywhere (GenConfig.min_passage_m; the grid returns 0.6 m as
+    # 0.5999999983, hence the 1e-6).
     while obstacles and passage_m(walls + obstacles, goal) < cfg.min_passage_m - 1e-6:
         obstacles.pop()
     boxes = walls + obstacles
