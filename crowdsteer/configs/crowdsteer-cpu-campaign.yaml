@@ -7,13 +7,15 @@
 #   patterns at 0.5-1.5 m/s), 24 per block, a new block of 24 seeds every 25 iterations (every
 #   10 from iteration 460); from iteration 300 preset "tight" (gaps from 0.65 m, chicanes), from
 #   iteration 510 with a quarter of each block from preset "crowd" (denser walkers), from
-#   iteration 850 preset "tight-near" (obstacles from 1.5 m ahead of the start, gaps 0.65-1.0 m)
-#   in place of "tight". No Table 1 or validation layout is used.
+#   iterations 850-1000 preset "tight-near" (obstacles from 1.5 m ahead of the start, gaps
+#   0.65-1.0 m) in place of "tight": dropped, the run went back to its iteration-850 state with
+#   "tight" (see below). No Table 1 or validation layout is used.
 # - Warm start: cloning the teacher (crowdsteer/learn/teacher.py) on the first block. The teacher plans
 #   only against walkers the lidar sees now (so labels rest on what a student can sense), and
 #   breaks left/right ties toward the turn it has started (labels that flip sides from one step
-#   to the next average to a head-on course). It keeps 15 cm from walkers and (up to iteration
-#   300; 3 cm since, with r_c at 0.2 m from walls, see below) 13 cm from walls:
+#   to the next average to a head-on course). It keeps 15 cm from walkers (8 cm from the
+#   second start at iteration 850, with r_c at 0.24 m from them, see below) and (up to
+#   iteration 300; 3 cm since, with r_c at 0.2 m from walls) 13 cm from walls:
 #   PPO episodes end where the paper's r_c fires (robot centre within 0.3 m of a surface, i.e.
 #   12 cm of clearance), so labels closer than that would steer the student into terminations.
 #   (The run's first 5 iterations and its warm start were labelled with 5 cm / 1 cm; in those
@@ -51,7 +53,12 @@ pretrain:
   minibatch: 256
   action_noise: 0.1
   expert: teacher
-  teacher_margin_m: 0.15
+  # 0.08 from iteration 850 of the second try (was 0.15): with 15 cm the labeller, and the
+  # privileged teacher too, collides in 7-8 of 8 val-narrow-0/-2 episodes (every course in a
+  # narrow corridor with robot-blind walkers breaks 15 cm, so every plan counts as a hit); with
+  # 8 cm it solves 26 of the 36 validation walker episodes (18 with 15 cm). r_c for walkers
+  # moved with it (reward.collision_dist_m below). docs/experiments.md, 2026-12-17.
+  teacher_margin_m: 0.08
   # 0.03 from iteration 300 (was 0.13): with 13 cm the labeller times out in every 0.65 m gap
   # (0.65 - 2 x (0.177 + 0.13) leaves 3.6 cm); with 3 cm it solves val-static 12/12 (9/12).
   # The static r_c distance below moved with it, so labelled paths no longer end at r_c.
@@ -93,7 +100,11 @@ ppo:
 # and keeps the paper's 0.3 m for walkers and other robots: the paper's 0.3 m leaves a centred
 # Turtlebot 2.5 cm of slack in a 0.65 m gap, so PPO episodes ended at r_c in nearly every tight
 # gap. Evaluation counts contact as collision either way.
+# From iteration 850 of the second try r_c fires 0.24 m from walkers and other robots (6.3 cm of
+# clearance, under the labeller's 8 cm; the paper's 0.3 m is 12 cm, inside the labeller's paths
+# past walkers in narrow corridors).
 reward:
+  collision_dist_m: 0.24
   collision_dist_static_m: 0.2
 # val-* has five categories from iteration 300 (val-chicane added; 60 episodes); best.pt is
 # chosen among validations over the same categories.
@@ -123,6 +134,8 @@ stages:
     # From iteration 850 preset tight-near (was tight): the first leg's obstacles from 1.5 m
     # ahead of the start (every other preset keeps 3 m) and gaps of 0.65-1.0 m (0.65-1.2):
     # the moving average at 800 collided at the first gap of most val-pinch episodes, turning
-    # the right way but too late (docs/experiments.md, 2026-12-17).
-    generated: {preset: tight-near, count: 24, seed: 0, refresh_every: 10, mix_preset: crowd,
+    # the right way but too late (docs/experiments.md, 2026-12-17). Dropped at 1000: validation
+    # fell 0.46 -> 0.39 and val-pinch stayed at 7-8 of 24; the run went back to its 850 state
+    # with preset tight (records of the dropped line: branches/tight-near-850-1000/).
+    generated: {preset: tight, count: 24, seed: 0, refresh_every: 10, mix_preset: crowd,
                 mix_share: 0.25}
