@@ -214,6 +214,27 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path, monkey
     assert load_checkpoint(pt)["validation"] == straight.validation
 
 
+def test_model_card_accounts_for_dropped_branches(tmp_path):
+    """A branch the run went back from keeps its records under branches/: its compute is summed
+    from them (PPO rollout + update seconds, validation seconds) and named on the card."""
+    from crowdsteer.learn.modelcard import _branch_lines, branch_compute
+
+    assert branch_compute(tmp_path) == [] and _branch_lines(tmp_path, 1.0) == []
+    b = tmp_path / "branches" / "labels-250-300"
+    b.mkdir(parents=True)
+    (b / "metrics.csv").write_text("iteration,rollout_s,update_s\n250,1800,900\n251,900,0\n")
+    (b / "validation.csv").write_text("iteration,seconds,success\n275,1800,0.2\n")
+    (tmp_path / "branches" / "no-validation").mkdir()
+    ((tmp_path / "branches" / "no-validation") / "metrics.csv").write_text(
+        "iteration,rollout_s,update_s\n7,3600,0\n"
+    )
+    assert branch_compute(tmp_path) == [("labels-250-300", 3600.0, 1800.0),
+                                        ("no-validation", 3600.0, 0.0)]  # fmt: skip
+    (line,) = _branch_lines(tmp_path, 2.0)
+    assert "`labels-250-300` 1.50 h (PPO 1.00 h + validation 0.50 h)" in line
+    assert line.endswith("With them the run's compute is 4.50 h")
+
+
 def test_a_run_stops_checkpointed_when_its_package_changes_on_disk(tmp_path, monkeypatch):
     """New workers import the package from disk at every block: a run whose sources changed
     since it started stops before the next pool, with its state saved, and says so."""
@@ -242,6 +263,36 @@ def test_a_run_stops_checkpointed_when_its_package_changes_on_disk(tmp_path, mon
         trainer.run()
     saved = load_checkpoint(tmp_path / "run" / "checkpoints" / "latest.pt")
     assert saved["counters"]["iteration"] == 1
+
+
+def test_validation_checks_the_source_and_a_resumed_run_makes_up_a_missed_one(
+    tmp_path, monkeypatch
+):
+    """Validation's evaluation spawns workers too: a changed package stops the run before it,
+    checkpointed; the resumed run (new code) validates that iteration first, then goes on."""
+    import crowdsteer.learn.train as train_mod
+    from crowdsteer.learn.run_records import SourceChangedError
+
+    digests = iter(["start", "start", "edited"])  # run start, block 0, validation at 1
+    monkeypatch.setattr(train_mod, "source_digest", lambda: next(digests))
+    cfg = TrainConfig(
+        method="lidar",
+        stages=(StageConfig("g", (), 2, 48, GeneratedScenes("static", 1, 5, 0)),),
+        backend="serial", workers=0, checkpoint_every=5, seed=4,
+        ppo=PPOConfig(epochs=1, minibatch=48),
+        validation=ValidationConfig(every=1, scenarios=("val-static-0",), episodes=1),
+    )  # fmt: skip
+    run = tmp_path / "run"
+    with pytest.raises(SourceChangedError, match=r"validation's workers.*iteration 1 "):
+        train_mod.Trainer(cfg, run, quiet=True).run()
+    saved = load_checkpoint(run / "checkpoints" / "latest.pt")
+    assert saved["counters"]["iteration"] == 1 and saved["validation"] == []
+    monkeypatch.setattr(train_mod, "source_digest", lambda: "edited")
+    resumed = train_mod.Trainer(cfg, run, resume=True, quiet=True)
+    assert resumed._validation_pending()
+    resumed.run()
+    assert [r["iteration"] for r in resumed.validation] == [1, 2]
+    assert not resumed._validation_pending()
 
 
 def test_label_buffer_is_a_ring_that_survives_a_checkpoint():

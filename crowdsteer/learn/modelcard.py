@@ -98,6 +98,24 @@ def _changes_lines(changes: list[dict]) -> list[str]:
     return out
 
 
+def branch_compute(run: Path) -> list[tuple[str, float, float]]:
+    """(name, PPO seconds, validation seconds) of each dropped branch of a run: the records of a
+    line the run went back from, kept under ``RUN/branches/NAME/`` as the run's own
+    ``metrics.csv`` (rollout_s + update_s per iteration) and ``validation.csv`` (seconds)."""
+    import csv
+
+    out = []
+    for folder in sorted(p for p in (run / "branches").glob("*") if p.is_dir()):
+        sums = []
+        for file, keys in (("metrics.csv", ("rollout_s", "update_s")), ("validation.csv",
+                                                                        ("seconds",))):  # fmt: skip
+            path = folder / file
+            rows = list(csv.DictReader(path.open())) if path.is_file() else []
+            sums.append(sum(float(r[k]) for r in rows for k in keys))
+        out.append((folder.name, sums[0], sums[1]))
+    return out
+
+
 def package(
     run: Path,
     name: str,
@@ -158,6 +176,7 @@ def package(
         "(rollouts + updates; the warm start and process start-up come on top)",
         f"- Accounted compute in all: {hours:.2f} h = PPO iterations {wall / 3600:.2f} h + "
         f"validation {val_s / 3600:.2f} h + warm start {warm_s / 3600:.2f} h",
+        *_branch_lines(run, hours),
         f"- Hardware: {hardware or platform.machine() + ', CPU'}",
         f"- Last iteration: mean return {history[-1]['ep_return']:.2f}, "
         f"success {history[-1]['goal_rate']:.2f} (stochastic policy, training scenes)"
@@ -186,6 +205,21 @@ def package(
     md = models_dir() / f"{name}.md"
     md.write_text("\n".join(lines) + "\n")
     return pt, md
+
+
+def _branch_lines(run: Path, hours: float) -> list[str]:
+    """The dropped branches' compute, so that the card accounts for every hour of the run."""
+    branches = branch_compute(run)
+    if not branches:
+        return []
+    parts = [f"`{n}` {(a + b) / 3600:.2f} h (PPO {a / 3600:.2f} h + validation {b / 3600:.2f} h)"
+             for n, a, b in branches]  # fmt: skip
+    total = hours + sum(a + b for _, a, b in branches) / 3600
+    return [
+        "- Dropped branches of the run (records under `branches/`; not in these weights): "
+        + "; ".join(parts)
+        + f". With them the run's compute is {total:.2f} h"
+    ]
 
 
 def main() -> None:

@@ -316,6 +316,8 @@ class Trainer:
         try:
             if cfg.pretrain.steps > 0 and not self.counters.get("pretrained"):
                 self._pretrain(spec, writer)
+            if self._validation_pending():  # stopped (or killed) before its validation ended
+                self.validate(writer)
             while self.counters["stage"] < len(cfg.stages):
                 k = self.counters["stage"]
                 stage = cfg.stages[k]
@@ -333,14 +335,7 @@ class Trainer:
                     )
                     for s in [*stage.scenarios, *self._generated_scenes(k, stage)]
                 ]
-                if source_digest() != self._source:
-                    self.save()
-                    raise SourceChangedError(
-                        f"{self.out}: the crowdsteer package changed on disk since this run "
-                        "started; new workers would import the changed code unrecorded. "
-                        f"Stopped at iteration {self.counters['iteration']} (checkpointed): "
-                        "rerun with --resume to go on with the new code."
-                    )
+                self._check_source("new workers")
                 pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
                 self._restarts_before = self.worker_restarts
                 try:
@@ -493,11 +488,31 @@ class Trainer:
         every = self.cfg.validation.every
         return bool(every) and self.counters["iteration"] % every == 0
 
+    def _validation_pending(self) -> bool:
+        """A resumed run whose last iteration was due a validation that never finished."""
+        it = self.counters["iteration"]
+        return (
+            it > 0 and self._validation_due() and all(r["iteration"] != it for r in self.validation)
+        )
+
+    def _check_source(self, what: str) -> None:
+        """Stop, checkpointed, if the package changed on disk since this run started: ``what``
+        (spawned workers: the rollout pool, validation's evaluation) would import it."""
+        if source_digest() != self._source:
+            self.save()
+            raise SourceChangedError(
+                f"{self.out}: the crowdsteer package changed on disk since this run "
+                f"started; {what} would import the changed code unrecorded. "
+                f"Stopped at iteration {self.counters['iteration']} (checkpointed): "
+                "rerun with --resume to go on with the new code."
+            )
+
     def validate(self, writer=None) -> dict:
         """Evaluate the current weights on the validation scenes; keeps ``best.pt``."""
         from crowdsteer.evaluation.evaluate import evaluate
 
         v, it = self.cfg.validation, self.counters["iteration"]
+        self._check_source("validation's workers")
         self.save()
         snap = self.ckpt_dir / f"val-{it:06d}.pt"
         if self.average is None:
