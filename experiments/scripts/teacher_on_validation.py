@@ -14,6 +14,7 @@ other scenarios (to diagnose a labeller, never to select a model).
                                        on its wrong side: keep right)
         [--wall-comfort M]            (teacher_wall_comfort_m override: soft cost below M m
                                        of wall clearance)
+        [--ped-margin M]              (teacher_margin_m override: clearance kept to walkers)
 
 Besides outcomes it prints, per scene, how often the labeller's consecutive commands flip the
 sign of w (|w| > 5% of w_max both times) and change v by more than a quarter of v_max: the
@@ -86,6 +87,7 @@ def main() -> None:
     p.add_argument("--turn-change-weight", type=float, help="teacher_turn_change_weight override")
     p.add_argument("--pass-side-weight", type=float, help="teacher_pass_side_weight override")
     p.add_argument("--wall-comfort", type=float, help="teacher_wall_comfort_m override (m)")
+    p.add_argument("--ped-margin", type=float, help="teacher_margin_m override (m)")
     args = p.parse_args()
     tcfg = teacher_config(load_train_config(args.config))
     if args.wall_margin is not None:
@@ -102,6 +104,8 @@ def main() -> None:
         tcfg = dataclasses.replace(tcfg, pass_side_weight=args.pass_side_weight)
     if args.wall_comfort is not None:
         tcfg = dataclasses.replace(tcfg, wall_comfort_m=args.wall_comfort)
+    if args.ped_margin is not None:
+        tcfg = dataclasses.replace(tcfg, ped_margin_m=args.ped_margin)
     out = {}
     for name in args.scenes.split(","):
         world = build_world(load_scenario(name), lidar=True, depth=False)
