@@ -138,6 +138,8 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
          "scenarios: [empty]}\n", r"pretrain\.teacher_memory_s.*\[0, 60\] s"),
         ("pretrain: {teacher_pass_side_weight: -0.1}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"pretrain\.teacher_pass_side_weight.*\[0, 10\] m"),
+        ("pretrain: {teacher_v_change_weight: 11}\nstages:\n  - {name: a, iterations: 1, "
+         "scenarios: [empty]}\n", r"pretrain\.teacher_v_change_weight.*\[0, 10\] m"),
         ("pretrain: {teacher_wall_comfort_m: 2}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"pretrain\.teacher_wall_comfort_m.*\[0, 1\] m"),
         ("stages:\n  - {name: g, iterations: 2, generated: {preset: tight-far}}\n",

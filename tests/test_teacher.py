@@ -111,6 +111,22 @@ def test_pass_side_convention_decides_which_way_to_swerve():
     assert free == free_kr
 
 
+def test_v_change_weight_holds_the_speed_on_open_floor_and_is_off_at_zero():
+    """Open floor at 0.5 m/s: the planner speeds up to v_max; a large cost on a first command's v
+    away from the current one keeps 0.5 (the other levels are >= 0.25 m/s away); zero weight
+    changes neither the command nor the cost."""
+    field = StaticField(np.zeros((0, 5)), np.zeros((0, 3)), (-1.0, 12.0, -3.0, 3.0), 0.177)
+    state, goal, none = np.array([0.0, 0.0, 0.0, 0.5, 0.0]), np.array([[10.0, 0.0]]), np.zeros(0)
+
+    def plan(cfg: TeacherConfig):
+        return plan_command(state, goal, field, np.zeros((70, 0, 2)), none, LIM, 1.0, 2.0, 0.1, cfg)
+
+    assert plan(TeacherConfig())[0][0] == LIM.v_max
+    assert plan(TeacherConfig(v_change_weight=5.0))[0][0] == 0.5
+    (cmd, cost), (cmd0, cost0) = plan(TeacherConfig(v_change_weight=0.0)), plan(TeacherConfig())
+    assert (cmd == cmd0).all() and cost == cost0
+
+
 def test_wall_comfort_moves_a_path_off_a_wall_it_would_skim():
     """A wall along the robot's way 12 cm from its footprint: the hard margin alone lets it
     drive straight on, the soft wall cost below 25 cm steers it away; no cost at 0 m."""

@@ -55,6 +55,9 @@ class TeacherConfig:
     # regression averages the two: this cost (m per full w range) of a first command's turn rate
     # away from the robot's current one keeps the teacher on the side it has started to take.
     turn_change_weight: float = 0.0
+    # The same (m per v_max) for a first command's v away from the robot's current v: the
+    # best sequence changes from step to step among near-equals, and its v with it.
+    v_change_weight: float = 0.0
     # Near-ties between passing a walker on its left and on its right are the same averaging
     # across similar states: this cost (m per body) of each walker or robot that a sequence
     # passes within ``pass_range_m`` of clearance on the wrong side (the body on the robot's
@@ -294,6 +297,8 @@ def plan_command(
             cost = cost + cfg.turn_change_weight * np.abs(first[:, 1] - state[4]) / (
                 2.0 * limits.w_max
             )
+        if cfg.v_change_weight:
+            cost = cost + cfg.v_change_weight * np.abs(first[:, 0] - state[3]) / limits.v_max
         if sides:
             wrong = (closest < cfg.pass_range_m) & (side < 0.0)
             cost = cost + cfg.pass_side_weight * wrong.sum(axis=1)

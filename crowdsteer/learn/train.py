@@ -600,5 +600,5 @@ def teacher_config(cfg: TrainConfig):
         sensed_only=pre.teacher_sensed_only, constant_velocity=pre.teacher_constant_velocity,
         turn_change_weight=pre.teacher_turn_change_weight, memory_s=pre.teacher_memory_s,
         depth_view=pre.teacher_depth_view, pass_side_weight=pre.teacher_pass_side_weight,
-        wall_comfort_m=pre.teacher_wall_comfort_m,
+        wall_comfort_m=pre.teacher_wall_comfort_m, v_change_weight=pre.teacher_v_change_weight,
     )  # fmt: skip

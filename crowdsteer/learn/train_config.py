@@ -108,6 +108,7 @@ class PretrainConfig:
     teacher_sensed_only: bool = False  # the teacher plans only against walkers the lidar sees now
     teacher_constant_velocity: bool = False  # and extrapolates them at their current velocity
     teacher_turn_change_weight: float = 0.0  # tie-break toward its current turn (teacher.py)
+    teacher_v_change_weight: float = 0.0  # and toward its current speed (m per v_max)
     teacher_pass_side_weight: float = 0.0  # keep-right cost per body passed (m, teacher.py)
     teacher_memory_s: float = 0.0  # sensed-only: walkers seen within this many s still count
     teacher_depth_view: bool = False  # sensed-only: also walkers in the depth camera's view
@@ -258,7 +259,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     for f in ("teacher_margin_m", "teacher_wall_margin_m", "teacher_wall_comfort_m"):
         if not 0.0 <= getattr(pre, f) <= 1.0:
             raise ConfigError(src, f"pretrain.{f}", f"must be in [0, 1] m, got {getattr(pre, f)}")
-    for f in ("teacher_turn_change_weight", "teacher_pass_side_weight"):
+    for f in ("teacher_turn_change_weight", "teacher_v_change_weight", "teacher_pass_side_weight"):
         if not 0.0 <= getattr(pre, f) <= 10.0:
             raise ConfigError(src, f"pretrain.{f}", f"must be in [0, 10] m, got {getattr(pre, f)}")
     if not 0.0 <= pre.teacher_memory_s <= 60.0:

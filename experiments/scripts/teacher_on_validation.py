@@ -15,6 +15,8 @@ other scenarios (to diagnose a labeller, never to select a model).
         [--wall-comfort M]            (teacher_wall_comfort_m override: soft cost below M m
                                        of wall clearance)
         [--ped-margin M]              (teacher_margin_m override: clearance kept to walkers)
+        [--v-change-weight W]         (teacher_v_change_weight override, m per v_max of a
+                                       first command's v away from the current v)
 
 Besides outcomes it prints, per scene, how often the labeller's consecutive commands flip the
 sign of w (|w| > 5% of w_max both times) and change v by more than a quarter of v_max: the
@@ -88,6 +90,7 @@ def main() -> None:
     p.add_argument("--pass-side-weight", type=float, help="teacher_pass_side_weight override")
     p.add_argument("--wall-comfort", type=float, help="teacher_wall_comfort_m override (m)")
     p.add_argument("--ped-margin", type=float, help="teacher_margin_m override (m)")
+    p.add_argument("--v-change-weight", type=float, help="teacher_v_change_weight override")
     args = p.parse_args()
     tcfg = teacher_config(load_train_config(args.config))
     if args.wall_margin is not None:
@@ -106,6 +109,8 @@ def main() -> None:
         tcfg = dataclasses.replace(tcfg, wall_comfort_m=args.wall_comfort)
     if args.ped_margin is not None:
         tcfg = dataclasses.replace(tcfg, ped_margin_m=args.ped_margin)
+    if args.v_change_weight is not None:
+        tcfg = dataclasses.replace(tcfg, v_change_weight=args.v_change_weight)
     out = {}
     for name in args.scenes.split(","):
         world = build_world(load_scenario(name), lidar=True, depth=False)
