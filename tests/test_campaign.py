@@ -237,6 +237,17 @@ def test_model_card_accounts_for_dropped_branches(tmp_path):
     assert line.endswith("With them the run's compute is 4.50 h")
 
 
+def _small_generated_run(iterations: int, refresh_every: int, **kw) -> TrainConfig:
+    """A serial ``lidar`` run of 48-step iterations on one generated ``static`` scene."""
+    return TrainConfig(
+        method="lidar",
+        stages=(StageConfig("g", (), iterations, 48,
+                            GeneratedScenes("static", 1, 5, refresh_every)),),
+        backend="serial", workers=0, checkpoint_every=5, seed=4,
+        ppo=PPOConfig(epochs=1, minibatch=48), **kw,
+    )  # fmt: skip
+
+
 def test_a_run_stops_checkpointed_when_its_package_changes_on_disk(tmp_path, monkeypatch):
     """New workers import the package from disk at every block: a run whose sources changed
     since it started stops before the next pool, with its state saved, and says so."""
@@ -254,12 +265,7 @@ def test_a_run_stops_checkpointed_when_its_package_changes_on_disk(tmp_path, mon
 
     digests = iter(["start", "start", "edited"])  # run start, block 0, block 1
     monkeypatch.setattr(train_mod, "source_digest", lambda: next(digests))
-    cfg = TrainConfig(
-        method="lidar",
-        stages=(StageConfig("g", (), 3, 48, GeneratedScenes("static", 1, 5, 1)),),
-        backend="serial", workers=0, checkpoint_every=5, seed=4,
-        ppo=PPOConfig(epochs=1, minibatch=48),
-    )  # fmt: skip
+    cfg = _small_generated_run(3, refresh_every=1)
     trainer = train_mod.Trainer(cfg, tmp_path / "run", quiet=True)
     with pytest.raises(SourceChangedError, match=r"changed on disk.*iteration 1 \(checkpointed\)"):
         trainer.run()
@@ -277,11 +283,8 @@ def test_validation_checks_the_source_and_a_resumed_run_makes_up_a_missed_one(
 
     digests = iter(["start", "start", "edited"])  # run start, block 0, validation at 1
     monkeypatch.setattr(train_mod, "source_digest", lambda: next(digests))
-    cfg = TrainConfig(
-        method="lidar",
-        stages=(StageConfig("g", (), 2, 48, GeneratedScenes("static", 1, 5, 0)),),
-        backend="serial", workers=0, checkpoint_every=5, seed=4,
-        ppo=PPOConfig(epochs=1, minibatch=48),
+    cfg = _small_generated_run(
+        2, refresh_every=0,
         validation=ValidationConfig(every=1, scenarios=("val-static-0",), episodes=1),
     )  # fmt: skip
     run = tmp_path / "run"
