@@ -53,7 +53,7 @@ pretrain:
   minibatch: 256
   action_noise: 0.1
   expert: teacher
-  # 0.08 from iteration 850 of the second try (was 0.15): with 15 cm the labeller, and the
+  # 0.08 from iteration 850 of the second start (was 0.15): with 15 cm the labeller, and the
   # privileged teacher too, collides in 7-8 of 8 val-narrow-0/-2 episodes (every course in a
   # narrow corridor with robot-blind walkers breaks 15 cm, so every plan counts as a hit); with
   # 8 cm it solves 26 of the 36 validation walker episodes (18 with 15 cm). r_c for walkers
@@ -100,7 +100,7 @@ ppo:
 # and keeps the paper's 0.3 m for walkers and other robots: the paper's 0.3 m leaves a centred
 # Turtlebot 2.5 cm of slack in a 0.65 m gap, so PPO episodes ended at r_c in nearly every tight
 # gap. Evaluation counts contact as collision either way.
-# From iteration 850 of the second try r_c fires 0.24 m from walkers and other robots (6.3 cm of
+# From iteration 850 of the second start r_c fires 0.24 m from walkers and other robots (6.3 cm of
 # clearance, under the labeller's 8 cm; the paper's 0.3 m is 12 cm, inside the labeller's paths
 # past walkers in narrow corridors).
 reward:

@@ -98,22 +98,26 @@ def _changes_lines(changes: list[dict]) -> list[str]:
     return out
 
 
+def _column_sum(path: Path, keys: tuple[str, ...]) -> float:
+    """Sum of the ``keys`` columns over the rows of CSV ``path`` (0 if there is no such file)."""
+    import csv
+
+    if not path.is_file():
+        return 0.0
+    with path.open() as f:
+        return sum(float(r[k]) for r in csv.DictReader(f) for k in keys)
+
+
 def branch_compute(run: Path) -> list[tuple[str, float, float]]:
     """(name, PPO seconds, validation seconds) of each dropped branch of a run: the records of a
     line the run went back from, kept under ``RUN/branches/NAME/`` as the run's own
     ``metrics.csv`` (rollout_s + update_s per iteration) and ``validation.csv`` (seconds)."""
-    import csv
-
-    out = []
-    for folder in sorted(p for p in (run / "branches").glob("*") if p.is_dir()):
-        sums = []
-        for file, keys in (("metrics.csv", ("rollout_s", "update_s")), ("validation.csv",
-                                                                        ("seconds",))):  # fmt: skip
-            path = folder / file
-            rows = list(csv.DictReader(path.open())) if path.is_file() else []
-            sums.append(sum(float(r[k]) for r in rows for k in keys))
-        out.append((folder.name, sums[0], sums[1]))
-    return out
+    folders = sorted(p for p in (run / "branches").glob("*") if p.is_dir())
+    return [
+        (f.name, _column_sum(f / "metrics.csv", ("rollout_s", "update_s")),
+         _column_sum(f / "validation.csv", ("seconds",)))
+        for f in folders
+    ]  # fmt: skip
 
 
 def package(
