@@ -70,6 +70,11 @@ pretrain:
   # experiments/campaign/crowdsteer-cpu-campaign/branches/privileged-labels-250-300/.
   teacher_sensed_only: true
   teacher_turn_change_weight: 0.05
+  # 1.0 from iteration 950 of the second start (was 0.0): a keep-right cost per walker passed
+  # on the left. Students turn the other way from their labels on 18-35% of val-narrow turning
+  # steps (left/right averaging); with 8 cm the labeller solves 27 of the 36 validation walker
+  # episodes keeping right (26 without). The label buffer restarted empty at 950 as well.
+  teacher_pass_side_weight: 1.0
   log_std: -1.6
   value_iterations: 3
 ppo:
