@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from crowdsteer.systems.diff_drive import diff_drive_step
 from crowdsteer.systems.lidar import LidarConfig, scan
 
@@ -35,6 +36,37 @@ def test_rollout_matches_the_robot_base_within_a_centimetre():
     assert np.linalg.norm(end[0, :2] - s[:2]) < 0.01
     assert abs(end[0, 3] - s[3]) < 1e-9 and abs(end[0, 4] - s[4]) < 1e-9
     assert np.allclose(pts[0, -1], end[0, :2])
+
+
+def _plain_rollout(start, cmd, steps, dt, accel, alpha, substeps=4):
+    """The rollout as plain expressions, one new array per operation (the buffered one must
+    reproduce it bit for bit)."""
+    x, y, th, v, w = (start[:, k].copy() for k in range(5))
+    out, h = np.empty((start.shape[0], steps, 2)), dt / substeps
+    for k in range(steps):
+        for _ in range(substeps):
+            v = np.minimum(np.maximum(cmd[:, 0], v - accel * h), v + accel * h)
+            w = np.minimum(np.maximum(cmd[:, 1], w - alpha * h), w + alpha * h)
+            mid = (th + 0.5 * h * w).astype(np.float32)
+            x = x + v * h * np.cos(mid)
+            y = y + v * h * np.sin(mid)
+            th = th + w * h
+        out[:, k, 0], out[:, k, 1] = x, y
+    return out, np.column_stack([x, y, th, v, w])
+
+
+@pytest.mark.parametrize("steps", [1, 5, 20])
+def test_rollout_is_bit_for_bit_the_plain_computation(steps):
+    rng = np.random.default_rng(steps)
+    m = 300
+    start = np.column_stack(
+        [rng.normal(size=(m, 3)), rng.uniform(0, 0.5, m), rng.uniform(-0.4, 0.4, m)]
+    )
+    cmd = np.column_stack([rng.choice([0.0, 0.25, 0.5], m), rng.choice([-0.4, 0.0, 0.4], m)])
+    for accel, alpha in ((1.0, 2.0), (0.2, 0.3), (0.0, 2.0)):  # ramps that end early, late, never
+        pts, end = unicycle_rollout(start, cmd, steps, 0.1, accel, alpha)
+        ref_pts, ref_end = _plain_rollout(start, cmd, steps, 0.1, accel, alpha)
+        assert np.array_equal(pts, ref_pts) and np.array_equal(end, ref_end)
 
 
 def test_geodesic_distance_goes_around_a_wall():

@@ -167,21 +167,42 @@ def unicycle_rollout(
     x, y, th, v, w = (start[:, k].copy() for k in range(5))
     out = np.empty((start.shape[0], steps, 2))
     h = dt / substeps
-    dv, dw = accel * h, alpha * h
+    dv, dw, half = accel * h, alpha * h, 0.5 * h
     v_cmd, w_cmd = cmd[:, 0], cmd[:, 1]
+    # Preallocated buffers and in-place ufuncs: at ~2,000 rows numpy's per-call overhead and
+    # temporaries are much of the cost. Each operation is the plain expression's, in the same
+    # order, so the result is bit for bit the same.
+    lo, hi, tmp, vh = (np.empty_like(v) for _ in range(4))
+    mid, trig = np.empty(v.shape, np.float32), np.empty(v.shape, np.float32)
+    # Once a speed equals its command the ramp leaves it there; every row gets there within
+    # ceil(gap / step) ramp steps, one more covers rounding.
+    ramp_v, ramp_w = _ramp_steps(v_cmd - v, dv), _ramp_steps(w_cmd - w, dw)
     for k in range(steps):
         for _ in range(substeps):
-            v = np.minimum(np.maximum(v_cmd, v - dv), v + dv)  # one ramp step toward the command
-            w = np.minimum(np.maximum(w_cmd, w - dw), w + dw)
+            if ramp_v > 0:  # one ramp step toward the command: min(max(v_cmd, v - dv), v + dv)
+                np.maximum(v_cmd, np.subtract(v, dv, out=lo), out=lo)
+                np.minimum(lo, np.add(v, dv, out=hi), out=v)
+                ramp_v -= 1
+            if ramp_w > 0:
+                np.maximum(w_cmd, np.subtract(w, dw, out=lo), out=lo)
+                np.minimum(lo, np.add(w, dw, out=hi), out=w)
+                ramp_w -= 1
             # Trig in float32, which numpy vectorises (float64 costs ~8x here); the heading and
             # positions stay float64, so the path moves < 1 um over the 7 s horizon.
-            mid = (th + 0.5 * h * w).astype(np.float32)
-            vh = v * h
-            x = x + vh * np.cos(mid)
-            y = y + vh * np.sin(mid)
-            th = th + w * h
+            np.add(th, np.multiply(w, half, out=tmp), out=tmp)
+            mid[...] = tmp
+            np.multiply(v, h, out=vh)
+            x += np.multiply(vh, np.cos(mid, out=trig), out=tmp)
+            y += np.multiply(vh, np.sin(mid, out=trig), out=tmp)
+            th += np.multiply(w, h, out=tmp)
         out[:, k, 0], out[:, k, 1] = x, y
     return out, np.column_stack([x, y, th, v, w])
+
+
+def _ramp_steps(gap: np.ndarray, step: float) -> int:
+    """Ramp steps of ``step`` after which every speed ``gap`` away has reached its command (one
+    more than the largest gap needs, for rounding; none without a ramp: it is then the identity)."""
+    return int(np.ceil(np.abs(gap).max(initial=0.0) / step)) + 1 if step > 0 else 0
 
 
 def plan_command(
