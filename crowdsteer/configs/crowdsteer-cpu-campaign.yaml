@@ -75,6 +75,13 @@ pretrain:
   # steps (left/right averaging); with 8 cm the labeller solves 27 of the 36 validation walker
   # episodes keeping right (26 without). The label buffer restarted empty at 950 as well.
   teacher_pass_side_weight: 1.0
+  # 0.2 from iteration 1050 of the second start (was 0.0; keep-right kept): validation read
+  # 0.44 / 0.40 / 0.42 at 950 / 1000 / 1050 with keep-right labels alone, walker categories
+  # flat, and the student's misses in val-pinch are v labels jumping from step to step; at 0.2
+  # the labeller's v jumps are a third and it solves 32/36 walker-free and 28/36 walker
+  # validation episodes (30 and 26 without; measured before keep-right). docs/experiments.md,
+  # 2026-12-17.
+  teacher_v_change_weight: 0.2
   log_std: -1.6
   value_iterations: 3
 ppo:
