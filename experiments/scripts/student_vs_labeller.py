@@ -3,7 +3,7 @@ the campaign's labelling teacher, at every step, what it would command in the sa
 
     python experiments/scripts/student_vs_labeller.py [--checkpoint PATH] [--episodes 4]
         [--seed 7000] [--scenes val-pinch-0,...] [--config crowdsteer-cpu-campaign]
-        [--ped-margin M]
+        [--ped-margin M] [--average]
 
 Per episode it prints the outcome (the training environment's; episodes end on contact, not
 at r_c, as in evaluation), the median |v - v_label| and |w - w_label| over the episode and
@@ -81,12 +81,22 @@ def main() -> None:
     p.add_argument("--scenes", default="val-pinch-0,val-pinch-1,val-pinch-2")
     p.add_argument("--config", default="crowdsteer-cpu-campaign")
     p.add_argument("--ped-margin", type=float, help="teacher_margin_m override (m)")
+    p.add_argument(
+        "--average",
+        action="store_true",
+        help="drive with a training checkpoint's moving average (what validation runs)",
+    )
     args = p.parse_args()
     cfg = load_train_config(args.config)
     tcfg = teacher_config(cfg)
     if args.ped_margin is not None:
         tcfg = dataclasses.replace(tcfg, ped_margin_m=args.ped_margin)
     data = load_checkpoint(args.checkpoint)
+    weights = data["model"]
+    if args.average:
+        if data.get("model_average") is None:
+            raise SystemExit(f"{args.checkpoint}: no model_average (validation.average off?)")
+        weights = data["model_average"]
     for name in args.scenes.split(","):
         core = CrowdCore(
             EnvConfig(name, reward=cfg.reward, terminate_on_r_c=False,
@@ -98,7 +108,7 @@ def main() -> None:
             v_max=lim.v_max, w_max=lim.w_max,
             privileged_dim=PRIVILEGED_DIM if cfg.ppo.critic == "privileged" else 0,
         )  # fmt: skip
-        model.load_state_dict(data["model"])
+        model.load_state_dict(weights)
         model.eval()
         teacher = Teacher(core, tcfg)
         for k in range(args.episodes):
