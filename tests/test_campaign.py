@@ -53,6 +53,30 @@ def test_presquash_loss_keeps_a_gradient_where_the_sigmoid_saturates():
     assert grads["presquash"] > 50 * grads["action"] > 0
 
 
+def test_keyframe_weights_count_turn_changes_and_zero_is_the_plain_loss():
+    """A label that reverses the current turn weighs 1 + k, one that keeps it 1; the weighted
+    loss is the weighted mean of the per-sample losses, and weight 0 is the unweighted loss."""
+    from crowdsteer.learn.networks import make_network
+    from crowdsteer.learn.ppo import keyframe_weights
+
+    scale = torch.tensor([1.0, 0.4])
+    labels = torch.tensor([[1.0, 0.4], [1.0, -0.4], [0.5, 0.0], [0.5, 0.2]])
+    velocity = torch.tensor([[1.0, 1.0], [1.0, 1.0], [0.5, 0.0], [0.5, -0.5]])
+    w = keyframe_weights(labels, velocity, scale, 4.0)
+    assert torch.allclose(w, torch.tensor([1.0, 5.0, 1.0, 3.0]))
+    torch.manual_seed(0)
+    model = make_network("lidar")
+    obs = {"lidar": torch.rand(4, 3, 512), "goal": torch.rand(4, 2), "velocity": velocity}
+    for space in ("action", "presquash"):
+        plain = bc_loss(model, obs, labels, space)
+        assert torch.allclose(bc_loss(model, obs, labels, space, 0.0), plain)
+        per = torch.stack([bc_loss(model, {k: v[i : i + 1] for k, v in obs.items()},
+                                   labels[i : i + 1], space) for i in range(4)])  # fmt: skip
+        weighted = bc_loss(model, obs, labels, space, 4.0)
+        assert torch.allclose(weighted, (w * per).sum() / w.sum(), atol=1e-6)
+        assert not torch.allclose(weighted, plain)
+
+
 def _toy_batch(model, n=64, labelled_every=2):
     from crowdsteer.learn.ppo import Batch
 
@@ -144,6 +168,8 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
          "scenarios: [empty]}\n", r"pretrain\.teacher_wall_comfort_m.*\[0, 1\] m"),
         ("stages:\n  - {name: g, iterations: 2, generated: {preset: tight-far}}\n",
          r"generated\.preset.*tight-near"),
+        ("ppo: {label_keyframe_weight: -1}\nstages:\n  - {name: a, iterations: 1, "
+         "scenarios: [empty]}\n", r"ppo\.label_keyframe_weight.*\[0, 100\]"),
     ]  # fmt: skip
     for body, match in cases:
         cfg.write_text("method: lidar\n" + body)

@@ -58,6 +58,12 @@ class PPOConfig:
     # v_max, which the sigmoid never reaches, otherwise saturate the head and starve the rare
     # slow-down labels of gradient).
     bc_space: str = "action"
+    # > 0: the online-label term weighs each label by 1 + label_keyframe_weight x |w_label -
+    # w_now| / 2 (w in units of w_max, w_now the observation's current turn rate), normalised
+    # over the minibatch, so labels that change the turn count more than labels that continue
+    # it (keyframes, Wen et al. 2021). A student fitted uniformly learns to copy its velocity
+    # input: most turn labels continue the current turn, and the rare reversals are outvoted.
+    label_keyframe_weight: float = 0.0
     # "sensors" (the paper: the critic has the actor's architecture on the same observation) or
     # "privileged" (asymmetric actor-critic: an MLP critic on the simulator's state of the goal,
     # the nearby walkers and robots and a pooled scan, crowdsteer/learn/privileged.py).
@@ -215,18 +221,37 @@ def presquash_targets(actions: torch.Tensor, scale: torch.Tensor) -> torch.Tenso
     return torch.stack([torch.logit(v), torch.atanh(w)], dim=-1)
 
 
+def keyframe_weights(
+    actions: torch.Tensor, velocity: torch.Tensor, scale: torch.Tensor, weight: float
+) -> torch.Tensor:
+    """Per-sample weights (N,) ``1 + weight |w_label - w_now| / 2``: expert ``actions`` (N, 2) in
+    m/s, rad/s against the observation's ``velocity`` (N, 2) in units of the limits, so a full
+    reversal weighs ``1 + weight`` and a label that keeps the current turn 1."""
+    dw = (actions[:, 1] / scale[1] - velocity[:, 1]).abs().clamp(max=2.0)
+    return 1.0 + weight * dw / 2.0
+
+
 def bc_loss(
-    model, obs: dict[str, torch.Tensor], actions: torch.Tensor, space: str = "action"
+    model,
+    obs: dict[str, torch.Tensor],
+    actions: torch.Tensor,
+    space: str = "action",
+    keyframe_weight: float = 0.0,
 ) -> torch.Tensor:
     """Imitation loss of the policy mean against expert ``actions``: ``action``, MSE in units of
     the action limits (so v and w errors weigh alike); ``presquash``, Huber (delta 1) between the
-    head's output and :func:`presquash_targets`."""
+    head's output and :func:`presquash_targets`. ``keyframe_weight`` > 0: the weighted mean
+    over samples with :func:`keyframe_weights` (0: the plain mean)."""
     x = obs_to_float(obs)
     if space == "presquash":
         target = presquash_targets(actions, model.action_scale)
-        return torch.nn.functional.smooth_l1_loss(model.pre_squash(x), target)
-    pred = model.mean(x)
-    return (((pred - actions) / model.action_scale) ** 2).mean()
+        per = torch.nn.functional.smooth_l1_loss(model.pre_squash(x), target, reduction="none")
+    else:
+        per = ((model.mean(x) - actions) / model.action_scale) ** 2
+    if keyframe_weight <= 0.0:
+        return per.mean()
+    wgt = keyframe_weights(actions, x["velocity"], model.action_scale, keyframe_weight)
+    return (wgt * per.mean(dim=-1)).sum() / wgt.sum()
 
 
 def ppo_update(
@@ -298,13 +323,21 @@ def ppo_update(
             if labelled is not None and label_buffer is not None and len(label_buffer[1]):
                 b_obs, b_act = label_buffer
                 j = torch.randint(len(b_act), (len(idx),), generator=generator)
-                lb = bc_loss(model, take_obs(b_obs, j), b_act[j], cfg.bc_space)
+                lb = bc_loss(
+                    model, take_obs(b_obs, j), b_act[j], cfg.bc_space, cfg.label_keyframe_weight
+                )
                 loss = loss + label_weight * lb
                 stats["label_loss"] += lb.item()
             elif labelled is not None:
                 lab = idx[labelled[idx]]
                 if len(lab):
-                    lb = bc_loss(model, take_obs(all_obs, lab), batch.expert[lab], cfg.bc_space)
+                    lb = bc_loss(
+                        model,
+                        take_obs(all_obs, lab),
+                        batch.expert[lab],
+                        cfg.bc_space,
+                        cfg.label_keyframe_weight,
+                    )
                     loss = loss + label_weight * lb
                     stats["label_loss"] += lb.item()
             optimizer.zero_grad(set_to_none=True)

@@ -274,6 +274,9 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
         raise ConfigError(src, "pretrain.dagger_beta", f"must be in [0, 1], got {pre.dagger_beta}")
     if ppo.critic not in ("sensors", "privileged"):
         raise ConfigError(src, "ppo.critic", f"must be sensors or privileged, got {ppo.critic!r}")
+    if not 0.0 <= ppo.label_keyframe_weight <= 100.0:
+        raise ConfigError(src, "ppo.label_keyframe_weight",
+                          f"must be in [0, 100], got {ppo.label_keyframe_weight}")  # fmt: skip
     if ppo.bc_space not in BC_SPACES:
         raise ConfigError(src, "ppo.bc_space", f"must be one of {BC_SPACES}, got {ppo.bc_space!r}")
     if ppo.label_every and pre.expert != "teacher":
