@@ -107,6 +107,14 @@ ppo:
   # iteration 700, with the lr above.
   kl_target: 0.025
   bc_space: presquash
+  # 4.0 from iteration 1100 of the second start (was 0.0; v-change and keep-right labels kept):
+  # fitted to its label buffer, the student agrees in sign with 98% of the full-turn labels
+  # that continue its current turn but with 16-19% of those that reverse it (13% of full-turn
+  # labels, 77% of its full-turn disagreements): it copies its velocity input. Fine-tuned
+  # offline on the buffer (400 steps), keyframe weights 4 raise held-out reversal agreement
+  # 0.16 -> 0.40 (0.21 unweighted) at 0.96 on continuing turns (0.98). docs/experiments.md,
+  # 2026-12-17.
+  label_keyframe_weight: 4.0
   critic: privileged
 # From iteration 300 r_c fires 0.2 m from walls and boxes (2.3 cm of clearance for a Turtlebot)
 # and keeps the paper's 0.3 m for walkers and other robots: the paper's 0.3 m leaves a centred
