@@ -109,10 +109,11 @@ ppo:
   bc_space: presquash
   # 4.0 from iteration 1100 of the second start (was 0.0; v-change and keep-right labels kept):
   # fitted to its label buffer, the student agrees in sign with 98% of the full-turn labels
-  # that continue its current turn but with 16-19% of those that reverse it (13% of full-turn
+  # that continue its current turn but with 16-24% of those that reverse it (13% of full-turn
   # labels, 77% of its full-turn disagreements): it copies its velocity input. Fine-tuned
   # offline on the buffer (400 steps), keyframe weights 4 raise held-out reversal agreement
-  # 0.16 -> 0.40 (0.21 unweighted) at 0.96 on continuing turns (0.98). docs/experiments.md,
+  # 0.24 -> 0.40 (0.27 unweighted) at 0.96 on continuing turns (0.99); overall full-turn
+  # agreement is unchanged (0.87), so it is a bet on the reversals. docs/experiments.md,
   # 2026-12-17.
   label_keyframe_weight: 4.0
   critic: privileged

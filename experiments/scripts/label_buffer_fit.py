@@ -1,0 +1,118 @@
+"""How a campaign student fits its own label buffer, and what a keyframe-weighted fit changes.
+
+    python experiments/scripts/label_buffer_fit.py [--run DIR] [--average] [--keyframe 0,4]
+        [--steps 400] [--holdout 6000] [--config crowdsteer-cpu-campaign]
+
+Reads ``checkpoints/labels.pt`` (the DAgger aggregate: observations the policy visited and the
+labeller's commands there) and ``checkpoints/latest.pt`` of a training run. It splits full-turn
+labels (|w| >= 0.75 w_max) by the robot's current turn rate in the observation: *reversals*
+(the label turns the other way from a current |w| > 0.1 w_max), *continuations* (same way) and
+*from straight*, and prints the share of each on which the student's mean w has the label's
+sign. With ``--keyframe``, for each weight k it fine-tunes a copy of the actor on the buffer
+minus its newest ``--holdout`` labels (Huber in pre-squash space, as the campaign fits them,
+each label weighted ``1 + k |w_label - w_now| / 2``, Adam 1.5e-4, minibatch 256, fixed seeds)
+and prints the same shares on the held-out labels halfway and at the end, so k = 0 is the
+unweighted control. One thread; a diagnosis tool, it never selects a model.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import torch
+
+from crowdsteer.learn.checkpoint import load_checkpoint, load_tensors
+from crowdsteer.learn.networks import make_network
+from crowdsteer.learn.ppo import bc_loss, channels_last_obs, obs_to_float, take_obs
+from crowdsteer.learn.privileged import PRIVILEGED_DIM
+from crowdsteer.learn.train_config import load_train_config
+
+FULL_TURN = 0.75  # |w| / w_max of a full-turn label
+TURNING = 0.1  # |w| / w_max above which the robot counts as turning
+
+
+def sign_agreement(pred_w: torch.Tensor, label_w: torch.Tensor, now_w: torch.Tensor) -> dict:
+    """Shares of full-turn labels whose sign the student's w matches, by kind (all in units of
+    w_max)."""
+    strong = label_w.abs() >= FULL_TURN
+    turning = now_w.abs() > TURNING
+    same = torch.sign(now_w) == torch.sign(label_w)
+    kinds = {"reversal": strong & turning & ~same, "continuation": strong & turning & same,
+             "from straight": strong & ~turning, "all full turns": strong}  # fmt: skip
+    agree = torch.sign(pred_w) == torch.sign(label_w)
+    return {k: (float(agree[s].float().mean()) if s.any() else float("nan"), int(s.sum()))
+            for k, s in kinds.items()}  # fmt: skip
+
+
+def predict_w(model, obs: dict[str, torch.Tensor], idx: torch.Tensor) -> torch.Tensor:
+    """The model's mean w / w_max on the buffer rows ``idx``."""
+    model.eval()
+    out = []
+    with torch.no_grad():
+        for i in range(0, len(idx), 1024):
+            out.append(model.mean(obs_to_float(take_obs(obs, idx[i : i + 1024])))[:, 1])
+    model.train()
+    return torch.cat(out) / model.action_scale[1]
+
+
+def report(tag: str, model, obs, act, idx) -> None:
+    res = sign_agreement(predict_w(model, obs, idx), act[idx, 1] / model.action_scale[1],
+                         obs["velocity"][idx, 1])  # fmt: skip
+    print(tag, "  ".join(f"{k} {a:.3f} (n {n})" for k, (a, n) in res.items()), flush=True)
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--run", default="experiments/campaign/crowdsteer-cpu-campaign")
+    p.add_argument("--average", action="store_true", help="start from the moving average")
+    p.add_argument("--keyframe", default="", help="comma-separated weights to fine-tune with")
+    p.add_argument("--steps", type=int, default=400)
+    p.add_argument("--holdout", type=int, default=6000)
+    p.add_argument("--config", default="crowdsteer-cpu-campaign", help="the run's config")
+    args = p.parse_args()
+    torch.set_num_threads(1)
+    privileged = load_train_config(args.config).ppo.critic == "privileged"
+    ckpt = Path(args.run) / "checkpoints"
+    t0 = time.time()
+    lab = load_tensors(ckpt / "labels.pt")
+    obs = channels_last_obs({k: v for k, v in lab["obs"].items() if k != "privileged"})
+    act, n = lab["actions"], int(lab["actions"].shape[0])
+    age = (torch.arange(n) - int(lab["pos"])) % n  # 0 = oldest label in the ring
+    train_idx = torch.nonzero(age < n - args.holdout).flatten()
+    test_idx = torch.nonzero(age >= n - args.holdout).flatten()
+    data = load_checkpoint(ckpt / "latest.pt")
+    weights = data["model_average"] if args.average else data["model"]
+    kind = "average" if args.average else "weights"
+    it = data["counters"]["iteration"]
+    print(f"{n} labels ({time.time() - t0:.0f} s to load), checkpoint iteration {it}, {kind}")
+
+    def fresh():
+        m = make_network(data["method"], num_beams=obs["lidar"].shape[-1],
+                         depth_shape=tuple(obs["depth"].shape[-2:]),
+                         privileged_dim=PRIVILEGED_DIM if privileged else 0)  # fmt: skip
+        m.load_state_dict(weights)
+        return m
+
+    start = fresh()
+    report("whole buffer:", start, obs, act, torch.arange(n))
+    report("held out (newest):", start, obs, act, test_idx)
+    for k in [float(x) for x in args.keyframe.split(",") if x]:
+        torch.manual_seed(0)
+        m = fresh()
+        opt = torch.optim.Adam(m.actor_parameters(), lr=1.5e-4)
+        g = torch.Generator().manual_seed(1)
+        for s in range(args.steps):
+            j = train_idx[torch.randint(len(train_idx), (256,), generator=g)]
+            loss = bc_loss(m, take_obs(obs, j), act[j], "presquash", k)
+            opt.zero_grad()
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(m.actor_parameters(), 0.5)
+            opt.step()
+            if (s + 1) % max(args.steps // 2, 1) == 0:
+                report(f"k={k:g} step {s + 1}, held out:", m, obs, act, test_idx)
+
+
+if __name__ == "__main__":
+    main()
