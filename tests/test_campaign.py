@@ -115,6 +115,49 @@ def test_online_labels_pull_the_mean_and_only_labelled_samples_count():
     assert stats0["label_loss"] == 0.0
 
 
+def test_turn_agreement_splits_full_turn_labels_by_the_current_turn():
+    from crowdsteer.learn.ppo import turn_agreement
+
+    label = torch.tensor([1.0, -1.0, 0.8, -0.9, 1.0, 0.5])
+    now = torch.tensor([0.5, 0.5, 0.6, -0.05, -0.3, -0.9])
+    pred = torch.tensor([0.2, 0.3, 0.9, -0.1, -0.2, 0.5])
+    got = turn_agreement(pred, label, now)
+    # reversals: samples 1 and 4 (pred keeps the current turn: 0 of 2); continuations: 0 and
+    # 2 (both agree); from straight: 3 (agrees); the half-turn label 5 counts nowhere
+    assert got == {"reversal": (0, 2), "continuation": (2, 2), "from_straight": (1, 1),
+                   "all": (3, 5)}  # fmt: skip
+
+
+def test_ppo_update_reports_the_label_terms_turn_agreement():
+    """With a frozen model (learning rate 0) the reported shares are those of the labelled
+    samples under that model: every epoch visits each labelled sample once."""
+    from crowdsteer.learn.networks import make_network
+    from crowdsteer.learn.ppo import turn_agreement
+
+    torch.manual_seed(0)
+    model = make_network("lidar")
+    batch = _toy_batch(model)
+    n = len(batch.actions)
+    batch.expert[::2] = torch.tensor([0.8, -0.4])  # full right turns
+    batch.obs["velocity"][:, 1] = torch.where(torch.arange(n) % 4 == 0, 0.5, -0.5)
+    lab = torch.isfinite(batch.expert).all(1)
+    obs_l = {k: v[lab] for k, v in batch.obs.items()}
+    with torch.no_grad():
+        pred_w = model.mean(obs_l)[:, 1] / 0.4
+    want = turn_agreement(pred_w, batch.expert[lab, 1] / 0.4, obs_l["velocity"][:, 1])
+    opt = torch.optim.SGD(model.parameters(), lr=0.0)
+    cfg = PPOConfig(objective="clip", epochs=2, minibatch=16, bc_space="presquash",
+                    label_keyframe_weight=4.0)  # fmt: skip
+    stats, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), label_weight=1.0)
+    assert want["reversal"][1] == 16 and want["continuation"][1] == 16
+    for k in ("reversal", "continuation"):
+        a, t = want[k]
+        assert stats[f"label_{k}_agree"] == pytest.approx(a / t)
+    # no label term: no agreement statistics
+    assert "label_reversal_agree" not in ppo_update(model, opt, batch, cfg, 1.0,
+                                                    torch.Generator())[0]  # fmt: skip
+
+
 def test_rollout_labels_every_kth_step_with_the_teacher():
     from crowdsteer.learn.networks import make_network
     from crowdsteer.learn.teacher import TeacherConfig
@@ -408,3 +451,18 @@ def test_mean_checkpoint_averages_runs_weights_and_rejects_another_network(tmp_p
     c = ckpt("c.pt", 1.0, 30, method="depth-cpu")
     assert main([str(tmp_path / "n.pt"), str(a), str(c)]) == 2
     assert "a.pt: is not a 'depth-cpu' checkpoint" in capsys.readouterr().err
+
+
+def test_metrics_table_keeps_statistics_that_later_rows_add(tmp_path):
+    """A resumed run that logs a new statistic: metrics.csv gets the column, earlier rows an
+    empty cell."""
+    import csv
+
+    from crowdsteer.learn.run_records import write_tables
+
+    base = {"stage": 0, "stage_name": "a", "env_steps": 10, "episodes": 1, "goal_rate": 0.0,
+            "ep_return": 1.0, "rollout_s": 1.0, "update_s": 1.0}  # fmt: skip
+    history = [{**base, "iteration": 0}, {**base, "iteration": 1, "label_reversal_agree": 0.4}]
+    write_tables(tmp_path, history, [], "t")
+    rows = list(csv.DictReader(open(tmp_path / "metrics.csv")))
+    assert [r["label_reversal_agree"] for r in rows] == ["", "0.4"]

@@ -231,6 +231,51 @@ def keyframe_weights(
     return 1.0 + weight * dw / 2.0
 
 
+FULL_TURN = 0.75  # |w| / w_max of a full-turn label
+TURNING = 0.1  # |w| / w_max above which the robot counts as turning
+
+
+def turn_agreement(
+    pred_w: torch.Tensor, label_w: torch.Tensor, now_w: torch.Tensor
+) -> dict[str, tuple[int, int]]:
+    """(agreeing, total) counts of full-turn labels (|label_w| >= FULL_TURN) whose sign the
+    prediction shares, by kind: ``reversal`` (the robot turns, |now_w| > TURNING, the other
+    way), ``continuation`` (the same way), ``from_straight`` and ``all``. All w in units of
+    w_max; ``now_w`` is the observation's current turn rate."""
+    strong = label_w.abs() >= FULL_TURN
+    turning = now_w.abs() > TURNING
+    same = torch.sign(now_w) == torch.sign(label_w)
+    agree = torch.sign(pred_w) == torch.sign(label_w)
+    kinds = {"reversal": strong & turning & ~same, "continuation": strong & turning & same,
+             "from_straight": strong & ~turning, "all": strong}  # fmt: skip
+    return {k: (int((agree & m).sum()), int(m.sum())) for k, m in kinds.items()}
+
+
+def bc_terms(
+    model,
+    obs: dict[str, torch.Tensor],
+    actions: torch.Tensor,
+    space: str = "action",
+    keyframe_weight: float = 0.0,
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """:func:`bc_loss` and the policy mean's w (N,) in units of w_max (detached), which it
+    computes anyway."""
+    x = obs_to_float(obs)
+    if space == "presquash":
+        target = presquash_targets(actions, model.action_scale)
+        raw = model.pre_squash(x)
+        per = torch.nn.functional.smooth_l1_loss(raw, target, reduction="none")
+        pred_w = torch.tanh(raw[:, 1].detach())
+    else:
+        mean = model.mean(x)
+        per = ((mean - actions) / model.action_scale) ** 2
+        pred_w = mean[:, 1].detach() / model.action_scale[1]
+    if keyframe_weight <= 0.0:
+        return per.mean(), pred_w
+    wgt = keyframe_weights(actions, x["velocity"], model.action_scale, keyframe_weight)
+    return (wgt * per.mean(dim=-1)).sum() / wgt.sum(), pred_w
+
+
 def bc_loss(
     model,
     obs: dict[str, torch.Tensor],
@@ -242,16 +287,15 @@ def bc_loss(
     the action limits (so v and w errors weigh alike); ``presquash``, Huber (delta 1) between the
     head's output and :func:`presquash_targets`. ``keyframe_weight`` > 0: the weighted mean
     over samples with :func:`keyframe_weights` (0: the plain mean)."""
-    x = obs_to_float(obs)
-    if space == "presquash":
-        target = presquash_targets(actions, model.action_scale)
-        per = torch.nn.functional.smooth_l1_loss(model.pre_squash(x), target, reduction="none")
-    else:
-        per = ((model.mean(x) - actions) / model.action_scale) ** 2
-    if keyframe_weight <= 0.0:
-        return per.mean()
-    wgt = keyframe_weights(actions, x["velocity"], model.action_scale, keyframe_weight)
-    return (wgt * per.mean(dim=-1)).sum() / wgt.sum()
+    return bc_terms(model, obs, actions, space, keyframe_weight)[0]
+
+
+def _add_counts(turns: dict, pred_w, actions, obs, scale) -> None:
+    """Accumulate :func:`turn_agreement`'s reversal and continuation counts into ``turns``."""
+    got = turn_agreement(pred_w, actions[:, 1] / scale[1], obs["velocity"][:, 1])
+    for k in turns:
+        turns[k][0] += got[k][0]
+        turns[k][1] += got[k][1]
 
 
 def ppo_update(
@@ -295,6 +339,7 @@ def ppo_update(
     if use_bc:
         demos = (channels_last_obs(demos[0]), demos[1])
     count = 0
+    turns = {"reversal": [0, 0], "continuation": [0, 0]}  # label-term agreement counts
     for _ in range(cfg.epochs):
         perm = torch.randperm(n, generator=generator)
         for start in range(0, n, cfg.minibatch):
@@ -323,23 +368,23 @@ def ppo_update(
             if labelled is not None and label_buffer is not None and len(label_buffer[1]):
                 b_obs, b_act = label_buffer
                 j = torch.randint(len(b_act), (len(idx),), generator=generator)
-                lb = bc_loss(
-                    model, take_obs(b_obs, j), b_act[j], cfg.bc_space, cfg.label_keyframe_weight
+                l_obs = take_obs(b_obs, j)
+                lb, pred_w = bc_terms(
+                    model, l_obs, b_act[j], cfg.bc_space, cfg.label_keyframe_weight
                 )
                 loss = loss + label_weight * lb
                 stats["label_loss"] += lb.item()
+                _add_counts(turns, pred_w, b_act[j], l_obs, model.action_scale)
             elif labelled is not None:
                 lab = idx[labelled[idx]]
                 if len(lab):
-                    lb = bc_loss(
-                        model,
-                        take_obs(all_obs, lab),
-                        batch.expert[lab],
-                        cfg.bc_space,
-                        cfg.label_keyframe_weight,
+                    l_obs = take_obs(all_obs, lab)
+                    lb, pred_w = bc_terms(
+                        model, l_obs, batch.expert[lab], cfg.bc_space, cfg.label_keyframe_weight
                     )
                     loss = loss + label_weight * lb
                     stats["label_loss"] += lb.item()
+                    _add_counts(turns, pred_w, batch.expert[lab], l_obs, model.action_scale)
             optimizer.zero_grad(set_to_none=True)
             loss.backward()
             # Clipped separately: the value gradients must not shrink the policy's.
@@ -353,6 +398,9 @@ def ppo_update(
             stats["clip_frac"] += float(((ratio - 1).abs() > cfg.clip).float().mean())
             count += 1
     stats = {k: v if k == "labelled_frac" else v / max(count, 1) for k, v in stats.items()}
+    if labelled is not None:
+        for k, (a, t) in turns.items():
+            stats[f"label_{k}_agree"] = a / t if t else float("nan")
     if cfg.objective == "kl" and train_actor:
         beta = adapt_beta(beta, stats["kl"], cfg.kl_target)
     stats["beta"] = beta

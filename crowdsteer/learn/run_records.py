@@ -95,8 +95,9 @@ def compute_hours(history: list[dict]) -> tuple[np.ndarray, np.ndarray] | None:
 
 def write_tables(out: Path, history: list[dict], validation: list[dict], title: str) -> None:
     """``metrics.csv`` (one row per iteration), ``reward_curve.png`` and, once the run has
-    validated, ``validation.csv`` in ``out``."""
-    keys = list(history[0].keys())
+    validated, ``validation.csv`` in ``out``. Columns: every key of any row, in order of first
+    appearance (a resumed run may log statistics its earlier rows lack: their cells stay empty)."""
+    keys = list(dict.fromkeys(k for h in history for k in h))
     with open(out / "metrics.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
@@ -143,7 +144,7 @@ def config_diff(old: dict, new: dict, prefix: str = "") -> dict[str, list]:
 
 PPO_STATS = ("policy_loss", "value_loss", "entropy", "kl", "beta", "clip_frac", "bc_loss",
              "bc_weight", "log_std_v", "log_std_w", "label_loss", "label_weight", "label_buffer",
-             "labelled_frac")  # fmt: skip
+             "labelled_frac", "label_reversal_agree", "label_continuation_agree")  # fmt: skip
 
 
 def _tb_name(key: str) -> str:

@@ -25,25 +25,15 @@ import torch
 
 from crowdsteer.learn.checkpoint import load_checkpoint, load_tensors
 from crowdsteer.learn.networks import make_network
-from crowdsteer.learn.ppo import bc_loss, channels_last_obs, obs_to_float, take_obs
+from crowdsteer.learn.ppo import (
+    bc_loss,
+    channels_last_obs,
+    obs_to_float,
+    take_obs,
+    turn_agreement,
+)
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
 from crowdsteer.learn.train_config import load_train_config
-
-FULL_TURN = 0.75  # |w| / w_max of a full-turn label
-TURNING = 0.1  # |w| / w_max above which the robot counts as turning
-
-
-def sign_agreement(pred_w: torch.Tensor, label_w: torch.Tensor, now_w: torch.Tensor) -> dict:
-    """Shares of full-turn labels whose sign the student's w matches, by kind (all in units of
-    w_max)."""
-    strong = label_w.abs() >= FULL_TURN
-    turning = now_w.abs() > TURNING
-    same = torch.sign(now_w) == torch.sign(label_w)
-    kinds = {"reversal": strong & turning & ~same, "continuation": strong & turning & same,
-             "from straight": strong & ~turning, "all full turns": strong}  # fmt: skip
-    agree = torch.sign(pred_w) == torch.sign(label_w)
-    return {k: (float(agree[s].float().mean()) if s.any() else float("nan"), int(s.sum()))
-            for k, s in kinds.items()}  # fmt: skip
 
 
 def predict_w(model, obs: dict[str, torch.Tensor], idx: torch.Tensor) -> torch.Tensor:
@@ -58,9 +48,10 @@ def predict_w(model, obs: dict[str, torch.Tensor], idx: torch.Tensor) -> torch.T
 
 
 def report(tag: str, model, obs, act, idx) -> None:
-    res = sign_agreement(predict_w(model, obs, idx), act[idx, 1] / model.action_scale[1],
+    res = turn_agreement(predict_w(model, obs, idx), act[idx, 1] / model.action_scale[1],
                          obs["velocity"][idx, 1])  # fmt: skip
-    print(tag, "  ".join(f"{k} {a:.3f} (n {n})" for k, (a, n) in res.items()), flush=True)
+    print(tag, "  ".join(f"{k} {a / max(n, 1):.3f} (n {n})" for k, (a, n) in res.items()),
+          flush=True)  # fmt: skip
 
 
 def main() -> None:
