@@ -251,13 +251,7 @@ def turn_agreement(
     return {k: (int((agree & m).sum()), int(m.sum())) for k, m in kinds.items()}
 
 
-def bc_terms(
-    model,
-    obs: dict[str, torch.Tensor],
-    actions: torch.Tensor,
-    space: str = "action",
-    keyframe_weight: float = 0.0,
-) -> tuple[torch.Tensor, torch.Tensor]:
+def bc_terms(model, obs, actions, space, keyframe_weight) -> tuple[torch.Tensor, torch.Tensor]:
     """:func:`bc_loss` and the policy mean's w (N,) in units of w_max (detached), which it
     computes anyway."""
     x = obs_to_float(obs)
