@@ -251,7 +251,7 @@ def turn_agreement(
     return {k: (int((agree & m).sum()), int(m.sum())) for k, m in kinds.items()}
 
 
-def bc_terms(model, obs, actions, space, keyframe_weight) -> tuple[torch.Tensor, torch.Tensor]:
+def _bc_terms(model, obs, actions, space, keyframe_weight) -> tuple[torch.Tensor, torch.Tensor]:
     """:func:`bc_loss` and the policy mean's w (N,) in units of w_max (detached), which it
     computes anyway."""
     x = obs_to_float(obs)
@@ -281,7 +281,7 @@ def bc_loss(
     the action limits (so v and w errors weigh alike); ``presquash``, Huber (delta 1) between the
     head's output and :func:`presquash_targets`. ``keyframe_weight`` > 0: the weighted mean
     over samples with :func:`keyframe_weights` (0: the plain mean)."""
-    return bc_terms(model, obs, actions, space, keyframe_weight)[0]
+    return _bc_terms(model, obs, actions, space, keyframe_weight)[0]
 
 
 def _add_counts(turns: dict, pred_w, actions, obs, scale) -> None:
@@ -363,7 +363,7 @@ def ppo_update(
                 b_obs, b_act = label_buffer
                 j = torch.randint(len(b_act), (len(idx),), generator=generator)
                 l_obs = take_obs(b_obs, j)
-                lb, pred_w = bc_terms(
+                lb, pred_w = _bc_terms(
                     model, l_obs, b_act[j], cfg.bc_space, cfg.label_keyframe_weight
                 )
                 loss = loss + label_weight * lb
@@ -373,7 +373,7 @@ def ppo_update(
                 lab = idx[labelled[idx]]
                 if len(lab):
                     l_obs = take_obs(all_obs, lab)
-                    lb, pred_w = bc_terms(
+                    lb, pred_w = _bc_terms(
                         model, l_obs, batch.expert[lab], cfg.bc_space, cfg.label_keyframe_weight
                     )
                     loss = loss + label_weight * lb
