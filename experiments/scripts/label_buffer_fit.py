@@ -1,7 +1,7 @@
 """How a campaign student fits its own label buffer, and what a keyframe-weighted fit changes.
 
     python experiments/scripts/label_buffer_fit.py [--run DIR] [--average] [--keyframe 0,4]
-        [--steps 400] [--holdout 6000] [--config crowdsteer-cpu-campaign]
+        [--steps 400] [--holdout 6000] [--config crowdsteer-cpu-campaign] [--w-noise 0,0.5]
 
 Reads ``checkpoints/labels.pt`` (the DAgger aggregate: observations the policy visited and the
 labeller's commands there) and ``checkpoints/latest.pt`` of a training run. It splits full-turn
@@ -12,7 +12,11 @@ sign. With ``--keyframe``, for each weight k it fine-tunes a copy of the actor o
 minus its newest ``--holdout`` labels (Huber in pre-squash space, as the campaign fits them,
 each label weighted ``1 + k |w_label - w_now| / 2``, Adam 1.5e-4, minibatch 256, fixed seeds)
 and prints the same shares on the held-out labels halfway and at the end, so k = 0 is the
-unweighted control. One thread; a diagnosis tool, it never selects a model.
+unweighted control. ``--w-noise`` adds, for each k, fits whose training minibatches carry
+Gaussian noise of that std (units of w_max, clipped to the limits) on the observation's current
+turn rate, a test of whether a student told its turn rate less reliably copies it less; the
+held-out shares always use the true observation. One thread; a diagnosis tool, it never selects
+a model.
 """
 
 from __future__ import annotations
@@ -26,9 +30,10 @@ import torch
 from crowdsteer.learn.checkpoint import load_checkpoint, load_tensors
 from crowdsteer.learn.networks import make_network
 from crowdsteer.learn.ppo import (
-    bc_loss,
     channels_last_obs,
+    keyframe_weights,
     obs_to_float,
+    presquash_targets,
     take_obs,
     turn_agreement,
 )
@@ -62,6 +67,7 @@ def main() -> None:
     p.add_argument("--steps", type=int, default=400)
     p.add_argument("--holdout", type=int, default=6000)
     p.add_argument("--config", default="crowdsteer-cpu-campaign", help="the run's config")
+    p.add_argument("--w-noise", default="0", help="comma-separated stds of turn-rate noise")
     args = p.parse_args()
     torch.set_num_threads(1)
     privileged = load_train_config(args.config).ppo.critic == "privileged"
@@ -89,20 +95,31 @@ def main() -> None:
     start = fresh()
     report("whole buffer:", start, obs, act, torch.arange(n))
     report("held out (newest):", start, obs, act, test_idx)
-    for k in [float(x) for x in args.keyframe.split(",") if x]:
+    noises = [float(x) for x in args.w_noise.split(",") if x]
+    for k, sd in [(float(x), sd) for x in args.keyframe.split(",") if x for sd in noises]:
         torch.manual_seed(0)
         m = fresh()
         opt = torch.optim.Adam(m.actor_parameters(), lr=1.5e-4)
         g = torch.Generator().manual_seed(1)
         for s in range(args.steps):
             j = train_idx[torch.randint(len(train_idx), (256,), generator=g)]
-            loss = bc_loss(m, take_obs(obs, j), act[j], "presquash", k)
+            batch = take_obs(obs, j)
+            if sd > 0.0:
+                vel = batch["velocity"].float().clone()
+                vel[:, 1] = (vel[:, 1] + sd * torch.randn(len(j), generator=g)).clamp(-1.0, 1.0)
+                batch = {**batch, "velocity": vel}
+            # keyframe weights from the true turn rate, so only the input is noisy
+            wk = keyframe_weights(act[j], obs["velocity"][j].float(), m.action_scale, k)
+            target = presquash_targets(act[j], m.action_scale)
+            raw = m.pre_squash(obs_to_float(batch))
+            per = torch.nn.functional.smooth_l1_loss(raw, target, reduction="none").mean(dim=-1)
+            loss = (wk * per).sum() / wk.sum()
             opt.zero_grad()
             loss.backward()
             torch.nn.utils.clip_grad_norm_(m.actor_parameters(), 0.5)
             opt.step()
             if (s + 1) % max(args.steps // 2, 1) == 0:
-                report(f"k={k:g} step {s + 1}, held out:", m, obs, act, test_idx)
+                report(f"k={k:g} noise {sd:g} step {s + 1}, held out:", m, obs, act, test_idx)
 
 
 if __name__ == "__main__":
