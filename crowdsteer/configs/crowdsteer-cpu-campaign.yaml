@@ -114,8 +114,11 @@ ppo:
   # offline on the buffer (400 steps), keyframe weights 4 raise held-out reversal agreement
   # 0.24 -> 0.40 (0.27 unweighted) at 0.96 on continuing turns (0.99); overall full-turn
   # agreement is unchanged (0.87), so it is a bet on the reversals. docs/experiments.md,
-  # 2026-12-17.
-  label_keyframe_weight: 4.0
+  # 2026-12-17. Back to 0.0 from iteration 1250, by the rule fixed before its validations:
+  # the walker categories (narrow, occluded, dense) held 22, 19, 20 of 72 at 1150, 1200, 1250
+  # (22 at 1100, before it), training goal rate 0.12-0.16 per 50 iterations (0.21 before),
+  # while the student's online reversal agreement rose to 0.33-0.38.
+  label_keyframe_weight: 0.0
   critic: privileged
 # From iteration 300 r_c fires 0.2 m from walls and boxes (2.3 cm of clearance for a Turtlebot)
 # and keeps the paper's 0.3 m for walkers and other robots: the paper's 0.3 m leaves a centred
