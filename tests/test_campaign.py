@@ -9,9 +9,7 @@ import torch
 from tests_helpers import straight_and_resumed
 
 from crowdsteer.learn.checkpoint import load_checkpoint
-from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.ppo import PPOConfig, bc_loss, ppo_update, presquash_targets
-from crowdsteer.learn.rollout import RolloutWorker, WorkerTask
 from crowdsteer.learn.train_config import (
     ConfigError,
     GeneratedScenes,
@@ -158,25 +156,6 @@ def test_ppo_update_reports_the_label_terms_turn_agreement():
                                                     torch.Generator())[0]  # fmt: skip
 
 
-def test_rollout_labels_every_kth_step_with_the_teacher():
-    from crowdsteer.learn.networks import make_network
-    from crowdsteer.learn.teacher import TeacherConfig
-
-    worker = RolloutWorker([EnvConfig("narrow-ped", lidar=True, depth=False)], "lidar")
-    state = make_network("lidar").state_dict()
-    task = WorkerTask(0, 0, 30, 5, 0.99, 0.95, teacher=TeacherConfig(), label_every=3)
-    out = worker.collect(state, task)
-    finite = np.isfinite(out["expert"]).all(axis=1)
-    assert out["expert"].shape == (30, 2)
-    assert finite[::3].all() and not finite[1::3].any() and not finite[2::3].any()
-    lim = np.array([1.0, 0.4]) + 1e-6
-    assert (np.abs(out["expert"][finite]) <= lim).all()
-    plain = worker.collect(state, WorkerTask(0, 0, 30, 5, 0.99, 0.95))
-    assert not np.isfinite(plain["expert"]).any()
-    # labels do not change what the policy does: same samples with and without them
-    assert np.array_equal(plain["actions"], out["actions"])
-
-
 def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
     g = GeneratedScenes("train", count=3, seed=10, refresh_every=4)
     assert list(g.seeds(0)) == list(g.seeds(3)) == [10, 11, 12]
@@ -213,6 +192,10 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
          r"generated\.preset.*tight-near"),
         ("ppo: {label_keyframe_weight: -1}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"ppo\.label_keyframe_weight.*\[0, 100\]"),
+        ("ppo: {label_near_walker_m: -1}\nstages:\n  - {name: a, iterations: 1, "
+         "scenarios: [empty]}\n", r"ppo\.label_near_walker_m.*\[0, 20\] m"),
+        ("pretrain: {expert: teacher}\nppo: {label_near_walker_m: 3}\nstages:\n  - {name: a, "
+         "iterations: 1, scenarios: [empty]}\n", r"ppo\.label_near_walker_m.*label_every"),
     ]  # fmt: skip
     for body, match in cases:
         cfg.write_text("method: lidar\n" + body)

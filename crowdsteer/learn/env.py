@@ -124,13 +124,26 @@ class CrowdCore:
             self._add_privileged(obs, states, targets, ranges)
         return obs
 
+    def _walkers(self) -> np.ndarray:
+        """(N, 4) x, y, vx, vy in W of the walkers present now."""
+        if self._agents is None:
+            return np.zeros((0, 4))
+        a = self._agents.Eval(self.ctx).reshape(-1, 5)
+        return a[a[:, 4] > 0.5, :4]
+
+    def walker_distances(self) -> np.ndarray:
+        """(R,) distance (m) from each robot's centre to the nearest present walker's centre;
+        inf where there is none. Ground truth, for training-time choices only."""
+        walkers = self._walkers()
+        if len(walkers) == 0:
+            return np.full(self.num_robots, np.inf)
+        rel = self.robot_states[:, None, :2] - walkers[None, :, :2]
+        return np.hypot(rel[..., 0], rel[..., 1]).min(axis=1)
+
     def _add_privileged(self, obs, states, targets, ranges) -> None:
         from crowdsteer.learn.privileged import privileged_features
 
-        walkers = np.zeros((0, 4))
-        if self._agents is not None:
-            a = self._agents.Eval(self.ctx).reshape(-1, 5)
-            walkers = a[a[:, 4] > 0.5, :4]
+        walkers = self._walkers()
         vel = states[:, 3:4] * np.column_stack([np.cos(states[:, 2]), np.sin(states[:, 2])])
         robots = np.column_stack([states[:, :2], vel])
         lim, max_r = self.limits, self.spec.lidar_max_range_m

@@ -53,6 +53,11 @@ class PPOConfig:
     # DAgger aggregate, crowdsteer.learn.imitation.LabelBuffer) and the label term draws its
     # minibatches from them instead of from the current batch alone.
     label_buffer: int = 0
+    # > 0: steps on which a walker's centre is within label_near_walker_m of a robot's centre are
+    # labelled too (that robot's, every step), not only every label_every-th: the states where
+    # the student lags its labeller most are the few seconds near walkers, a small share of an
+    # episode's steps and so of a uniform label sample. 0 (default): off.
+    label_near_walker_m: float = 0.0
     # Where imitation losses compare: "action" (MSE in units of the limits) or "presquash" (Huber
     # on the head's output against logit / atanh of the label clipped inside the range: labels at
     # v_max, which the sigmoid never reaches, otherwise saturate the head and starve the rare

@@ -143,10 +143,7 @@ class RolloutWorker:
                 active = np.flatnonzero(~core.done)
                 labels = None
                 if teacher is not None:
-                    if t_ep % task.label_every == 0:
-                        labels = teacher.commands().astype(np.float32)
-                    elif not teacher.cfg.constant_velocity:
-                        teacher.predict_crowd()  # keeps its forecast cache one step behind
+                    labels = self._labels(core, teacher, t_ep, task)
                 t_ep += 1
                 with torch.no_grad():
                     x = stack_obs([obs[i] for i in active], self.keys)
@@ -189,6 +186,26 @@ class RolloutWorker:
                 if s.rewards:
                     self._flush(s, obs[i], task, out)
         return _pack(out, self.keys) | {"episodes": episodes, "sim_steps": sim_steps}
+
+    @staticmethod
+    def _labels(core, teacher, t_ep: int, task: WorkerTask) -> np.ndarray | None:
+        """(R, 2) float32 teacher labels of this step, NaN for robots left unlabelled; None when
+        no robot gets one. Every robot on every ``label_every``-th step of the episode, and
+        with ``label_near_m`` > 0 each robot with a walker that near on the others."""
+        which = np.ones(core.num_robots, bool)
+        if t_ep % task.label_every != 0:
+            which = (
+                core.walker_distances() <= task.label_near_m
+                if task.label_near_m > 0.0
+                else np.zeros(core.num_robots, bool)
+            )
+            if not which.any():
+                if not teacher.cfg.constant_velocity:
+                    teacher.predict_crowd()  # keeps its forecast cache one step behind
+                return None
+        labels = teacher.commands(which).astype(np.float32)
+        labels[~which] = np.nan
+        return labels
 
     def _load(self, state_dict: dict) -> None:
         self.model.load_state_dict(state_dict)

@@ -33,6 +33,7 @@ class WorkerTask:
     expert: str = "dwa"  # demo: "dwa", "teacher" (crowdsteer/learn/teacher.py) or "mixed"
     teacher: TeacherConfig | None = None  # demo: the teacher's settings (None: its defaults)
     label_every: int = 0  # ppo: every k-th step of an episode also gets the teacher's label
+    label_near_m: float = 0.0  # ppo: > 0: also every step with a walker this near (m, centres)
 
 
 def task_seed(task: WorkerTask) -> int:

@@ -461,14 +461,16 @@ class Teacher:
         self._forecast = (plan, t, full)
         return full[:, :, :2].copy()
 
-    def commands(self) -> np.ndarray:
-        """(R, 2) commands; robots that are done get zeros."""
+    def commands(self, robots: np.ndarray | None = None) -> np.ndarray:
+        """(R, 2) commands; robots that are done, or not in the mask ``robots`` (R,), get
+        zeros."""
         core = self.core
         states = core.robot_states
         steps = np.arange(1, self.horizon + 1)[:, None, None] * core.dt
         rolled = None if self.cfg.constant_velocity else self.predict_crowd()
         out = np.zeros((core.num_robots, 2))
-        for i in np.flatnonzero(~core.done):
+        todo = ~core.done if robots is None else ~core.done & robots
+        for i in np.flatnonzero(todo):
             walkers = self._walkers_for(i, steps, rolled)
             others = [j for j in range(core.num_robots) if j != i]
             s = states[others]

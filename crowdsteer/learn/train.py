@@ -228,7 +228,8 @@ class Trainer:
         tasks = [
             WorkerTask(it, w, per, cfg.seed, cfg.ppo.gamma, cfg.ppo.gae_lambda,
                        teacher=teacher_config(cfg) if cfg.ppo.label_every else None,
-                       label_every=cfg.ppo.label_every)
+                       label_every=cfg.ppo.label_every,
+                       label_near_m=cfg.ppo.label_near_walker_m)
             for w in range(nw)
         ]  # fmt: skip
         state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}

@@ -277,6 +277,12 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     if not 0.0 <= ppo.label_keyframe_weight <= 100.0:
         raise ConfigError(src, "ppo.label_keyframe_weight",
                           f"must be in [0, 100], got {ppo.label_keyframe_weight}")  # fmt: skip
+    if not 0.0 <= ppo.label_near_walker_m <= 20.0:
+        raise ConfigError(src, "ppo.label_near_walker_m",
+                          f"must be in [0, 20] m, got {ppo.label_near_walker_m}")  # fmt: skip
+    if ppo.label_near_walker_m and not ppo.label_every:
+        raise ConfigError(src, "ppo.label_near_walker_m", "adds labels to the online ones: set "
+                          "ppo.label_every too")  # fmt: skip
     if ppo.bc_space not in BC_SPACES:
         raise ConfigError(src, "ppo.bc_space", f"must be one of {BC_SPACES}, got {ppo.bc_space!r}")
     if ppo.label_every and pre.expert != "teacher":

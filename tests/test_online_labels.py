@@ -1,0 +1,80 @@
+"""Online teacher labels inside PPO's rollouts (DAgger inside PPO): which steps get a label."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from crowdsteer.learn.env import CrowdCore, EnvConfig
+from crowdsteer.learn.networks import make_network
+from crowdsteer.learn.rollout import RolloutWorker, WorkerTask
+from crowdsteer.learn.teacher import TeacherConfig
+
+LIMITS = np.array([1.0, 0.4]) + 1e-6  # turtlebot2 (v_max m/s, w_max rad/s)
+
+
+def _task(steps: int, **kw) -> WorkerTask:
+    return WorkerTask(0, 0, steps, 5, 0.99, 0.95, **kw)
+
+
+def test_rollout_labels_every_kth_step_with_the_teacher():
+    worker = RolloutWorker([EnvConfig("narrow-ped", lidar=True, depth=False)], "lidar")
+    state = make_network("lidar").state_dict()
+    out = worker.collect(state, _task(30, teacher=TeacherConfig(), label_every=3))
+    finite = np.isfinite(out["expert"]).all(axis=1)
+    assert out["expert"].shape == (30, 2)
+    assert finite[::3].all() and not finite[1::3].any() and not finite[2::3].any()
+    assert (np.abs(out["expert"][finite]) <= LIMITS).all()
+    plain = worker.collect(state, _task(30))
+    assert not np.isfinite(plain["expert"]).any()
+    # labels do not change what the policy does: same samples with and without them
+    assert np.array_equal(plain["actions"], out["actions"])
+
+
+def test_walker_distances_are_the_nearest_walker_centres():
+    core = CrowdCore(EnvConfig("narrow-ped", lidar=True, depth=False))
+    core.reset(3)
+    for _ in range(5):
+        core.step(np.array([[0.8, 0.1]]))
+    crowd = core.world.crowd
+    ped = crowd.states(core.world._sub(crowd, core.ctx))[:, :2]
+    robot = core.robot_states[0, :2]
+    want = np.min(np.hypot(*(ped - robot).T))
+    assert core.walker_distances() == np.array([want])
+    assert 0.0 < want < 20.0
+    empty = CrowdCore(EnvConfig("empty", lidar=True, depth=False))
+    empty.reset(0)
+    assert np.isinf(empty.walker_distances()).all()
+
+
+def test_steps_near_a_walker_get_a_label_too():
+    """Every 3rd step, plus exactly the other steps on which the core reported a walker within
+    ``label_near_m`` (the core's own readings, recorded as the rollout asks for them)."""
+    worker = RolloutWorker([EnvConfig("narrow-ped", lidar=True, depth=False)], "lidar")
+    core = worker.cores[0]
+    seen: list[float] = []
+    real = core.walker_distances
+
+    def recorded():
+        d = real()
+        seen.append(float(d[0]))
+        return d
+
+    core.walker_distances = recorded
+    state = make_network("lidar").state_dict()
+    steps, near = 45, 3.0
+    out = worker.collect(state, _task(steps, teacher=TeacherConfig(), label_every=3,
+                                      label_near_m=near))  # fmt: skip
+    assert out["episodes"] == []  # one episode: samples in step order, steps counted from 0
+    finite = np.isfinite(out["expert"]).all(axis=1)
+    others = np.flatnonzero(np.arange(steps) % 3 != 0)
+    assert finite[::3].all()
+    assert len(seen) == len(others)  # asked once per step that is not a 3rd one
+    assert np.array_equal(finite[others], np.array(seen) <= near)
+    # the walkers start ~4 m away and come within 3 m: both kinds of step occur
+    assert 0 < finite[others].sum() < len(others)
+    assert (np.abs(out["expert"][finite]) <= LIMITS).all()
+    # the labels on the every-3rd steps are those of the plain schedule
+    core.walker_distances = real
+    plain = worker.collect(state, _task(steps, teacher=TeacherConfig(), label_every=3))
+    assert np.array_equal(plain["expert"][::3], out["expert"][::3])
+    assert np.array_equal(plain["actions"], out["actions"])
