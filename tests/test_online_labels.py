@@ -78,3 +78,27 @@ def test_steps_near_a_walker_get_a_label_too():
     plain = worker.collect(state, _task(steps, teacher=TeacherConfig(), label_every=3))
     assert np.array_equal(plain["expert"][::3], out["expert"][::3])
     assert np.array_equal(plain["actions"], out["actions"])
+
+
+def test_a_label_buffer_resized_on_resume_still_overwrites_its_oldest_first():
+    import torch
+
+    from crowdsteer.learn.imitation import LabelBuffer
+
+    def labels(first: int, n: int):
+        a = torch.arange(first, first + n, dtype=torch.float32)
+        return {"lidar": a[:, None].repeat(1, 3)}, torch.stack([a, -a], dim=1)
+
+    ring = LabelBuffer(4)
+    ring.add(*labels(0, 6))  # a full ring: 4, 5, 2, 3 in its slots, the oldest (2) at pos 2
+    for cap, then, kept in ((6, 3, [3, 4, 5, 6, 7, 8]), (3, 1, [4, 5, 6]), (4, 2, [4, 5, 6, 7])):
+        grown = LabelBuffer.from_state(ring.state(), cap)
+        grown.add(*labels(6, then))
+        got = sorted(grown.view()[1][:, 0].tolist())
+        assert got == kept, cap
+        assert sorted(grown.view()[0]["lidar"][:, 0].tolist()) == kept
+    part = LabelBuffer(10)
+    part.add(*labels(0, 3))
+    bigger = LabelBuffer.from_state(part.state(), 4)
+    bigger.add(*labels(3, 2))
+    assert sorted(bigger.view()[1][:, 0].tolist()) == [1, 2, 3, 4]

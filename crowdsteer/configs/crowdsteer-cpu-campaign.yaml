@@ -100,7 +100,18 @@ ppo:
   # iteration 100; fitting the buffer offline lowers the held-out loss (0.46 -> 0.40 in 8
   # epochs), so the imitation term gets its full weight back and a buffer twice as large.
   label_decay: 1.0
-  label_buffer: 60000
+  # 90000 from iteration 1330 of the second start (was 60000), with label_near_walker_m below:
+  # about twice the labels per iteration, so the buffer still spans ~30 iterations (~44).
+  label_buffer: 90000
+  # 5.0 from iteration 1330 of the second start (was 0.0, off): every step with a walker within
+  # 5 m (the depth camera's range) is labelled, not only every third. The walker categories
+  # held 19-22 of 72 validation episodes over 1100-1300 with and without keyframe weights while
+  # the labeller solves ~27 of 36, and every walker miss is a collision with a walker; near
+  # walkers are a small share of an episode's steps, so of a uniform label sample. On 768 steps
+  # of the iteration-1320 block (campaign weights) the labels per iteration rose 1.2-2.3x at 5 m
+  # (258/257 -> 602/475). Adopted at 1330 rather than at 1400 as first planned, after 400
+  # iterations of flat walker figures.
+  label_near_walker_m: 5.0
   # From iteration 45 (was the default 0.015): the adaptive-KL trust region held every
   # iteration's change at the target while the label loss fell only 0.60 -> 0.57 in 20
   # iterations; a wider one (0.05) lets the imitation term move the policy faster. 0.025 from
@@ -143,7 +154,8 @@ reward:
 validation: {every: 50, scenarios: [val-*], episodes: 8, seed: 7000, average: 0.97}
 stages:
   - name: generated-worlds
-    iterations: 1500
+    # 2500 from iteration 1330 (was 1500): the gate is not met on validation.
+    iterations: 2500
     steps_per_iteration: 4096
     # preset tight from iteration 300 (was train): gaps from 0.65 m and chicanes on a quarter
     # of the legs up to 3.2 m wide. From iteration 460 a new block every 10 iterations (was 25;

@@ -170,8 +170,19 @@ class LabelBuffer:
 
     @classmethod
     def from_state(cls, data: dict, capacity: int) -> LabelBuffer:
+        """A buffer of ``capacity`` from :meth:`state`; one of another capacity takes the
+        saved labels oldest first, so the oldest are still the first overwritten."""
         buf = cls(capacity)
-        if int(data["actions"].shape[0]):
+        n = int(data["actions"].shape[0])
+        if n == 0:
+            return buf
+        saved_cap, pos = int(data.get("capacity", n)), int(data["pos"])
+        if saved_cap == capacity:
             buf.add(data["obs"], data["actions"])
-            buf.pos = int(data["pos"]) % buf.capacity if buf.count == buf.capacity else buf.count
+            buf.pos = pos % capacity if buf.count == capacity else buf.count
+            return buf
+        order = torch.arange(n)
+        if n == saved_cap:  # a full ring: its oldest label sits at pos
+            order = (order + pos) % n
+        buf.add({k: v[order] for k, v in data["obs"].items()}, data["actions"][order])
         return buf
