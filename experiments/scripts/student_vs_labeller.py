@@ -9,7 +9,8 @@ Per episode it prints the outcome (the training environment's; episodes end on c
 at r_c, as in evaluation), the median |v - v_label| and |w - w_label| over the episode and
 over its last 2 s, the share of steps where the student turns the other way than the label
 (both |w| above 10% of w_max), and the mean v of student and label where the wall clearance
-is under 0.25 m. A diagnosis tool: it never selects a model.
+is under 0.25 m; and where a walker's centre is within 3 m, the mean v of both, the median
+|w - w_label| and the share of turns the other way. A diagnosis tool: it never selects a model.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ def episode(core: CrowdCore, model, teacher: Teacher, seed: int) -> dict:
     """One episode of robot 0 driven by ``model``'s mean action; the labels alongside."""
     obs = core.reset(seed)
     rects, circles = core.world.static_map
-    rows = []  # (v, w, v_label, w_label, wall clearance m)
+    rows = []  # (v, w, v_label, w_label, wall clearance m, nearest walker centre m)
     info = {"outcome": "timeout"}
     while not core.all_done:
         label = teacher.commands()[0]
@@ -45,7 +46,7 @@ def episode(core: CrowdCore, model, teacher: Teacher, seed: int) -> dict:
             act = model.mean(stack_obs([obs[0]], model.stored_keys))[0].numpy()
         x = core.robot_states[0, :2][None]
         wall = float(min_distance(x, rects, circles)[0]) - float(core.radii[0])
-        rows.append((*act, *label, wall))
+        rows.append((*act, *label, wall, float(core.walker_distances()[0])))
         obs, _, term, trunc, infos = core.step(act[None])
         if term[0] or trunc[0]:
             info = infos[0]
@@ -66,7 +67,17 @@ def summary(rows: np.ndarray, dt: float, w_max: float) -> str:
         if near.any()
         else "never within 0.25 m of a wall"
     )
+    walker = rows[:, 5] < 3.0
+    w_near = "no walker within 3 m"
+    if walker.any():
+        t = turn & walker
+        w_near = (
+            f"walker within 3 m: {walker.sum()} steps, v {rows[walker, 0].mean():.2f} vs label "
+            f"{rows[walker, 2].mean():.2f}, |dw| {np.median(dw[walker]):.2f}, other way "
+            f"{float((np.sign(rows[t, 1]) != np.sign(rows[t, 3])).mean()) if t.any() else 0:.2f}"
+        )
     return (
+        f"{w_near}; "
         f"|dv| {np.median(dv):.2f} (last 2 s {np.median(dv[-last:]):.2f}), "
         f"|dw| {np.median(dw):.2f} (last 2 s {np.median(dw[-last:]):.2f}), "
         f"turns the other way {other_way:.2f}, {v_near}"
