@@ -103,15 +103,16 @@ ppo:
   # 90000 from iteration 1330 of the second start (was 60000), with label_near_walker_m below:
   # about twice the labels per iteration, so the buffer still spans ~30 iterations (~44).
   label_buffer: 90000
-  # 5.0 from iteration 1330 of the second start (was 0.0, off): every step with a walker within
-  # 5 m (the depth camera's range) is labelled, not only every third. The walker categories
-  # held 19-22 of 72 validation episodes over 1100-1300 with and without keyframe weights while
-  # the labeller solves ~27 of 36, and every walker miss is a collision with a walker; near
-  # walkers are a small share of an episode's steps, so of a uniform label sample. On 768 steps
-  # of the iteration-1320 block (campaign weights) the labels per iteration rose 1.2-2.3x at 5 m
-  # (258/257 -> 602/475). Adopted at 1330 rather than at 1400 as first planned, after 400
-  # iterations of flat walker figures.
-  label_near_walker_m: 5.0
+  # 2.0 from iteration 1350 of the second start (5.0 over 1330-1349, 0.0 (off) before): every
+  # step with a walker's centre within 2 m of the robot's is labelled, not only every third.
+  # The walker categories held 19-22 of 72 validation episodes over 1100-1300 with and without
+  # keyframe weights while the labeller solves ~27 of 36; every walker miss is a collision with
+  # a walker, and in its last 2 s the student parts from its labels (faster than they ask, the
+  # other way on 21-57% of its turns). At 5 m 75-83% of the steps got a label (a walker is
+  # within 5 m on 86% of the steps of the generated worlds, within 2 m on 52%) and iterations
+  # took ~30% longer; at 2 m ~two thirds do, and the share of buffer labels near walkers goes
+  # from 0.52 to ~0.76. docs/experiments.md, 2026-12-17.
+  label_near_walker_m: 2.0
   # From iteration 45 (was the default 0.015): the adaptive-KL trust region held every
   # iteration's change at the target while the label loss fell only 0.60 -> 0.57 in 20
   # iterations; a wider one (0.05) lets the imitation term move the policy faster. 0.025 from
