@@ -118,17 +118,19 @@ def run_bridge(url: str, topics: dict[str, str], goal, model, *, cmd_topic: str 
     pub = None if dry_run else roslibpy.Topic(ros, cmd_topic, "geometry_msgs/Twist")
     if pub is not None:
         pub.advertise()
-    stop = threading.Event()
+    # A plain flag, not a threading.Event: Event.set() takes a lock that the interrupted main
+    # thread may be holding inside Event.wait(), and the handler would deadlock on it.
+    stop = [False]
 
     def on_signal(_signum, _frame):
-        stop.set()
+        stop[0] = True
 
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     counts = {"ticks": 0, "sent": 0}
     t_start = time.monotonic()
     next_tick = t_start
     try:
-        while not stop.is_set():
+        while not stop[0]:
             now = time.monotonic()
             if duration_s is not None and now - t_start >= duration_s:
                 break
@@ -140,7 +142,7 @@ def run_bridge(url: str, topics: dict[str, str], goal, model, *, cmd_topic: str 
             else:
                 log(f"t={now - t_start:6.2f} s  v={cmd[0]:+.3f} m/s  w={cmd[1]:+.3f} rad/s")
             next_tick += dt_s
-            stop.wait(max(0.0, next_tick - time.monotonic()))
+            time.sleep(max(0.0, next_tick - time.monotonic()))  # <= one period after a signal
     finally:
         if pub is not None:  # whatever stopped the loop, the robot is left at rest
             pub.publish(roslibpy.Message(twist((0.0, 0.0))))
