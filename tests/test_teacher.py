@@ -8,15 +8,14 @@ from crowdsteer.systems.diff_drive import diff_drive_step
 from crowdsteer.systems.lidar import LidarConfig, scan
 
 from crowdsteer.learn.env import CrowdCore, EnvConfig
-from crowdsteer.learn.teacher import (
+from crowdsteer.learn.planner import (
     StaticField,
-    Teacher,
     TeacherConfig,
     _prune,
     plan_command,
     unicycle_rollout,
-    visible_walkers,
 )
+from crowdsteer.learn.teacher import Teacher, visible_walkers
 from crowdsteer.world.robots import RobotLimits
 
 LIM = RobotLimits()
