@@ -156,6 +156,35 @@ def test_ppo_update_reports_the_label_terms_turn_agreement():
                                                     torch.Generator())[0]  # fmt: skip
 
 
+def test_advantage_coef_zero_leaves_the_actor_to_its_labels():
+    """advantage_coef 0: the actor's update does not depend on the advantages (two batches that
+    differ only in them give identical weights), yet the label term still moves it; with the
+    default 1.0 the advantages change the update."""
+    from crowdsteer.learn.networks import make_network
+
+    def run(coef, adv_seed):
+        torch.manual_seed(0)
+        model = make_network("lidar")
+        batch = _toy_batch(model)
+        batch.expert[::2] = torch.tensor([0.8, -0.4])
+        g = torch.Generator().manual_seed(adv_seed)
+        batch.advantages = torch.randn(len(batch.actions), generator=g)
+        actor0 = [p.detach().clone() for p in model.actor_parameters()]
+        opt = torch.optim.Adam(model.parameters(), lr=1e-3)
+        cfg = PPOConfig(epochs=2, minibatch=16, bc_space="presquash", advantage_coef=coef)
+        ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), label_weight=1.0)
+        moved = any(not torch.equal(a, p) for a, p in zip(actor0, model.actor_parameters(),
+                                                          strict=True))  # fmt: skip
+        return [p.detach().clone() for p in model.actor_parameters()], moved
+
+    a, moved = run(0.0, 1)
+    b, _ = run(0.0, 2)
+    assert moved and all(torch.equal(x, y) for x, y in zip(a, b, strict=True))
+    c, _ = run(1.0, 1)
+    d, _ = run(1.0, 2)
+    assert not all(torch.equal(x, y) for x, y in zip(c, d, strict=True))
+
+
 def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
     g = GeneratedScenes("train", count=3, seed=10, refresh_every=4)
     assert list(g.seeds(0)) == list(g.seeds(3)) == [10, 11, 12]
@@ -192,6 +221,8 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
          r"generated\.preset.*tight-near"),
         ("ppo: {label_keyframe_weight: -1}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"ppo\.label_keyframe_weight.*\[0, 100\]"),
+        ("ppo: {advantage_coef: -1}\nstages:\n  - {name: a, iterations: 1, "
+         "scenarios: [empty]}\n", r"ppo\.advantage_coef.*\[0, 10\]"),
         ("ppo: {label_near_walker_m: -1}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"ppo\.label_near_walker_m.*\[0, 20\] m"),
         ("pretrain: {expert: teacher}\nppo: {label_near_walker_m: 3}\nstages:\n  - {name: a, "

@@ -131,6 +131,13 @@ ppo:
   # (22 at 1100, before it), training goal rate 0.12-0.16 per 50 iterations (0.21 before),
   # while the student's online reversal agreement rose to 0.33-0.38.
   label_keyframe_weight: 0.0
+  # 0.0 from iteration 1470 of the second start (was the default 1.0): PPO's reward term off
+  # for the actor, which then moves only by its labels inside the KL trust region (the critic
+  # still fits the returns). Eleven validations over 900-1450 sat in one band (58-74 of 144)
+  # across six label and weighting changes; near walkers the student drives faster than its
+  # labels and turns the other way on 21-57% of its turns. This tests whether the reward term
+  # (progress pays for speed) is what pulls it off its labels. docs/experiments.md, 2026-12-18.
+  advantage_coef: 0.0
   critic: privileged
 # From iteration 300 r_c fires 0.2 m from walls and boxes (2.3 cm of clearance for a Turtlebot)
 # and keeps the paper's 0.3 m for walkers and other robots: the paper's 0.3 m leaves a centred

@@ -36,6 +36,10 @@ class PPOConfig:
     entropy_coef: float = 1e-3
     max_grad_norm: float = 0.5
     normalize_advantages: bool = True
+    # Weight of the policy-gradient term (the advantages, after normalization). 0 takes PPO's
+    # reward signal out of the actor: it then moves only by its imitation terms, inside the same
+    # KL trust region (DAgger with a trust region); the critic still fits the returns.
+    advantage_coef: float = 1.0
     # With a behaviour-cloning warm start: weight of an auxiliary loss that keeps the policy mean
     # near the demonstrations (DAPG, Rajeswaran et al. 2018), multiplied by bc_decay each
     # iteration. 0 (default) is the paper's objective alone.
@@ -325,6 +329,7 @@ def ppo_update(
     adv = batch.advantages
     if cfg.normalize_advantages and n > 1:
         adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+    adv = cfg.advantage_coef * adv
     with torch.no_grad():
         std_old = model.std().detach()
     stats = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "kl": 0.0, "clip_frac": 0.0,

@@ -277,6 +277,9 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     if not 0.0 <= ppo.label_keyframe_weight <= 100.0:
         raise ConfigError(src, "ppo.label_keyframe_weight",
                           f"must be in [0, 100], got {ppo.label_keyframe_weight}")  # fmt: skip
+    if not 0.0 <= ppo.advantage_coef <= 10.0:
+        raise ConfigError(src, "ppo.advantage_coef",
+                          f"must be in [0, 10], got {ppo.advantage_coef}")  # fmt: skip
     if not 0.0 <= ppo.label_near_walker_m <= 20.0:
         raise ConfigError(src, "ppo.label_near_walker_m",
                           f"must be in [0, 20] m, got {ppo.label_near_walker_m}")  # fmt: skip
