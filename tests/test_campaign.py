@@ -406,7 +406,7 @@ def test_label_buffer_is_a_ring_that_survives_a_checkpoint():
 
 
 def test_best_validation_compares_only_rows_over_the_same_scenes_and_episodes():
-    from crowdsteer.learn.train import best_validation
+    from crowdsteer.learn.validation import best_validation
 
     old = [{"success": 0.44, "success/val-static": 1.0, "success/val-dense": 0.1},
            {"success": 0.30, "success/val-static": 0.5, "success/val-dense": 0.1}]  # fmt: skip

@@ -10,6 +10,7 @@ import numpy as np
 import torch
 
 from crowdsteer.learn.observation import DEPTH_LEVELS
+from crowdsteer.learn.ppo import Batch
 
 if TYPE_CHECKING:
     from crowdsteer.learn.teacher import TeacherConfig
@@ -65,3 +66,20 @@ def _pack(out: dict, keys) -> dict:
         "returns": np.array(out["returns"], np.float32),
         "expert": np.array(out.get("expert") or np.full((n, 2), np.nan), np.float32).reshape(n, 2),
     }
+
+
+def merge_results(results: list[dict]) -> Batch:
+    """One batch of the samples of every worker's result (workers that collected none are
+    skipped); ``expert`` labels only where every worker carries them."""
+    parts = [r for r in results if len(r["actions"])]
+    keys = parts[0]["obs"].keys()
+
+    def cat(name):
+        return torch.from_numpy(np.concatenate([r[name] for r in parts]))
+
+    obs = {k: torch.from_numpy(np.concatenate([r["obs"][k] for r in parts])) for k in keys}
+    expert = cat("expert") if all("expert" in r for r in parts) else None
+    return Batch(
+        obs, cat("actions"), cat("log_probs"), cat("means"), cat("advantages"), cat("returns"),
+        expert,
+    )  # fmt: skip

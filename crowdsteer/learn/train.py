@@ -16,7 +16,6 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-import numpy as np
 import torch
 
 from crowdsteer.learn.averaging import update_average
@@ -32,7 +31,7 @@ from crowdsteer.learn.checkpoint import (
 from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.imitation import LabelBuffer
 from crowdsteer.learn.networks import make_network
-from crowdsteer.learn.ppo import Batch, ppo_update
+from crowdsteer.learn.ppo import ppo_update
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
 from crowdsteer.learn.rollout import WorkerTask
 from crowdsteer.learn.run_records import (
@@ -44,39 +43,15 @@ from crowdsteer.learn.run_records import (
     source_digest,
     write_tables,
 )
+from crowdsteer.learn.samples import merge_results
 from crowdsteer.learn.train_config import TrainConfig, config_from_dict
+from crowdsteer.learn.validation import ValidationMixin
+from crowdsteer.learn.warmstart import PretrainMixin, teacher_config
 from crowdsteer.learn.workers import make_pool
 from crowdsteer.world.scenario import load_scenario
 
 
-def merge_results(results: list[dict]) -> Batch:
-    parts = [r for r in results if len(r["actions"])]
-    keys = parts[0]["obs"].keys()
-
-    def cat(name):
-        return torch.from_numpy(np.concatenate([r[name] for r in parts]))
-
-    obs = {k: torch.from_numpy(np.concatenate([r["obs"][k] for r in parts])) for k in keys}
-    expert = cat("expert") if all("expert" in r for r in parts) else None
-    return Batch(
-        obs, cat("actions"), cat("log_probs"), cat("means"), cat("advantages"), cat("returns"),
-        expert,
-    )  # fmt: skip
-
-
-def best_validation(rows: list[dict], row: dict) -> float:
-    """The best mean success among earlier validation ``rows`` over the same scene categories
-    and episodes per scene as ``row`` (-1 if none): a suite that grew, or one run with more
-    seeds per scene (which adds other, not equally hard, episodes), is not compared with the
-    old one."""
-
-    def kind(r: dict) -> tuple:
-        return frozenset(k for k in r if k.startswith("success/")), r.get("episodes")
-
-    return max((r["success"] for r in rows if kind(r) == kind(row)), default=-1.0)
-
-
-class Trainer:
+class Trainer(PretrainMixin, ValidationMixin):
     """Owns the model, optimizer, counters and outputs of one training run."""
 
     def __init__(self, cfg: TrainConfig, out: Path, resume: bool = False, quiet: bool = False):
@@ -375,93 +350,6 @@ class Trainer:
                 self._write_tables()
         return self.history[-1] if self.history else {}
 
-    def _pretrain(self, spec, writer) -> None:
-        """Behaviour cloning of DWA, then optional DAgger rounds (see learn/imitation.py).
-
-        The aggregate and the weights are checkpointed after the cloning and after every round,
-        so a killed run resumes at the next round (``counters["dagger_round"]``)."""
-        from crowdsteer.learn.imitation import behaviour_cloning
-
-        cfg, pre = self.cfg, self.cfg.pretrain
-        scenarios = pre.scenarios or [
-            *cfg.stages[0].scenarios,
-            *self._generated_scenes(0, cfg.stages[0]),
-        ]
-        # The teacher passes walkers closer than r_c's 0.3 m (contact is the test's collision):
-        # its episodes run on to the monitor's outcome so its samples cover the whole pass.
-        env_cfgs = [
-            EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=cfg.reward,
-                      terminate_on_r_c=pre.expert == "dwa", privileged=self.privileged)
-            for s in scenarios
-        ]  # fmt: skip
-        teacher = teacher_config(cfg)
-        t0 = time.perf_counter()
-        info = dict(self.pretrain_info)
-        pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
-        try:
-            nw = max(1, pool.num_workers)
-            rnd = self.counters.get("dagger_round", -1)  # -1: the first cloning is still to do
-            data = None if rnd < 0 else load_tensors(self.demos_path)
-            while rnd < pre.dagger_rounds:
-                steps = pre.steps if rnd < 0 else pre.dagger_steps
-                prob = 1.0 if rnd < 0 else pre.dagger_beta ** (rnd + 1)
-                tasks = [
-                    WorkerTask(-1 - (rnd + 1), w, -(-steps // nw), cfg.seed, cfg.ppo.gamma,
-                               cfg.ppo.gae_lambda, kind="demo", action_noise=pre.action_noise,
-                               expert_prob=prob, expert=pre.expert,
-                               teacher=teacher)
-                    for w in range(nw)
-                ]  # fmt: skip
-                state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}
-                results = pool.run(state, tasks)
-                batch = merge_results(results)
-                if data is None:
-                    data = {"obs": batch.obs, "actions": batch.actions}
-                else:
-                    data = {
-                        "obs": {k: torch.cat([data["obs"][k], batch.obs[k]]) for k in batch.obs},
-                        "actions": torch.cat([data["actions"], batch.actions]),
-                    }
-                epochs = pre.epochs if rnd < 0 else pre.dagger_epochs
-                losses = behaviour_cloning(
-                    self.model, data["obs"], data["actions"], epochs, pre.lr, pre.minibatch,
-                    cfg.seed + rnd + 1, cfg.ppo.bc_space,
-                )  # fmt: skip
-                episodes = [e for r in results for e in r["episodes"]]
-                goal = sum(e["outcome"] == "goal" for e in episodes) / max(len(episodes), 1)
-                name = "bc" if rnd < 0 else f"dagger{rnd + 1}"
-                for e, loss in enumerate(losses):
-                    writer.add_scalar(f"pretrain/{name}_loss", loss, e)
-                writer.add_scalar("pretrain/goal_rate", goal, rnd + 1)
-                info[name] = {
-                    "samples": len(batch),
-                    "expert_prob": prob,
-                    "goal_rate": goal,
-                    "episodes": len(episodes),
-                    "loss_first_last": [losses[0], losses[-1]],
-                }
-                info["seconds"] = info.get("seconds", 0.0) + time.perf_counter() - t0
-                t0 = time.perf_counter()
-                rnd += 1
-                self.counters["dagger_round"] = rnd
-                self.counters["pretrain_samples"] = int(data["actions"].shape[0])
-                self.pretrain_info = info
-                save_checkpoint(self.demos_path, data)
-                self.save()
-                if not self.quiet:
-                    print(f"pretrain {name}: {info[name]}")
-        finally:
-            pool.close()
-        with torch.no_grad():
-            self.model.log_std.fill_(pre.log_std)
-        if cfg.ppo.bc_coef > 0:  # the demonstrations stay in use during PPO; kept for --resume
-            self.demos = (data["obs"], data["actions"])
-        else:
-            self.demos_path.unlink(missing_ok=True)
-        self.counters["pretrained"] = 1
-        self.save()
-        copy_atomic(self.latest, self.ckpt_dir / "pretrained.pt")
-
     # -- generated scenes and validation -------------------------------------------------------
     def _block(self, stage) -> int:
         g = stage.generated
@@ -485,17 +373,6 @@ class Trainer:
             paths.append(str(path))
         return paths
 
-    def _validation_due(self) -> bool:
-        every = self.cfg.validation.every
-        return bool(every) and self.counters["iteration"] % every == 0
-
-    def _validation_pending(self) -> bool:
-        """A resumed run whose last iteration was due a validation that never finished."""
-        it = self.counters["iteration"]
-        return (
-            it > 0 and self._validation_due() and all(r["iteration"] != it for r in self.validation)
-        )
-
     def _check_source(self, what: str) -> None:
         """Stop, checkpointed, if the package changed on disk since this run started: ``what``
         (spawned workers: the rollout pool, validation's evaluation) would import it."""
@@ -507,62 +384,6 @@ class Trainer:
                 f"Stopped at iteration {self.counters['iteration']} (checkpointed): "
                 "rerun with --resume to go on with the new code."
             )
-
-    def validate(self, writer=None) -> dict:
-        """Evaluate the current weights on the validation scenes; keeps ``best.pt``."""
-        from crowdsteer.evaluation.evaluate import evaluate
-
-        v, it = self.cfg.validation, self.counters["iteration"]
-        self._check_source("validation's workers")
-        self.save()
-        snap = self.ckpt_dir / f"val-{it:06d}.pt"
-        if self.average is None:
-            copy_atomic(self.latest, snap)
-        else:
-            save_checkpoint(snap, self._validated_payload())
-        t0 = time.perf_counter()
-        summary = evaluate(
-            [f"policy:{snap}"], list(v.scenarios), v.episodes, v.seed,
-            self.out / "validation" / f"it{it:06d}", workers=max(1, self.cfg.workers),
-            replays=False, progress=False,
-        )  # fmt: skip
-        per = {s: summary[f"policy:{snap}"][s]["success_rate"]["mean"] for s in v.scenarios}
-        cats: dict[str, list[float]] = {}
-        for s, x in per.items():
-            cats.setdefault(s.rsplit("-", 1)[0] if s.startswith("val-") else s, []).append(x)
-        row = {
-            "iteration": it,
-            "env_steps": self.counters["env_steps"],
-            "episodes": v.episodes,
-            "success": float(np.mean(list(per.values()))),
-            **{f"success/{c}": float(np.mean(xs)) for c, xs in sorted(cats.items())},
-            "seconds": time.perf_counter() - t0,
-        }
-        self.validation.append(row)
-        best = best_validation(self.validation[:-1], row)
-        if row["success"] > best:  # the snapshot's weights, with its own validation row
-            self.counters["best_validation_iteration"] = it
-            save_checkpoint(self.ckpt_dir / "best.pt", self._validated_payload())
-        snap.unlink(missing_ok=True)
-        self.save()
-        if writer is not None:
-            for key, value in row.items():
-                if key.startswith("success"):
-                    writer.add_scalar(f"validation/{key}", value, it)
-            writer.flush()
-        if not self.quiet:
-            print(f"validation at iteration {it}: {row}")
-        return row
-
-    def _validated_payload(self) -> dict:
-        """The checkpoint of what validation evaluates: the current weights, or their average
-        (``validation.average``) as ``model``, with the current ones kept as ``model_current``."""
-        data = self.payload()
-        if self.average is not None:
-            decay = self.cfg.validation.average
-            data = {**data, "model": self.average, "model_current": data["model"],
-                    "weights": f"moving average, decay {decay} per iteration"}  # fmt: skip
-        return data
 
     def _next_stage(self, k: int) -> None:
         self.counters["stage"] = k + 1
@@ -589,17 +410,3 @@ def _first_scenario(cfg: TrainConfig):
     g = stage.generated
     with tempfile.TemporaryDirectory() as tmp:
         return load_scenario(generate(g.seed, PRESETS[g.preset], name="first").write(tmp))
-
-
-def teacher_config(cfg: TrainConfig):
-    """The teacher's settings from a config's ``pretrain`` block (demonstrations and labels)."""
-    from crowdsteer.learn.teacher import TeacherConfig
-
-    pre = cfg.pretrain
-    return TeacherConfig(
-        ped_margin_m=pre.teacher_margin_m, wall_margin_m=pre.teacher_wall_margin_m,
-        sensed_only=pre.teacher_sensed_only, constant_velocity=pre.teacher_constant_velocity,
-        turn_change_weight=pre.teacher_turn_change_weight, memory_s=pre.teacher_memory_s,
-        depth_view=pre.teacher_depth_view, pass_side_weight=pre.teacher_pass_side_weight,
-        wall_comfort_m=pre.teacher_wall_comfort_m, v_change_weight=pre.teacher_v_change_weight,
-    )  # fmt: skip

@@ -27,8 +27,8 @@ from crowdsteer.learn.networks import make_network
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
 from crowdsteer.learn.samples import stack_obs
 from crowdsteer.learn.teacher import Teacher
-from crowdsteer.learn.train import teacher_config
 from crowdsteer.learn.train_config import load_train_config
+from crowdsteer.learn.warmstart import teacher_config
 from crowdsteer.world.geometry import min_distance
 
 RUN = "experiments/campaign/crowdsteer-cpu-campaign"

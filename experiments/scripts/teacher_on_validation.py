@@ -34,8 +34,8 @@ import numpy as np
 
 from crowdsteer.evaluation.episode import run_episode
 from crowdsteer.learn.teacher import TeacherCommander
-from crowdsteer.learn.train import teacher_config
 from crowdsteer.learn.train_config import load_train_config
+from crowdsteer.learn.warmstart import teacher_config
 from crowdsteer.world.builder import build_world
 from crowdsteer.world.geometry import min_distance
 from crowdsteer.world.scenario import expand_scenarios, load_scenario

@@ -1,0 +1,125 @@
+"""The warm start of a training run: cloning an expert (DWA or the teacher) and optional DAgger
+rounds before PPO, and the teacher's settings as a config's ``pretrain`` block sets them.
+
+``PretrainMixin`` is a part of :class:`crowdsteer.learn.train.Trainer` (it uses the trainer's
+model, counters, pool settings and checkpoints); it lives here so that the trainer's file holds
+the PPO loop alone.
+"""
+
+from __future__ import annotations
+
+import time
+
+import torch
+
+from crowdsteer.learn.checkpoint import copy_atomic, load_tensors, save_checkpoint
+from crowdsteer.learn.env import EnvConfig
+from crowdsteer.learn.rollout import WorkerTask
+from crowdsteer.learn.samples import merge_results
+from crowdsteer.learn.train_config import TrainConfig
+from crowdsteer.learn.workers import make_pool
+
+
+class PretrainMixin:
+    """The trainer's warm start (``pretrain`` block of the config)."""
+
+    def _pretrain(self, spec, writer) -> None:
+        """Behaviour cloning of DWA, then optional DAgger rounds (see learn/imitation.py).
+
+        The aggregate and the weights are checkpointed after the cloning and after every round,
+        so a killed run resumes at the next round (``counters["dagger_round"]``)."""
+        from crowdsteer.learn.imitation import behaviour_cloning
+
+        cfg, pre = self.cfg, self.cfg.pretrain
+        scenarios = pre.scenarios or [
+            *cfg.stages[0].scenarios,
+            *self._generated_scenes(0, cfg.stages[0]),
+        ]
+        # The teacher passes walkers closer than r_c's 0.3 m (contact is the test's collision):
+        # its episodes run on to the monitor's outcome so its samples cover the whole pass.
+        env_cfgs = [
+            EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=cfg.reward,
+                      terminate_on_r_c=pre.expert == "dwa", privileged=self.privileged)
+            for s in scenarios
+        ]  # fmt: skip
+        teacher = teacher_config(cfg)
+        t0 = time.perf_counter()
+        info = dict(self.pretrain_info)
+        pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
+        try:
+            nw = max(1, pool.num_workers)
+            rnd = self.counters.get("dagger_round", -1)  # -1: the first cloning is still to do
+            data = None if rnd < 0 else load_tensors(self.demos_path)
+            while rnd < pre.dagger_rounds:
+                steps = pre.steps if rnd < 0 else pre.dagger_steps
+                prob = 1.0 if rnd < 0 else pre.dagger_beta ** (rnd + 1)
+                tasks = [
+                    WorkerTask(-1 - (rnd + 1), w, -(-steps // nw), cfg.seed, cfg.ppo.gamma,
+                               cfg.ppo.gae_lambda, kind="demo", action_noise=pre.action_noise,
+                               expert_prob=prob, expert=pre.expert,
+                               teacher=teacher)
+                    for w in range(nw)
+                ]  # fmt: skip
+                state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}
+                results = pool.run(state, tasks)
+                batch = merge_results(results)
+                if data is None:
+                    data = {"obs": batch.obs, "actions": batch.actions}
+                else:
+                    data = {
+                        "obs": {k: torch.cat([data["obs"][k], batch.obs[k]]) for k in batch.obs},
+                        "actions": torch.cat([data["actions"], batch.actions]),
+                    }
+                epochs = pre.epochs if rnd < 0 else pre.dagger_epochs
+                losses = behaviour_cloning(
+                    self.model, data["obs"], data["actions"], epochs, pre.lr, pre.minibatch,
+                    cfg.seed + rnd + 1, cfg.ppo.bc_space,
+                )  # fmt: skip
+                episodes = [e for r in results for e in r["episodes"]]
+                goal = sum(e["outcome"] == "goal" for e in episodes) / max(len(episodes), 1)
+                name = "bc" if rnd < 0 else f"dagger{rnd + 1}"
+                for e, loss in enumerate(losses):
+                    writer.add_scalar(f"pretrain/{name}_loss", loss, e)
+                writer.add_scalar("pretrain/goal_rate", goal, rnd + 1)
+                info[name] = {
+                    "samples": len(batch),
+                    "expert_prob": prob,
+                    "goal_rate": goal,
+                    "episodes": len(episodes),
+                    "loss_first_last": [losses[0], losses[-1]],
+                }
+                info["seconds"] = info.get("seconds", 0.0) + time.perf_counter() - t0
+                t0 = time.perf_counter()
+                rnd += 1
+                self.counters["dagger_round"] = rnd
+                self.counters["pretrain_samples"] = int(data["actions"].shape[0])
+                self.pretrain_info = info
+                save_checkpoint(self.demos_path, data)
+                self.save()
+                if not self.quiet:
+                    print(f"pretrain {name}: {info[name]}")
+        finally:
+            pool.close()
+        with torch.no_grad():
+            self.model.log_std.fill_(pre.log_std)
+        if cfg.ppo.bc_coef > 0:  # the demonstrations stay in use during PPO; kept for --resume
+            self.demos = (data["obs"], data["actions"])
+        else:
+            self.demos_path.unlink(missing_ok=True)
+        self.counters["pretrained"] = 1
+        self.save()
+        copy_atomic(self.latest, self.ckpt_dir / "pretrained.pt")
+
+
+def teacher_config(cfg: TrainConfig):
+    """The teacher's settings from a config's ``pretrain`` block (demonstrations and labels)."""
+    from crowdsteer.learn.teacher import TeacherConfig
+
+    pre = cfg.pretrain
+    return TeacherConfig(
+        ped_margin_m=pre.teacher_margin_m, wall_margin_m=pre.teacher_wall_margin_m,
+        sensed_only=pre.teacher_sensed_only, constant_velocity=pre.teacher_constant_velocity,
+        turn_change_weight=pre.teacher_turn_change_weight, memory_s=pre.teacher_memory_s,
+        depth_view=pre.teacher_depth_view, pass_side_weight=pre.teacher_pass_side_weight,
+        wall_comfort_m=pre.teacher_wall_comfort_m, v_change_weight=pre.teacher_v_change_weight,
+    )  # fmt: skip
