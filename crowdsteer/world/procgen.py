@@ -31,7 +31,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from crowdsteer.world.procgen_crowds import CrowdPatterns, r3
+from crowdsteer.world.procgen_crowds import CrowdPatterns
+from crowdsteer.world.procgen_route import Leg, r3
 from crowdsteer.world.sdf_boxes import world_sdf
 
 CELL_M = 0.1  # raster of the free space the walls are cut from
@@ -126,31 +127,6 @@ PRESETS: dict[str, GenConfig] = {
     # dense validation scenes (the campaign mixes it into its blocks from iteration 510).
     "crowd": GenConfig(width_m=(3.0, 5.0), turns=(0, 2), pinch_prob=0.2, groups=(3, 6)),
 }  # fmt: skip
-
-
-@dataclass
-class Leg:
-    start: np.ndarray  # (2,) centre-line point where the leg begins
-    heading: np.ndarray  # (2,) unit, axis-aligned
-    length: float
-    width: float
-
-    @property
-    def end(self) -> np.ndarray:
-        return self.start + self.heading * self.length
-
-    @property
-    def left(self) -> np.ndarray:
-        return np.array([-self.heading[1], self.heading[0]])
-
-    def rect(self, back: float = 0.0, ahead: float = 0.0) -> tuple[float, float, float, float]:
-        """Bounds (x0, x1, y0, y1) of the leg, extended ``back`` and ``ahead`` along it."""
-        a = self.start - self.heading * back + self.left * self.width / 2
-        b = self.end + self.heading * ahead - self.left * self.width / 2
-        return (min(a[0], b[0]), max(a[0], b[0]), min(a[1], b[1]), max(a[1], b[1]))
-
-    def point(self, along: float, across: float) -> np.ndarray:
-        return self.start + self.heading * along + self.left * across
 
 
 def _overlap(r, s, margin: float) -> bool:

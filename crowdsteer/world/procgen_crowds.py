@@ -9,17 +9,9 @@ scattered walkers) and its standing people, in the scene's world frame W (metres
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 
-if TYPE_CHECKING:
-    from crowdsteer.world.procgen import Leg
-
-
-def r3(x) -> float | list[float]:
-    """``x`` (a number or a sequence) rounded to mm, as plain floats for the scenario YAML."""
-    return round(float(x), 3) if np.isscalar(x) else [round(float(v), 3) for v in x]
+from crowdsteer.world.procgen_route import Leg, r3
 
 
 class CrowdPatterns:
