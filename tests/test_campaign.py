@@ -233,7 +233,7 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
         with pytest.raises(ConfigError, match=match):
             load_train_config(cfg)
     c = load_train_config("crowdsteer-cpu-campaign")
-    assert len(c.validation.scenarios) == 18 and c.stages[0].generated.count == 24
+    assert len(c.validation.scenarios) == 48 and c.stages[0].generated.count == 24
 
 
 @pytest.mark.parametrize("average", [0.0, 0.5])

@@ -143,7 +143,7 @@ def test_the_shipped_validation_suite_is_what_the_generator_writes(tmp_path):
     from crowdsteer.world.scenario import expand_scenarios
 
     names = expand_scenarios(["val-*"])
-    assert len(names) == 18 and {n.rsplit("-", 1)[0] for n in names} == {
+    assert len(names) == 48 and {n.rsplit("-", 1)[0] for n in names} == {
         "val-narrow", "val-occluded", "val-dense", "val-static", "val-chicane",
         "val-pinch"}  # fmt: skip
     for name in names:

@@ -18,9 +18,10 @@ boundary band of the union of the route's rectangles (0.2 m thick), decomposed i
     python -m crowdsteer.world.procgen --preset train --seed 0 --count 4 --out scenes/
 
 The validation suite (crowdsteer/scenarios/val-*.yaml, worlds in sdf/worlds/) was written with
-``--preset P --seed 1000000 --count 3 --prefix val-P --out crowdsteer/scenarios
+``--preset P --seed 1000000 --count 8 --prefix val-P --out crowdsteer/scenarios
 --worlds sdf/worlds`` for each preset but the training ones (``train``, ``tight``, ``tight-near``,
-``crowd``); val-chicane since 2026-12-16, val-pinch since 2026-12-17.
+``crowd``); val-chicane since 2026-12-16, val-pinch since 2026-12-17, scenes 3-7 of every
+category (``--count 8``; the first three are the earlier ones, unchanged) since 2026-12-18.
 """
 
 from __future__ import annotations
