@@ -163,7 +163,7 @@ reward:
 # generator seeds 1000003-1000007 of the same presets) with 3 episodes each (was 8 on 18 scenes;
 # the same ~144 episodes): the episodes of one scene end alike, so the 18-scene suite resolved
 # differences of ~10 episodes; best.pt is chosen among the 48-scene validations from then (the
-# average at 1250, best of the 18-scene ones, is kept as checkpoints/avg-1250.pt).
+# average at 1550, best of the 18-scene ones at 0.549, is kept as checkpoints/avg-1550.pt).
 validation: {every: 50, scenarios: [val-*], episodes: 3, seed: 7000, average: 0.97}
 stages:
   - name: generated-worlds
