@@ -159,7 +159,7 @@ reward:
 # 0.483 (58/120), above every single point so far.
 # From iteration 850 val-* has six categories (val-pinch added: static passages under 0.7 m
 # from 1.5 m ahead; 144 episodes); best.pt is chosen among the 18-scene validations from then.
-# From iteration 1550 of the second start: 8 scenes per category (48; the 18 before plus
+# From iteration 1560 of the second start: 8 scenes per category (48; the 18 before plus
 # generator seeds 1000003-1000007 of the same presets) with 3 episodes each (was 8 on 18 scenes;
 # the same ~144 episodes): the episodes of one scene end alike, so the 18-scene suite resolved
 # differences of ~10 episodes; best.pt is chosen among the 48-scene validations from then (the
