@@ -102,3 +102,28 @@ def test_a_label_buffer_resized_on_resume_still_overwrites_its_oldest_first():
     bigger = LabelBuffer.from_state(part.state(), 4)
     bigger.add(*labels(3, 2))
     assert sorted(bigger.view()[1][:, 0].tolist()) == [1, 2, 3, 4]
+
+
+def test_a_label_buffer_takes_a_key_that_comes_in_late_and_marks_rows_without_it():
+    import torch
+
+    from crowdsteer.learn.imitation import LabelBuffer
+
+    def labels(first: int, n: int, extra: bool):
+        a = torch.arange(first, first + n, dtype=torch.float32)
+        obs = {"goal": a[:, None].repeat(1, 2)}
+        if extra:
+            obs["privileged"] = -a[:, None].repeat(1, 3)
+        return obs, torch.stack([a, -a], dim=1)
+
+    buf = LabelBuffer.from_state(LabelBuffer(6).state(), 6)
+    buf.add(*labels(0, 2, extra=False))  # a buffer saved before the key was kept
+    buf = LabelBuffer.from_state(buf.state(), 6)
+    buf.add(*labels(2, 2, extra=True))
+    buf.add(*labels(4, 1, extra=False))  # samples that lack it again
+    obs, act = buf.view()
+    assert act[:, 0].tolist() == [0, 1, 2, 3, 4] and obs["goal"][:, 0].tolist() == [0, 1, 2, 3, 4]
+    priv = obs["privileged"]
+    assert torch.isnan(priv[[0, 1, 4]]).all() and priv[[2, 3], 0].tolist() == [-2.0, -3.0]
+    again = LabelBuffer.from_state(buf.state(), 6)
+    assert torch.equal(again.view()[0]["privileged"].isnan(), priv.isnan())

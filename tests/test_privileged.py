@@ -106,6 +106,12 @@ def test_resuming_with_another_critic_keeps_the_actor_and_fits_the_new_critic_fi
         assert torch.equal(before[k], resumed.model.state_dict()[k]), k
     resumed.run(stop_after=1)  # iteration 2: critic only, the actor stays where it was
     assert resumed.history[-1]["kl"] == 0.0
+    # the label buffer keeps the critic's privileged vector from now on (for diagnosis); the
+    # labels of the first piece, saved without it, read NaN there
+    priv = resumed.labels.view()[0]["privileged"]
+    known = torch.isfinite(priv).all(dim=1)
+    assert priv.shape[1] == PRIVILEGED_DIM and 0 < int(known.sum()) < len(priv)
+    assert torch.isnan(priv[~known]).all()
     for k in actor_keys:
         assert torch.equal(before[k], resumed.model.state_dict()[k]), k
     resumed.run()  # iteration 3 trains both

@@ -134,8 +134,14 @@ class LabelBuffer:
         return self.count
 
     def _alloc(self, obs: dict[str, torch.Tensor]) -> None:
+        """Rings for the keys of ``obs`` not held yet. A key that comes in later (a buffer
+        saved before it was kept) reads NaN (floats) or 0 in the rows filled before it, as a
+        held key does in rows whose samples lack it."""
         for k, v in obs.items():
-            t = torch.zeros((self.capacity, *v.shape[1:]), dtype=v.dtype)
+            if k in self.obs:
+                continue
+            fill = float("nan") if v.dtype.is_floating_point and self.count else 0
+            t = torch.full((self.capacity, *v.shape[1:]), fill, dtype=v.dtype)
             self.obs[k] = t.contiguous(memory_format=torch.channels_last) if t.dim() == 4 else t
 
     def add(self, obs: dict[str, torch.Tensor], actions: torch.Tensor) -> None:
@@ -143,8 +149,7 @@ class LabelBuffer:
         n = int(actions.shape[0])
         if n == 0:
             return
-        if not self.obs:
-            self._alloc(obs)
+        self._alloc(obs)
         if n > self.capacity:
             obs, actions, n = (
                 {k: v[-self.capacity :] for k, v in obs.items()},
@@ -152,8 +157,11 @@ class LabelBuffer:
                 self.capacity,
             )
         idx = (self.pos + torch.arange(n)) % self.capacity
-        for k, v in obs.items():
-            self.obs[k][idx] = v.to(self.obs[k].dtype)
+        for k, ring in self.obs.items():
+            if k in obs:
+                ring[idx] = obs[k].to(ring.dtype)
+            else:  # a key these samples lack (the critic changed kind): unknown in their rows
+                ring[idx] = float("nan") if ring.dtype.is_floating_point else 0
         self.actions[idx] = actions.to(self.actions.dtype)
         self.pos = int((self.pos + n) % self.capacity)
         self.count = min(self.capacity, self.count + n)

@@ -223,11 +223,13 @@ class Trainer(PretrainMixin, ValidationMixin):
         buffer = None
         if self.labels is not None and batch.expert is not None:
             lab = torch.isfinite(batch.expert).all(dim=1)
-            # the actor's inputs only: imitation never reads a privileged critic's key
+            # kept with a privileged critic's key too (for diagnosis: what a student that knew
+            # the walkers' states could fit); imitation reads the actor's inputs only
             self.labels.add(
-                {k: batch.obs[k][lab] for k in self.model.input_keys}, batch.expert[lab]
+                {k: batch.obs[k][lab] for k in self.model.stored_keys}, batch.expert[lab]
             )
-            buffer = self.labels.view()
+            b_obs, b_act = self.labels.view()
+            buffer = ({k: b_obs[k] for k in self.model.input_keys}, b_act)
         self.model.train()
         stats, self.beta = ppo_update(
             self.model, self.optimizer, batch, cfg.ppo, self.beta, gen,
