@@ -69,12 +69,13 @@ pretrain:
   # iteration-250 state with sensed-only labels and an empty label buffer. The branch's records:
   # experiments/campaign/crowdsteer-cpu-campaign/branches/privileged-labels-250-300/.
   teacher_sensed_only: true
-  # true from iteration 1600 of the second start (was false): the seen walkers extrapolated at
-  # their current velocity instead of the crowd model's forecast of their routes, a forecast no
-  # sensor shows (11 of the labeller's 27 of 36 walker validation episodes rest on it; 16 of 36
-  # with constant velocity). The label buffer restarted empty at 1600. docs/experiments.md,
-  # 2026-12-18.
-  teacher_constant_velocity: true
+  # Tried and dropped: labels from the constant-velocity labeller (true) for iterations
+  # 1600-1700 of the second start, the seen walkers extrapolated at their current velocity
+  # instead of the crowd model's forecast of their routes. The walker validation categories fell
+  # from 23 to 22 and 12 of 72 (1650, 1700) and the label loss was no lower; the run went back
+  # to the committed iteration-1600 state with its label buffer. The branch's records:
+  # experiments/campaign/crowdsteer-cpu-campaign/branches/constant-velocity-labels-1600-1700/.
+  teacher_constant_velocity: false
   teacher_turn_change_weight: 0.05
   # 1.0 from iteration 950 of the second start (was 0.0): a keep-right cost per walker passed
   # on the left. Students turn the other way from their labels on 18-35% of val-narrow turning
