@@ -116,7 +116,7 @@ def test_a_label_buffer_takes_a_key_that_comes_in_late_and_marks_rows_without_it
             obs["privileged"] = -a[:, None].repeat(1, 3)
         return obs, torch.stack([a, -a], dim=1)
 
-    buf = LabelBuffer.from_state(LabelBuffer(6).state(), 6)
+    buf = LabelBuffer(6)
     buf.add(*labels(0, 2, extra=False))  # a buffer saved before the key was kept
     buf = LabelBuffer.from_state(buf.state(), 6)
     buf.add(*labels(2, 2, extra=True))

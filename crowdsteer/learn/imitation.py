@@ -117,6 +117,11 @@ def behaviour_cloning(
     return losses
 
 
+def _unknown(dtype: torch.dtype) -> float:
+    """What a label buffer's row holds for a key its sample lacked: NaN, or 0 for integers."""
+    return float("nan") if dtype.is_floating_point else 0
+
+
 class LabelBuffer:
     """The last ``capacity`` teacher-labelled samples of PPO's rollouts (DAgger's aggregate,
     bounded): imitation minibatches are drawn from it, so each label is fitted over many
@@ -140,7 +145,7 @@ class LabelBuffer:
         for k, v in obs.items():
             if k in self.obs:
                 continue
-            fill = float("nan") if v.dtype.is_floating_point and self.count else 0
+            fill = _unknown(v.dtype) if self.count else 0
             t = torch.full((self.capacity, *v.shape[1:]), fill, dtype=v.dtype)
             self.obs[k] = t.contiguous(memory_format=torch.channels_last) if t.dim() == 4 else t
 
@@ -161,7 +166,7 @@ class LabelBuffer:
             if k in obs:
                 ring[idx] = obs[k].to(ring.dtype)
             else:  # a key these samples lack (the critic changed kind): unknown in their rows
-                ring[idx] = float("nan") if ring.dtype.is_floating_point else 0
+                ring[idx] = _unknown(ring.dtype)
         self.actions[idx] = actions.to(self.actions.dtype)
         self.pos = int((self.pos + n) % self.capacity)
         self.count = min(self.capacity, self.count + n)

@@ -165,11 +165,12 @@ def main() -> None:
 
     scale = torch.tensor([net.get("v_max", 1.0), net.get("w_max", 0.4)], dtype=torch.float32)
     for name in [f for f in args.fits.split(",") if f]:
-        if name.startswith("privileged"):
+        if name in ("privileged", "privileged-no-velocity"):
             m = PrivilegedActor(zero_velocity=name == "privileged-no-velocity")
             params = list(m.parameters())
         elif name in ("sensor", "sensor-finetune"):
-            m = sensor(data.get("model_average", data["model"]) if name.endswith("e") else None)
+            start = data.get("model_average", data["model"]) if name == "sensor-finetune" else None
+            m = sensor(start)
             params = [*m.actor.parameters(), *m.mean_head.parameters()]
         else:
             raise SystemExit(f"--fits: unknown fit '{name}'")

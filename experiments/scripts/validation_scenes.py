@@ -71,13 +71,13 @@ def main() -> None:
     print()
     for cat in sorted(by_cat):
         print(f"goals {cat}".ljust(18) + "".join(f"{totals[i][cat]:>10}" for i in args.iterations))
-    for name, cats in (("walker", WALKER), ("walker-free", None)):
-        row = [sum(v for c, v in totals[i].items() if (c in WALKER) == (cats is not None))
+    for name, walker in (("walker", True), ("walker-free", False)):
+        row = [sum(v for c, v in totals[i].items() if (c in WALKER) == walker)
                for i in args.iterations]  # fmt: skip
         print(f"goals {name}".ljust(18) + "".join(f"{v:>10}" for v in row))
     first, last = points[args.iterations[0]], points[args.iterations[-1]]
-    changed = [(s, first.get(s, "").count("g"), last.get(s, "").count("g")) for s in scenes
-               if first.get(s, "").count("g") != last.get(s, "").count("g")]  # fmt: skip
+    goals = [(s, first.get(s, "").count("g"), last.get(s, "").count("g")) for s in scenes]
+    changed = [(s, a, b) for s, a, b in goals if a != b]
     print(f"\n{len(changed)} scenes changed from {args.iterations[0]} to {args.iterations[-1]}:")
     for s, a, b in changed:
         print(f"  {s}: {a} -> {b}")
