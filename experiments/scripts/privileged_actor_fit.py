@@ -3,7 +3,7 @@ buffer with the sensor actor and with an actor that reads the simulator's state 
 
     python experiments/scripts/privileged_actor_fit.py [--labels PATH] [--run DIR] [--checkpoint F]
         [--steps 3000] [--holdout 6000] [--lr 3e-4] [--fits privileged,sensor,sensor-finetune]
-        [--near 2.0]
+        [--near 2.0] [--save DIR]
 
 Reads a label buffer (``checkpoints/labels.pt`` of a run, or ``--labels``: observations the
 policy visited, the labeller's commands there, and the privileged vector of the asymmetric critic,
@@ -24,8 +24,9 @@ It prints, on the held-out labels (all, and those with a walker within ``--near`
 Huber loss, the mean |dv| and |dw| in units of v_max and w_max, and the share of full-turn labels
 whose sign the fit shares (reversals of the current turn separately). A low privileged loss
 beside a high sensor one says the walkers' states are not extracted from the sensors; equal
-losses say the labels themselves are what cannot be fitted. One thread; a diagnosis tool, it
-never selects a model.
+losses say the labels themselves are what cannot be fitted. ``--save DIR`` writes each privileged
+fit as ``DIR/NAME.pt`` for ``privileged_closed_loop.py``, which drives validation episodes with
+it. One thread; a diagnosis tool, it never selects a model.
 """
 
 from __future__ import annotations
@@ -131,6 +132,7 @@ def main() -> None:
     p.add_argument("--lr", type=float, default=3e-4)
     p.add_argument("--near", type=float, default=2.0, help="m: held-out labels near a walker")
     p.add_argument("--fits", default="privileged,sensor,sensor-finetune")
+    p.add_argument("--save", help="folder for the privileged fits (NAME.pt)")
     args = p.parse_args()
     torch.set_num_threads(1)
     ckpt = Path(args.run) / "checkpoints"
@@ -178,6 +180,11 @@ def main() -> None:
             print(f"{name} before fitting: {describe(m, obs, act, tests, scale)}", flush=True)
         print(name, flush=True)
         fit(m, params, obs, act, train_idx, tests, scale, args.steps, args.lr)
+        if args.save and isinstance(m, PrivilegedActor):
+            Path(args.save).mkdir(parents=True, exist_ok=True)
+            torch.save({"state_dict": m.state_dict(), "zero_velocity": m.zero_velocity,
+                        "scale": scale, "labels": len(train_idx), "steps": args.steps},
+                       Path(args.save) / f"{name}.pt")  # fmt: skip
 
 
 if __name__ == "__main__":
