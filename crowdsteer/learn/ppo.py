@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from crowdsteer.learn.auxiliary import walker_state_loss
 from crowdsteer.learn.observation import DEPTH_LEVELS
 
 
@@ -73,6 +74,11 @@ class PPOConfig:
     # it (keyframes, Wen et al. 2021). A student fitted uniformly learns to copy its velocity
     # input: most turn labels continue the current turn, and the rare reversals are outvoted.
     label_keyframe_weight: float = 0.0
+    # > 0: with a label buffer that keeps the privileged vector, the actor's features also feed
+    # a linear head that predicts the nearby agents' true states there (positions, velocities,
+    # presence; walker_state_loss), weighted by this. The actor's own observation is unchanged:
+    # the head only shapes what its sensor branches extract, and is not part of the policy.
+    aux_walker_coef: float = 0.0
     # "sensors" (the paper: the critic has the actor's architecture on the same observation) or
     # "privileged" (asymmetric actor-critic: an MLP critic on the simulator's state of the goal,
     # the nearby walkers and robots and a pooled scan, crowdsteer/learn/privileged.py).
@@ -260,22 +266,25 @@ def turn_agreement(
     return {k: (int((agree & m).sum()), int(m.sum())) for k, m in kinds.items()}
 
 
-def _bc_terms(model, obs, actions, space, keyframe_weight) -> tuple[torch.Tensor, torch.Tensor]:
+def _bc_terms(
+    model, obs, actions, space, keyframe_weight, features: torch.Tensor | None = None
+) -> tuple[torch.Tensor, torch.Tensor]:
     """:func:`bc_loss` and the policy mean's w (N,) in units of w_max (detached), which it
-    computes anyway."""
-    x = obs_to_float(obs)
+    computes anyway. ``features``: the actor body's output on ``obs``, if already computed."""
+    raw = model.pre_squash(obs_to_float(obs)) if features is None else model.mean_head(features)
     if space == "presquash":
         target = presquash_targets(actions, model.action_scale)
-        raw = model.pre_squash(x)
         per = torch.nn.functional.smooth_l1_loss(raw, target, reduction="none")
         pred_w = torch.tanh(raw[:, 1].detach())
     else:
-        mean = model.mean(x)
+        squashed = torch.stack([torch.sigmoid(raw[:, 0]), torch.tanh(raw[:, 1])], dim=-1)
+        mean = squashed * model.action_scale
         per = ((mean - actions) / model.action_scale) ** 2
         pred_w = mean[:, 1].detach() / model.action_scale[1]
     if keyframe_weight <= 0.0:
         return per.mean(), pred_w
-    wgt = keyframe_weights(actions, x["velocity"], model.action_scale, keyframe_weight)
+    velocity = obs["velocity"].float()
+    wgt = keyframe_weights(actions, velocity, model.action_scale, keyframe_weight)
     return (wgt * per.mean(dim=-1)).sum() / wgt.sum(), pred_w
 
 
@@ -313,6 +322,7 @@ def ppo_update(
     bc_weight: float = 0.0,
     label_weight: float = 0.0,
     label_buffer: tuple[dict[str, torch.Tensor], torch.Tensor] | None = None,
+    aux: tuple[torch.nn.Module, torch.Tensor] | None = None,
 ) -> tuple[dict[str, float], float]:
     """``cfg.epochs`` passes of minibatch SGD; returns (statistics, new beta).
 
@@ -323,7 +333,10 @@ def ppo_update(
     ``bc_weight`` x :func:`bc_loss` on a random demonstration minibatch to every actor step;
     ``label_weight`` > 0 adds ``label_weight`` x :func:`bc_loss` on the minibatch's samples that
     carry an online expert label (``batch.expert``), or, with ``label_buffer`` (observations,
-    labels), on a random minibatch of the buffer.
+    labels), on a random minibatch of the buffer. ``aux`` (head, targets (N, AUX_DIM) per
+    buffer row, NaN where unknown) with ``cfg.aux_walker_coef`` > 0 adds that weight x
+    :func:`~crowdsteer.learn.auxiliary.walker_state_loss` of the head on the actor's features of
+    the same buffer minibatch (the head's parameters must be in ``optimizer``).
     """
     n = len(batch)
     adv = batch.advantages
@@ -334,6 +347,9 @@ def ppo_update(
         std_old = model.std().detach()
     stats = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "kl": 0.0, "clip_frac": 0.0,
              "bc_loss": 0.0, "label_loss": 0.0, "labelled_frac": 0.0}  # fmt: skip
+    use_aux = aux is not None and cfg.aux_walker_coef > 0.0 and label_buffer is not None
+    if use_aux:
+        stats["aux_loss"] = 0.0
     use_bc = train_actor and demos is not None and bc_weight > 0.0
     labelled = None
     if train_actor and label_weight > 0.0 and batch.expert is not None:
@@ -373,8 +389,14 @@ def ppo_update(
                 b_obs, b_act = label_buffer
                 j = torch.randint(len(b_act), (len(idx),), generator=generator)
                 l_obs = take_obs(b_obs, j)
+                feats = None
+                if use_aux:  # one pass of the actor body serves both terms
+                    feats = model.actor(obs_to_float(l_obs))
+                    al = walker_state_loss(aux[0](feats), aux[1][j])
+                    loss = loss + cfg.aux_walker_coef * al
+                    stats["aux_loss"] += al.item()
                 lb, pred_w = _bc_terms(
-                    model, l_obs, b_act[j], cfg.bc_space, cfg.label_keyframe_weight
+                    model, l_obs, b_act[j], cfg.bc_space, cfg.label_keyframe_weight, feats
                 )
                 loss = loss + label_weight * lb
                 stats["label_loss"] += lb.item()
@@ -394,6 +416,8 @@ def ppo_update(
             # Clipped separately: the value gradients must not shrink the policy's.
             torch.nn.utils.clip_grad_norm_(model.actor_parameters(), cfg.max_grad_norm)
             torch.nn.utils.clip_grad_norm_(model.critic_parameters(), cfg.max_grad_norm)
+            if use_aux:
+                torch.nn.utils.clip_grad_norm_(aux[0].parameters(), cfg.max_grad_norm)
             optimizer.step()
             stats["policy_loss"] += pol.item()
             stats["value_loss"] += vloss.item()

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import torch
 
+from crowdsteer.learn.auxiliary import WalkerStateHead, walker_state_targets
 from crowdsteer.learn.averaging import update_average
 from crowdsteer.learn.checkpoint import (
     CheckpointError,
@@ -79,6 +80,10 @@ class Trainer(PretrainMixin, ValidationMixin):
             privileged_dim=self.net_info["privileged_dim"],
         )
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=cfg.ppo.lr)
+        # not part of the policy: its parameters are the optimizer's second group
+        self.aux_head = (
+            WalkerStateHead(self.model.spec.fusion) if cfg.ppo.aux_walker_coef > 0 else None
+        )
         self.beta = cfg.ppo.beta_init
         self.counters = {"stage": 0, "stage_iteration": 0, "iteration": 0, "env_steps": 0}
         self.history: list[dict] = []
@@ -94,6 +99,8 @@ class Trainer(PretrainMixin, ValidationMixin):
         self.labels = LabelBuffer(cfg.ppo.label_buffer) if cfg.ppo.label_buffer else None
         if resume:
             self._resume()
+        if self.aux_head is not None and len(self.optimizer.param_groups) == 1:
+            self.optimizer.add_param_group({"params": list(self.aux_head.parameters())})
         elif cfg.init_checkpoint:
             init = load_policy(cfg.init_checkpoint, cfg.method)
             if init.privileged_dim == self.model.privileged_dim:
@@ -126,6 +133,7 @@ class Trainer(PretrainMixin, ValidationMixin):
             "validation": self.validation,
             "config_changes": self.config_changes,
             "model_average": self.average,
+            "aux_head": None if self.aux_head is None else self.aux_head.state_dict(),
         }
 
     def _resume(self) -> None:
@@ -145,7 +153,7 @@ class Trainer(PretrainMixin, ValidationMixin):
                 self._load_actor(data["model"])
             else:
                 self.model.load_state_dict(data["model"])
-                self.optimizer.load_state_dict(data["optimizer"])
+                self._load_optimizer(data)
                 # The stored state carries the lr it was saved with; a resumed config's ppo.lr
                 # (a recipe change between pieces) has to win over it.
                 for group in self.optimizer.param_groups:
@@ -185,6 +193,21 @@ class Trainer(PretrainMixin, ValidationMixin):
             d = load_tensors(self.demos_path)
             self.demos = (d["obs"], d["actions"])
 
+    def _load_optimizer(self, data: dict) -> None:
+        """The stored optimizer state, with the auxiliary head's group (the second) as the
+        config now asks: kept, dropped, or added fresh after loading."""
+        state = data["optimizer"]
+        stored_aux = len(state["param_groups"]) > 1
+        if stored_aux and self.aux_head is None:  # the config turned the head off
+            ids = set(state["param_groups"][1]["params"])
+            state = {"state": {k: v for k, v in state["state"].items() if k not in ids},
+                     "param_groups": state["param_groups"][:1]}  # fmt: skip
+        elif stored_aux:
+            self.optimizer.add_param_group({"params": list(self.aux_head.parameters())})
+            if data.get("aux_head") is not None:
+                self.aux_head.load_state_dict(data["aux_head"])
+        self.optimizer.load_state_dict(state)
+
     def save(self, stage_end: str | None = None) -> None:
         if self.labels is not None:  # first, so that latest.pt never runs ahead of it
             save_checkpoint(self.labels_path, self.labels.state())
@@ -220,7 +243,7 @@ class Trainer(PretrainMixin, ValidationMixin):
         use_bc = self.demos is not None and not critic_only
         bc_weight = cfg.ppo.bc_coef * cfg.ppo.bc_decay**it if use_bc else 0.0
         label_weight = cfg.ppo.label_coef * cfg.ppo.label_decay**it if cfg.ppo.label_every else 0.0
-        buffer = None
+        buffer = aux = None
         if self.labels is not None and batch.expert is not None:
             lab = torch.isfinite(batch.expert).all(dim=1)
             # kept with a privileged critic's key too (for diagnosis: what a student that knew
@@ -230,11 +253,13 @@ class Trainer(PretrainMixin, ValidationMixin):
             )
             b_obs, b_act = self.labels.view()
             buffer = ({k: b_obs[k] for k in self.model.input_keys}, b_act)
+            if self.aux_head is not None and "privileged" in b_obs:
+                aux = (self.aux_head, walker_state_targets(b_obs["privileged"]))
         self.model.train()
         stats, self.beta = ppo_update(
             self.model, self.optimizer, batch, cfg.ppo, self.beta, gen,
             train_actor=not critic_only, demos=self.demos, bc_weight=bc_weight,
-            label_weight=label_weight, label_buffer=buffer,
+            label_weight=label_weight, label_buffer=buffer, aux=aux,
         )  # fmt: skip
         stats["label_buffer"] = float(len(self.labels)) if self.labels is not None else 0.0
         if cfg.validation.average:

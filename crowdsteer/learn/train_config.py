@@ -286,6 +286,13 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     if ppo.label_near_walker_m and not ppo.label_every:
         raise ConfigError(src, "ppo.label_near_walker_m", "adds labels to the online ones: set "
                           "ppo.label_every too")  # fmt: skip
+    if not 0.0 <= ppo.aux_walker_coef <= 100.0:
+        raise ConfigError(src, "ppo.aux_walker_coef",
+                          f"must be in [0, 100], got {ppo.aux_walker_coef}")  # fmt: skip
+    if ppo.aux_walker_coef and (ppo.critic != "privileged" or not ppo.label_buffer):
+        raise ConfigError(src, "ppo.aux_walker_coef", "its targets are the privileged vectors "
+                          "a label buffer keeps: set ppo.critic: privileged and "
+                          "ppo.label_buffer")  # fmt: skip
     if ppo.bc_space not in BC_SPACES:
         raise ConfigError(src, "ppo.bc_space", f"must be one of {BC_SPACES}, got {ppo.bc_space!r}")
     if ppo.label_every and pre.expert != "teacher":
