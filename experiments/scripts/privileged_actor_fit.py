@@ -3,7 +3,7 @@ buffer with the sensor actor and with an actor that reads the simulator's state 
 
     python experiments/scripts/privileged_actor_fit.py [--labels PATH] [--run DIR] [--checkpoint F]
         [--steps 3000] [--holdout 6000] [--lr 3e-4] [--fits privileged,sensor,sensor-finetune]
-        [--near 2.0] [--save DIR]
+        [--near 2.0] [--save DIR] [--aux 1.0]
 
 Reads a label buffer (``checkpoints/labels.pt`` of a run, or ``--labels``: observations the
 policy visited, the labeller's commands there, and the privileged vector of the asymmetric critic,
@@ -18,7 +18,11 @@ recipe (Huber in pre-squash space as the campaign fits its labels, Adam, minibat
 - ``sensor``: the campaign's actor (the paper's observation) from fresh weights;
 - ``sensor-finetune``: the same from the moving average of ``--checkpoint`` (the run's
   ``checkpoints/latest.pt``);
-- ``privileged-no-velocity``: the MLP with the robot's own velocity zeroed (does it copy it?).
+- ``privileged-no-velocity``: the MLP with the robot's own velocity zeroed (does it copy it?);
+- ``sensor-aux``: the sensor actor from fresh weights with the campaign's auxiliary head
+  (``ppo.aux_walker_coef``, weight ``--aux``): its features also regress the agents' true
+  states (``crowdsteer/learn/auxiliary.py``). Does being told where the walkers are, while
+  learning, let the sensor actor fit its labels as the privileged MLP does?
 
 It prints, on the held-out labels (all, and those with a walker within ``--near`` m), the
 Huber loss, the mean |dv| and |dw| in units of v_max and w_max, and the share of full-turn labels
@@ -38,6 +42,7 @@ from pathlib import Path
 import torch
 from torch import nn
 
+from crowdsteer.learn.auxiliary import WalkerStateHead, walker_state_loss, walker_state_targets
 from crowdsteer.learn.checkpoint import load_checkpoint, load_tensors
 from crowdsteer.learn.networks import make_network
 from crowdsteer.learn.ppo import (
@@ -103,18 +108,32 @@ def describe(model, obs, act, test_sets: dict[str, torch.Tensor], scale) -> str:
     )
 
 
-def fit(model, params, obs, act, train_idx, test_sets, scale, steps: int, lr: float) -> None:
+def fit(model, params, obs, act, train_idx, test_sets, scale, steps: int, lr: float,
+        aux: tuple[nn.Module, float] | None = None) -> None:  # fmt: skip
+    """Adam on the Huber loss of the labels; ``aux`` (head, weight): plus the weighted
+    walker-state loss of the head on the sensor actor's features."""
     torch.manual_seed(0)
-    opt = torch.optim.Adam(params, lr=lr)
+    opt = torch.optim.Adam(params + (list(aux[0].parameters()) if aux else []), lr=lr)
     g = torch.Generator().manual_seed(1)
     t0 = time.time()
     for s in range(steps):
         j = train_idx[torch.randint(len(train_idx), (256,), generator=g)]
-        raw = model.pre_squash(obs_to_float(take_obs(obs, j)))
-        loss = nn.functional.smooth_l1_loss(raw, presquash_targets(act[j], scale))
+        x = obs_to_float(take_obs(obs, j))
+        if aux is None:
+            raw = model.pre_squash(x)
+            extra = 0.0
+        else:
+            feats = model.actor(x)
+            raw = model.mean_head(feats)
+            extra = aux[1] * walker_state_loss(
+                aux[0](feats), walker_state_targets(obs["privileged"][j])
+            )
+        loss = nn.functional.smooth_l1_loss(raw, presquash_targets(act[j], scale)) + extra
         opt.zero_grad()
         loss.backward()
         torch.nn.utils.clip_grad_norm_(params, 0.5)
+        if aux is not None:
+            torch.nn.utils.clip_grad_norm_(aux[0].parameters(), 0.5)
         opt.step()
         if (s + 1) % max(steps // 3, 1) == 0:
             line = describe(model, obs, act, test_sets, scale)
@@ -133,6 +152,7 @@ def main() -> None:
     p.add_argument("--near", type=float, default=2.0, help="m: held-out labels near a walker")
     p.add_argument("--fits", default="privileged,sensor,sensor-finetune")
     p.add_argument("--save", help="folder for the privileged fits (NAME.pt)")
+    p.add_argument("--aux", type=float, default=1.0, help="weight of sensor-aux's walker loss")
     args = p.parse_args()
     torch.set_num_threads(1)
     ckpt = Path(args.run) / "checkpoints"
@@ -167,19 +187,23 @@ def main() -> None:
 
     scale = torch.tensor([net.get("v_max", 1.0), net.get("w_max", 0.4)], dtype=torch.float32)
     for name in [f for f in args.fits.split(",") if f]:
+        aux = None
+        torch.manual_seed(0)  # every fit from the same fresh weights of its kind
         if name in ("privileged", "privileged-no-velocity"):
             m = PrivilegedActor(zero_velocity=name == "privileged-no-velocity")
             params = list(m.parameters())
-        elif name in ("sensor", "sensor-finetune"):
+        elif name in ("sensor", "sensor-finetune", "sensor-aux"):
             start = data.get("model_average", data["model"]) if name == "sensor-finetune" else None
             m = sensor(start)
             params = [*m.actor.parameters(), *m.mean_head.parameters()]
+            if name == "sensor-aux":
+                aux = (WalkerStateHead(m.spec.fusion), args.aux)
         else:
             raise SystemExit(f"--fits: unknown fit '{name}'")
         if name == "sensor-finetune":
             print(f"{name} before fitting: {describe(m, obs, act, tests, scale)}", flush=True)
         print(name, flush=True)
-        fit(m, params, obs, act, train_idx, tests, scale, args.steps, args.lr)
+        fit(m, params, obs, act, train_idx, tests, scale, args.steps, args.lr, aux)
         if args.save and isinstance(m, PrivilegedActor):
             Path(args.save).mkdir(parents=True, exist_ok=True)
             torch.save({"state_dict": m.state_dict(), "zero_velocity": m.zero_velocity,
