@@ -30,7 +30,8 @@ whose sign the fit shares (reversals of the current turn separately). A low priv
 beside a high sensor one says the walkers' states are not extracted from the sensors; equal
 losses say the labels themselves are what cannot be fitted. ``--save DIR`` writes each privileged
 fit as ``DIR/NAME.pt`` for ``privileged_closed_loop.py``, which drives validation episodes with
-it. One thread; a diagnosis tool, it never selects a model.
+it, and each sensor fit as a policy checkpoint (``crowdsteer evaluate --methods policy:FILE``).
+One thread; a diagnosis tool, it never selects a model.
 """
 
 from __future__ import annotations
@@ -43,7 +44,7 @@ import torch
 from torch import nn
 
 from crowdsteer.learn.auxiliary import WalkerStateHead, walker_state_loss, walker_state_targets
-from crowdsteer.learn.checkpoint import load_checkpoint, load_tensors
+from crowdsteer.learn.checkpoint import load_checkpoint, load_tensors, save_checkpoint
 from crowdsteer.learn.networks import make_network
 from crowdsteer.learn.ppo import (
     channels_last_obs,
@@ -204,11 +205,17 @@ def main() -> None:
             print(f"{name} before fitting: {describe(m, obs, act, tests, scale)}", flush=True)
         print(name, flush=True)
         fit(m, params, obs, act, train_idx, tests, scale, args.steps, args.lr, aux)
-        if args.save and isinstance(m, PrivilegedActor):
+        if args.save:
             Path(args.save).mkdir(parents=True, exist_ok=True)
-            torch.save({"state_dict": m.state_dict(), "zero_velocity": m.zero_velocity,
-                        "scale": scale, "labels": len(train_idx), "steps": args.steps},
-                       Path(args.save) / f"{name}.pt")  # fmt: skip
+            out = Path(args.save) / f"{name}.pt"
+            if isinstance(m, PrivilegedActor):
+                torch.save({"state_dict": m.state_dict(), "zero_velocity": m.zero_velocity,
+                            "scale": scale, "labels": len(train_idx), "steps": args.steps},
+                           out)  # fmt: skip
+            else:  # a policy checkpoint: crowdsteer evaluate --methods policy:OUT
+                m.eval()
+                save_checkpoint(out, {"method": data["method"], "net": net,
+                                      "model": m.state_dict()})  # fmt: skip
 
 
 if __name__ == "__main__":
