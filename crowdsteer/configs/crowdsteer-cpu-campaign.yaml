@@ -145,6 +145,13 @@ ppo:
   # labels and turns the other way on 21-57% of its turns. This tests whether the reward term
   # (progress pays for speed) is what pulls it off its labels. docs/experiments.md, 2026-12-18.
   advantage_coef: 0.0
+  # 0.5 from iteration 1660 of the second start (was 0.0, off): a linear head on the actor's
+  # features regresses the nearby agents' true states, which the label buffer keeps with each
+  # label, so that the sensor branches are trained to carry them (the head never acts). A bet
+  # against the offline reading (the head fitted the labels worse; a student that knows the
+  # walkers' states fits them hardly better), judged by the rule in docs/experiments.md,
+  # 2026-12-18.
+  aux_walker_coef: 0.5
   critic: privileged
 # From iteration 300 r_c fires 0.2 m from walls and boxes (2.3 cm of clearance for a Turtlebot)
 # and keeps the paper's 0.3 m for walkers and other robots: the paper's 0.3 m leaves a centred
