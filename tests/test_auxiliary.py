@@ -112,3 +112,23 @@ def test_the_head_needs_the_privileged_vectors_of_a_label_buffer(tmp_path):
         cfg.write_text(f"method: lidar\nppo: {ppo}\n" + stages)
         with pytest.raises(ConfigError, match=match):
             load_train_config(cfg)
+
+
+def test_a_resumed_run_that_started_from_an_init_checkpoint_keeps_its_own_weights(tmp_path):
+    """The head's optimizer group is added after either start, the resume or the init
+    checkpoint: a resume must not load the init checkpoint over the weights it resumed."""
+    import dataclasses
+
+    from crowdsteer.learn.train import Trainer
+
+    Trainer(_cfg(0.0), tmp_path / "init", quiet=True).run(stop_after=1)
+    init = str(tmp_path / "init" / "checkpoints" / "latest.pt")
+    for aux in (0.0, 1.0):
+        cfg = dataclasses.replace(_cfg(aux), init_checkpoint=init)
+        out = tmp_path / f"run{aux:g}"
+        Trainer(cfg, out, quiet=True).run(stop_after=1)
+        saved = torch.load(out / "checkpoints" / "latest.pt", weights_only=False)["model"]
+        resumed = Trainer(cfg, out, resume=True, quiet=True)
+        for k, v in saved.items():
+            assert torch.equal(v, resumed.model.state_dict()[k]), (aux, k)
+        assert len(resumed.optimizer.param_groups) == (2 if aux else 1)

@@ -128,8 +128,9 @@ class CrowdCore:
         """(N, 4) x, y, vx, vy in W of the walkers present now."""
         if self._agents is None:
             return np.zeros((0, 4))
-        a = self._agents.Eval(self.ctx).reshape(-1, 5)
-        return a[a[:, 4] > 0.5, :4]
+        from crowdsteer.learn.privileged import present_agents
+
+        return present_agents(self._agents.Eval(self.ctx))
 
     def walker_distances(self) -> np.ndarray:
         """(R,) distance (m) from each robot's centre to the nearest present walker's centre;
@@ -141,17 +142,13 @@ class CrowdCore:
         return np.hypot(rel[..., 0], rel[..., 1]).min(axis=1)
 
     def _add_privileged(self, obs, states, targets, ranges) -> None:
-        from crowdsteer.learn.privileged import privileged_features
+        from crowdsteer.learn.privileged import privileged_vectors
 
-        walkers = self._walkers()
-        vel = states[:, 3:4] * np.column_stack([np.cos(states[:, 2]), np.sin(states[:, 2])])
-        robots = np.column_stack([states[:, :2], vel])
-        lim, max_r = self.limits, self.spec.lidar_max_range_m
-        for i in range(self.num_robots):
-            others = np.vstack([walkers, np.delete(robots, i, axis=0)])
-            obs[i]["privileged"] = privileged_features(
-                states[i], targets[i], ranges[i], others, lim.v_max, lim.w_max, max_r
-            )
+        lim = self.limits
+        vectors = privileged_vectors(states, targets, ranges, self._walkers(), lim.v_max,
+                                     lim.w_max, self.spec.lidar_max_range_m)  # fmt: skip
+        for o, v in zip(obs, vectors, strict=True):
+            o["privileged"] = v
 
     # -- episode API --------------------------------------------------------------------------
     def reset(self, seed: int) -> list[dict[str, np.ndarray]]:

@@ -60,6 +60,12 @@ SPECS: dict[str, NetSpec] = {
 }
 
 
+def squash(raw: torch.Tensor, scale: torch.Tensor | float = 1.0) -> torch.Tensor:
+    """The mean head's output (B, 2) -> (v, w) in units of ``scale`` (v_max, w_max):
+    ``sigmoid`` for v, ``tanh`` for w (the paper's output layer)."""
+    return torch.stack([torch.sigmoid(raw[:, 0]), torch.tanh(raw[:, 1])], dim=-1) * scale
+
+
 def _conv_out(size: int, k: int, s: int) -> int:
     return (size - k) // s + 1
 
@@ -151,9 +157,7 @@ class ActorCritic(nn.Module):
 
     def mean(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """Action mean (B, 2) in command units (m/s, rad/s)."""
-        raw = self.pre_squash(obs)
-        mean = torch.stack([torch.sigmoid(raw[:, 0]), torch.tanh(raw[:, 1])], dim=-1)
-        return mean * self.action_scale
+        return squash(self.pre_squash(obs), self.action_scale)
 
     def value(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         x = obs["privileged"] if self.privileged_dim else obs

@@ -18,6 +18,7 @@ import numpy as np
 import torch
 
 from crowdsteer.learn.auxiliary import walker_state_loss
+from crowdsteer.learn.networks import squash
 from crowdsteer.learn.observation import DEPTH_LEVELS
 
 
@@ -277,8 +278,7 @@ def _bc_terms(
         per = torch.nn.functional.smooth_l1_loss(raw, target, reduction="none")
         pred_w = torch.tanh(raw[:, 1].detach())
     else:
-        squashed = torch.stack([torch.sigmoid(raw[:, 0]), torch.tanh(raw[:, 1])], dim=-1)
-        mean = squashed * model.action_scale
+        mean = squash(raw, model.action_scale)
         per = ((mean - actions) / model.action_scale) ** 2
         pred_w = mean[:, 1].detach() / model.action_scale[1]
     if keyframe_weight <= 0.0:

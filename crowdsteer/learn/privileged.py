@@ -57,3 +57,32 @@ def privileged_features(
         agents[: len(near), 4] = 1.0
     out = np.concatenate([goal, vel, lidar, agents.ravel()])
     return np.clip(np.nan_to_num(out), -10.0, 10.0).astype(np.float32)
+
+
+def present_agents(agents: np.ndarray) -> np.ndarray:
+    """The crowd's ``agents`` port value (N x (x, y, vx, vy, present) in W, flat) -> (n, 4)
+    x, y, vx, vy of the agents present."""
+    a = np.asarray(agents).reshape(-1, 5)
+    return a[a[:, 4] > 0.5, :4]
+
+
+def privileged_vectors(
+    states: np.ndarray, targets: np.ndarray, ranges: list[np.ndarray], walkers: np.ndarray,
+    v_max: float, w_max: float, max_range_m: float,
+) -> list[np.ndarray]:  # fmt: skip
+    """One :func:`privileged_features` vector per robot of ``states`` (R, 5) in W: its others
+    are the ``walkers`` (n, 4) and every other robot, moving at its v along its heading."""
+    vel = states[:, 3:4] * np.column_stack([np.cos(states[:, 2]), np.sin(states[:, 2])])
+    robots = np.column_stack([states[:, :2], vel])
+    return [
+        privileged_features(
+            states[i],
+            targets[i],
+            ranges[i],
+            np.vstack([walkers, np.delete(robots, i, axis=0)]),
+            v_max,
+            w_max,
+            max_range_m,
+        )  # fmt: skip
+        for i in range(len(states))
+    ]

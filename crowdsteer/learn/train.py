@@ -99,14 +99,14 @@ class Trainer(PretrainMixin, ValidationMixin):
         self.labels = LabelBuffer(cfg.ppo.label_buffer) if cfg.ppo.label_buffer else None
         if resume:
             self._resume()
-        if self.aux_head is not None and len(self.optimizer.param_groups) == 1:
-            self.optimizer.add_param_group({"params": list(self.aux_head.parameters())})
         elif cfg.init_checkpoint:
             init = load_policy(cfg.init_checkpoint, cfg.method)
             if init.privileged_dim == self.model.privileged_dim:
                 self.model.load_state_dict(init.state_dict())
             else:  # another kind of critic: the actor is taken, the critic starts fresh
                 self._load_actor(init.state_dict())
+        if self.aux_head is not None and len(self.optimizer.param_groups) == 1:
+            self.optimizer.add_param_group({"params": list(self.aux_head.parameters())})
 
     def _load_actor(self, state: dict) -> None:
         """Load every weight of ``state`` but the critic's (which is another kind of critic)."""

@@ -43,9 +43,14 @@ from pathlib import Path
 import torch
 from torch import nn
 
-from crowdsteer.learn.auxiliary import WalkerStateHead, walker_state_loss, walker_state_targets
+from crowdsteer.learn.auxiliary import (
+    AGENT0,
+    WalkerStateHead,
+    walker_state_loss,
+    walker_state_targets,
+)
 from crowdsteer.learn.checkpoint import load_checkpoint, load_tensors, save_checkpoint
-from crowdsteer.learn.networks import make_network
+from crowdsteer.learn.networks import make_network, squash
 from crowdsteer.learn.ppo import (
     channels_last_obs,
     obs_to_float,
@@ -53,9 +58,7 @@ from crowdsteer.learn.ppo import (
     take_obs,
     turn_agreement,
 )
-from crowdsteer.learn.privileged import AGENTS, BEAMS, PRIVILEGED_DIM
-
-AGENT0 = 4 + BEAMS  # first agent slot of the privileged vector: x/5, y/5, vx/1.5, vy/1.5, flag
+from crowdsteer.learn.privileged import AGENTS, PRIVILEGED_DIM
 
 
 class PrivilegedActor(nn.Module):
@@ -86,7 +89,7 @@ def evaluate(model, obs, act, idx: torch.Tensor, scale: torch.Tensor) -> dict[st
     model.train()
     raw = torch.cat(raws)
     target = presquash_targets(act[idx], scale)
-    mean = torch.stack([torch.sigmoid(raw[:, 0]), torch.tanh(raw[:, 1])], dim=-1)
+    mean = squash(raw)
     err = (mean - act[idx] / scale).abs()
     res = turn_agreement(mean[:, 1], act[idx, 1] / scale[1], obs["velocity"][idx, 1].float())
     out = {

@@ -9,7 +9,7 @@ the crowds its sensor twin fails in?
 ``--model`` is a privileged MLP written by ``privileged_actor_fit.py --save``. Each step it
 gets the asymmetric critic's privileged vector (``crowdsteer/learn/privileged.py``: goal,
 velocity, the lidar min-pooled to 64 sectors, the six nearest agents' true positions and
-velocities), computed from the world's ports as the training environment computes it, and its
+velocities), computed from the world's ports by the training environment's own function, and its
 mean action (sigmoid / tanh of its output, as the sensor actor's) goes to the robot's command
 input. Episodes run through the evaluation's own ``run_episode`` (monitor outcomes, the scene's
 time limit, the same episode seeds as ``crowdsteer evaluate --seed``), in a world built with the
@@ -35,7 +35,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from privileged_actor_fit import PrivilegedActor  # noqa: E402
 
 from crowdsteer.evaluation.episode import run_episode  # noqa: E402
-from crowdsteer.learn.privileged import privileged_features  # noqa: E402
+from crowdsteer.learn.networks import squash  # noqa: E402
+from crowdsteer.learn.privileged import present_agents, privileged_vectors  # noqa: E402
 from crowdsteer.learn.teacher import DiagramCore  # noqa: E402
 from crowdsteer.world.builder import build_world  # noqa: E402
 from crowdsteer.world.scenario import load_scenario  # noqa: E402
@@ -54,27 +55,18 @@ class PrivilegedCommander:
     def reset(self, ctx, episode) -> None:
         self.core.bind(ctx, episode)
 
-    def _walkers(self) -> np.ndarray:
-        if self._agents is None:
-            return np.zeros((0, 4))
-        a = self._agents.Eval(self.core.ctx).reshape(-1, 5)
-        return a[a[:, 4] > 0.5, :4]
-
     def commands(self) -> np.ndarray:
         states, targets, ranges = self.core.raw_readings
-        walkers = self._walkers()
-        vel = states[:, 3:4] * np.column_stack([np.cos(states[:, 2]), np.sin(states[:, 2])])
-        robots = np.column_stack([states[:, :2], vel])
+        walkers = (
+            np.zeros((0, 4)) if self._agents is None
+            else present_agents(self._agents.Eval(self.core.ctx))
+        )  # fmt: skip
         lim = self.core.limits
-        feats = []
-        for i in range(self.core.num_robots):
-            others = np.vstack([walkers, np.delete(robots, i, axis=0)])
-            feats.append(privileged_features(states[i], targets[i], ranges[i], others,
-                                             lim.v_max, lim.w_max, self.max_range))  # fmt: skip
+        feats = privileged_vectors(states, targets, ranges, walkers, lim.v_max, lim.w_max,
+                                   self.max_range)  # fmt: skip
         with torch.no_grad():
             raw = self.model.pre_squash({"privileged": torch.from_numpy(np.stack(feats))})
-        mean = torch.stack([torch.sigmoid(raw[:, 0]), torch.tanh(raw[:, 1])], dim=-1)
-        return (mean * self.scale).numpy().astype(float)
+        return squash(raw, self.scale).numpy().astype(float)
 
 
 def compare_outcomes(folder: Path | None) -> dict[str, str]:
