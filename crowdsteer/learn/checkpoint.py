@@ -18,7 +18,7 @@ from typing import Any
 import torch
 
 from crowdsteer.errors import InputError
-from crowdsteer.learn.networks import ActorCritic, make_network
+from crowdsteer.learn.networks import ActorCritic, make_network, turn_modes_of
 
 FORMAT = 1
 
@@ -124,6 +124,7 @@ def net_kwargs(data: dict) -> dict:
         "v_max": float(net.get("v_max", 1.0)),
         "w_max": float(net.get("w_max", 0.4)),
         "privileged_dim": int(net.get("privileged_dim", 0)),
+        "turn_modes": int(net.get("turn_modes", turn_modes_of(data.get("model", {})))),
     }
 
 

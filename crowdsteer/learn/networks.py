@@ -127,11 +127,15 @@ class ActorCritic(nn.Module):
         w_max: float = 0.4,
         frames: int = 3,
         privileged_dim: int = 0,
+        turn_modes: int = 0,
     ):
         super().__init__()
+        if turn_modes == 1 or turn_modes < 0:
+            raise ValueError(f"turn_modes must be 0 (off) or >= 2, got {turn_modes}")
         self.spec = spec
         self.num_beams, self.depth_shape = num_beams, tuple(depth_shape)
         self.privileged_dim = int(privileged_dim)
+        self.turn_modes = int(turn_modes)
         self.register_buffer("action_scale", torch.tensor([v_max, w_max], dtype=torch.float32))
         self.actor = Body(spec, num_beams, self.depth_shape, frames)
         if self.privileged_dim:  # asymmetric: the critic sees the simulator's state (privileged.py)
@@ -150,10 +154,44 @@ class ActorCritic(nn.Module):
         nn.init.zeros_(self.mean_head.bias)
         nn.init.orthogonal_(self.value_head.weight, 1.0)
         nn.init.zeros_(self.value_head.bias)
+        if self.turn_modes:  # registered last: its parameters follow all others (optimizer)
+            # K candidate turn rates and a logit each (multiple-choice imitation): the mean's w
+            # is the most probable candidate, so where labels go left in some states and right
+            # in like ones the fit keeps both turns instead of averaging them to straight ahead.
+            self.turn_head = nn.Linear(spec.fusion, 2 * self.turn_modes)
+            self.init_turn_modes()
+
+    @torch.no_grad()
+    def init_turn_modes(self, spread: float = 0.25, sharpness: float = 4.0) -> None:
+        """Start the turn candidates from the mean head's w: candidate k is that w (pre-tanh)
+        plus an offset in [-spread, spread], with a logit ``sharpness x offset_k x w``, so the
+        candidate on the side the current w points to is chosen and the policy drives as before
+        (to within ``spread`` before the tanh), while the offsets break the candidates' symmetry."""
+        k = self.turn_modes
+        offsets = torch.linspace(-1.0, 1.0, k) if k > 1 else torch.zeros(1)
+        w_row, w_bias = self.mean_head.weight[1], self.mean_head.bias[1]
+        self.turn_head.weight[:k] = w_row
+        self.turn_head.bias[:k] = w_bias + spread * offsets
+        self.turn_head.weight[k:] = sharpness * offsets[:, None] * w_row
+        self.turn_head.bias[k:] = sharpness * offsets * w_bias
+
+    def raw_heads(
+        self, features: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor | None, torch.Tensor | None]:
+        """Actor features (B, fusion) -> (pre-squash mean (B, 2), the turn candidates' pre-tanh
+        w (B, K) and logits (B, K)); without turn modes the last two are None. With them the
+        mean's w is the candidate of the largest logit."""
+        raw = self.mean_head(features)
+        if not self.turn_modes:
+            return raw, None, None
+        out = self.turn_head(features)
+        modes, logits = out[:, : self.turn_modes], out[:, self.turn_modes :]
+        chosen = modes.gather(1, logits.argmax(dim=1, keepdim=True))
+        return torch.cat([raw[:, :1], chosen], dim=1), modes, logits
 
     def pre_squash(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """The mean head's output (B, 2) before the sigmoid (v) and tanh (w)."""
-        return self.mean_head(self.actor(obs))
+        return self.raw_heads(self.actor(obs))[0]
 
     def mean(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """Action mean (B, 2) in command units (m/s, rad/s)."""
@@ -175,7 +213,8 @@ class ActorCritic(nn.Module):
         return self.mean(obs)
 
     def actor_parameters(self) -> list[nn.Parameter]:
-        return [*self.actor.parameters(), *self.mean_head.parameters(), self.log_std]
+        turn = [*self.turn_head.parameters()] if self.turn_modes else []
+        return [*self.actor.parameters(), *self.mean_head.parameters(), self.log_std, *turn]
 
     def critic_parameters(self) -> list[nn.Parameter]:
         return [*self.critic.parameters(), *self.value_head.parameters()]
@@ -201,6 +240,31 @@ class ActorCritic(nn.Module):
                 "velocity",
             )
         )
+
+
+def turn_modes_of(state: dict[str, torch.Tensor]) -> int:
+    """The number of turn candidates a state dict's weights hold (0: none)."""
+    w = state.get("turn_head.weight")
+    return 0 if w is None else int(w.shape[0]) // 2
+
+
+def load_weights(model: ActorCritic, state: dict[str, torch.Tensor]) -> bool:
+    """``model.load_state_dict(state)``, where weights without a turn head may start a model with
+    one (its candidates then start from the loaded mean head: ``init_turn_modes``). Returns True
+    when the turn head was started so; any other mismatch raises like ``load_state_dict``."""
+    if model.turn_modes and turn_modes_of(state) == 0:
+        missing, unexpected = model.load_state_dict(state, strict=False)
+        stray = [k for k in missing if not k.startswith("turn_head.")]
+        if stray or unexpected:
+            raise RuntimeError(f"weights missing {stray[:3]}, unexpected {unexpected[:3]}")
+        model.init_turn_modes()
+        return True
+    if turn_modes_of(state) != model.turn_modes:
+        raise RuntimeError(
+            f"weights hold {turn_modes_of(state)} turn modes, the network {model.turn_modes}"
+        )
+    model.load_state_dict(state)
+    return False
 
 
 def make_network(method: str, **kwargs) -> ActorCritic:

@@ -80,6 +80,11 @@ class PPOConfig:
     # presence; walker_state_loss), weighted by this. The actor's own observation is unchanged:
     # the head only shapes what its sensor branches extract, and is not part of the policy.
     aux_walker_coef: float = 0.0
+    # >= 2: the actor's w comes from this many candidate turn rates with a logit each, fitted
+    # by multiple-choice imitation (turn_mode_terms: the candidate nearest a label takes it and
+    # the logits learn which one wins), so labels that turn left and right in like states are
+    # not averaged. Weights without the candidates start them from their mean head's w. 0: off.
+    turn_modes: int = 0
     # "sensors" (the paper: the critic has the actor's architecture on the same observation) or
     # "privileged" (asymmetric actor-critic: an MLP critic on the simulator's state of the goal,
     # the nearby walkers and robots and a pooled scan, crowdsteer/learn/privileged.py).
@@ -267,25 +272,61 @@ def turn_agreement(
     return {k: (int((agree & m).sum()), int(m.sum())) for k, m in kinds.items()}
 
 
+TURN_RELAX = 0.05  # weight of the candidates that did not win a label (none stays unfitted)
+
+
+def turn_mode_terms(
+    errors: torch.Tensor, logits: torch.Tensor, relax: float = TURN_RELAX
+) -> torch.Tensor:
+    """Multiple-choice imitation of w: ``errors`` (N, K) of each turn candidate against the
+    label, ``logits`` (N, K). Per sample (N,): the smallest error (the winner takes the label),
+    ``relax`` x the mean error of the others, and the cross-entropy that teaches the logits to
+    pick the winner."""
+    k = errors.shape[1]
+    best, winner = errors.min(dim=1)
+    rest = (errors.sum(dim=1) - best) / max(k - 1, 1)
+    ce = torch.nn.functional.cross_entropy(logits, winner.detach(), reduction="none")
+    return best + relax * rest + ce
+
+
 def _bc_terms(
     model, obs, actions, space, keyframe_weight, features: torch.Tensor | None = None
-) -> tuple[torch.Tensor, torch.Tensor]:
-    """:func:`bc_loss` and the policy mean's w (N,) in units of w_max (detached), which it
-    computes anyway. ``features``: the actor body's output on ``obs``, if already computed."""
-    raw = model.pre_squash(obs_to_float(obs)) if features is None else model.mean_head(features)
+) -> tuple[torch.Tensor, torch.Tensor, dict[str, float]]:
+    """:func:`bc_loss`, the policy mean's w (N,) in units of w_max (detached), which it
+    computes anyway, and with turn candidates their statistics (``turn_split``: the mean gap
+    between the widest candidates in units of w_max; ``turn_hit``: the share of labels whose
+    nearest candidate is the chosen one). ``features``: the actor body's output on ``obs``, if
+    already computed."""
+    if features is None:
+        features = model.actor(obs_to_float(obs))
+    raw, modes, logits = model.raw_heads(features)
     if space == "presquash":
         target = presquash_targets(actions, model.action_scale)
         per = torch.nn.functional.smooth_l1_loss(raw, target, reduction="none")
+        if modes is not None:
+            err = torch.nn.functional.smooth_l1_loss(
+                modes, target[:, 1:].expand_as(modes), reduction="none"
+            )
         pred_w = torch.tanh(raw[:, 1].detach())
     else:
         mean = squash(raw, model.action_scale)
         per = ((mean - actions) / model.action_scale) ** 2
+        if modes is not None:
+            err = (torch.tanh(modes) - actions[:, 1:] / model.action_scale[1]) ** 2
         pred_w = mean[:, 1].detach() / model.action_scale[1]
+    extra: dict[str, float] = {}
+    if modes is not None:
+        per = torch.stack([per[:, 0], turn_mode_terms(err, logits)], dim=-1)
+        with torch.no_grad():
+            w = torch.tanh(modes)
+            extra["turn_split"] = float((w.max(dim=1).values - w.min(dim=1).values).mean())
+            hit = err.argmin(dim=1) == logits.argmax(dim=1)
+            extra["turn_hit"] = float(hit.float().mean())
     if keyframe_weight <= 0.0:
-        return per.mean(), pred_w
+        return per.mean(), pred_w, extra
     velocity = obs["velocity"].float()
     wgt = keyframe_weights(actions, velocity, model.action_scale, keyframe_weight)
-    return (wgt * per.mean(dim=-1)).sum() / wgt.sum(), pred_w
+    return (wgt * per.mean(dim=-1)).sum() / wgt.sum(), pred_w, extra
 
 
 def bc_loss(
@@ -300,6 +341,11 @@ def bc_loss(
     head's output and :func:`presquash_targets`. ``keyframe_weight`` > 0: the weighted mean
     over samples with :func:`keyframe_weights` (0: the plain mean)."""
     return _bc_terms(model, obs, actions, space, keyframe_weight)[0]
+
+
+def _add_extra(stats: dict, extra: dict[str, float]) -> None:
+    for k, v in extra.items():
+        stats[k] = stats.get(k, 0.0) + v
 
 
 def _add_counts(turns: dict, pred_w, actions, obs, scale) -> None:
@@ -395,21 +441,23 @@ def ppo_update(
                     al = walker_state_loss(aux[0](feats), aux[1][j])
                     loss = loss + cfg.aux_walker_coef * al
                     stats["aux_loss"] += al.item()
-                lb, pred_w = _bc_terms(
+                lb, pred_w, extra = _bc_terms(
                     model, l_obs, b_act[j], cfg.bc_space, cfg.label_keyframe_weight, feats
                 )
                 loss = loss + label_weight * lb
                 stats["label_loss"] += lb.item()
+                _add_extra(stats, extra)
                 _add_counts(turns, pred_w, b_act[j], l_obs, model.action_scale)
             elif labelled is not None:
                 lab = idx[labelled[idx]]
                 if len(lab):
                     l_obs = take_obs(all_obs, lab)
-                    lb, pred_w = _bc_terms(
+                    lb, pred_w, extra = _bc_terms(
                         model, l_obs, batch.expert[lab], cfg.bc_space, cfg.label_keyframe_weight
                     )
                     loss = loss + label_weight * lb
                     stats["label_loss"] += lb.item()
+                    _add_extra(stats, extra)
                     _add_counts(turns, pred_w, batch.expert[lab], l_obs, model.action_scale)
             optimizer.zero_grad(set_to_none=True)
             loss.backward()

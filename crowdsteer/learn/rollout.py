@@ -23,7 +23,7 @@ import numpy as np
 import torch
 
 from crowdsteer.learn.env import CrowdCore, EnvConfig
-from crowdsteer.learn.networks import make_network, traced_mean
+from crowdsteer.learn.networks import make_network, traced_mean, turn_modes_of
 from crowdsteer.learn.ppo import gae, gaussian_log_prob, obs_to_float
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
 from crowdsteer.learn.reward import TERMS
@@ -67,17 +67,15 @@ class RolloutWorker:
         self.cores = [CrowdCore(c) for c in env_cfgs]
         core = self.cores[0]
         lim = core.limits
-        self.model = make_network(
-            method,
-            num_beams=core.spec.num_beams,
-            depth_shape=core.spec.depth_shape,
-            v_max=lim.v_max,
-            w_max=lim.w_max,
-            privileged_dim=PRIVILEGED_DIM if env_cfgs[0].privileged else 0,
-        )
-        self.model.eval()
-        self.keys = self.model.stored_keys  # the actor reads its own keys among them
-        self._mean = per_step_actor(self.model, torch_threads)
+        self._net = {
+            "num_beams": core.spec.num_beams,
+            "depth_shape": core.spec.depth_shape,
+            "v_max": lim.v_max,
+            "w_max": lim.w_max,
+            "privileged_dim": PRIVILEGED_DIM if env_cfgs[0].privileged else 0,
+        }
+        self._method, self._threads = method, torch_threads
+        self._build(turn_modes=0)
         self._teachers: dict[int, object] = {}  # core index -> Teacher, for online labels
 
     def _labeller(self, k: int, task: WorkerTask):
@@ -207,7 +205,15 @@ class RolloutWorker:
         labels[~which] = np.nan
         return labels
 
+    def _build(self, turn_modes: int) -> None:
+        self.model = make_network(self._method, **self._net, turn_modes=turn_modes)
+        self.model.eval()
+        self.keys = self.model.stored_keys  # the actor reads its own keys among them
+        self._mean = per_step_actor(self.model, self._threads)
+
     def _load(self, state_dict: dict) -> None:
+        if turn_modes_of(state_dict) != self.model.turn_modes:  # the weights say what net it is
+            self._build(turn_modes_of(state_dict))
         self.model.load_state_dict(state_dict)
         if hasattr(self._mean, "sync"):
             self._mean.sync()

@@ -13,6 +13,7 @@ each stage's end; the next stage starts from them), ``tensorboard/``, ``metrics.
 
 from __future__ import annotations
 
+import copy
 import time
 from pathlib import Path
 
@@ -31,7 +32,7 @@ from crowdsteer.learn.checkpoint import (
 )
 from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.imitation import LabelBuffer
-from crowdsteer.learn.networks import make_network
+from crowdsteer.learn.networks import load_weights, make_network, turn_modes_of
 from crowdsteer.learn.ppo import ppo_update
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
 from crowdsteer.learn.rollout import WorkerTask
@@ -70,6 +71,7 @@ class Trainer(PretrainMixin, ValidationMixin):
             "v_max": lim.v_max,
             "w_max": lim.w_max,
             "privileged_dim": PRIVILEGED_DIM if self.privileged else 0,
+            "turn_modes": cfg.ppo.turn_modes,
         }
         self.model = make_network(
             cfg.method,
@@ -78,6 +80,7 @@ class Trainer(PretrainMixin, ValidationMixin):
             v_max=lim.v_max,
             w_max=lim.w_max,
             privileged_dim=self.net_info["privileged_dim"],
+            turn_modes=cfg.ppo.turn_modes,
         )
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=cfg.ppo.lr)
         # not part of the policy: its parameters are the optimizer's second group
@@ -102,7 +105,7 @@ class Trainer(PretrainMixin, ValidationMixin):
         elif cfg.init_checkpoint:
             init = load_policy(cfg.init_checkpoint, cfg.method)
             if init.privileged_dim == self.model.privileged_dim:
-                self.model.load_state_dict(init.state_dict())
+                load_weights(self.model, init.state_dict())
             else:  # another kind of critic: the actor is taken, the critic starts fresh
                 self._load_actor(init.state_dict())
         if self.aux_head is not None and len(self.optimizer.param_groups) == 1:
@@ -112,9 +115,11 @@ class Trainer(PretrainMixin, ValidationMixin):
         """Load every weight of ``state`` but the critic's (which is another kind of critic)."""
         actor = {k: v for k, v in state.items() if not k.startswith(("critic.", "value_head."))}
         missing, unexpected = self.model.load_state_dict(actor, strict=False)
-        stray = [k for k in missing if not k.startswith(("critic.", "value_head."))]
+        stray = [k for k in missing if not k.startswith(("critic.", "value_head.", "turn_head."))]
         if stray or unexpected:
             raise RuntimeError(f"actor weights missing {stray[:3]}, unexpected {unexpected[:3]}")
+        if self.model.turn_modes and turn_modes_of(state) == 0:
+            self.model.init_turn_modes()
 
     # -- checkpoints --------------------------------------------------------------------------
     def payload(self) -> dict:
@@ -152,8 +157,8 @@ class Trainer(PretrainMixin, ValidationMixin):
             if switch:  # the config changed the critic: keep the actor, fit a fresh critic
                 self._load_actor(data["model"])
             else:
-                self.model.load_state_dict(data["model"])
-                self._load_optimizer(data)
+                added = load_weights(self.model, data["model"])
+                self._load_optimizer(data, added)
                 # The stored state carries the lr it was saved with; a resumed config's ppo.lr
                 # (a recipe change between pieces) has to win over it.
                 for group in self.optimizer.param_groups:
@@ -177,6 +182,11 @@ class Trainer(PretrainMixin, ValidationMixin):
         # A new critic changes the weights' keys: the average starts again from the next update.
         average = data.get("model_average")
         self.average = average if self.cfg.validation.average and not switch else None
+        if self.average is not None and turn_modes_of(self.average) != self.model.turn_modes:
+            # a turn head new to the run: the average's starts from the average's own mean head
+            twin = copy.deepcopy(self.model)
+            load_weights(twin, self.average)
+            self.average = {k: v.detach().clone() for k, v in twin.state_dict().items()}
         changed = config_diff(plain(data["config"]), plain(self.cfg.to_dict()))
         if changed:  # a recipe change between pieces of a long run: kept for the model card
             it = self.counters["iteration"]
@@ -193,10 +203,14 @@ class Trainer(PretrainMixin, ValidationMixin):
             d = load_tensors(self.demos_path)
             self.demos = (d["obs"], d["actions"])
 
-    def _load_optimizer(self, data: dict) -> None:
+    def _load_optimizer(self, data: dict, turn_head_added: bool = False) -> None:
         """The stored optimizer state, with the auxiliary head's group (the second) as the
-        config now asks: kept, dropped, or added fresh after loading."""
+        config now asks: kept, dropped, or added fresh after loading. ``turn_head_added``: the
+        stored weights had no turn head; its parameters (the policy group's last) start with no
+        optimizer state."""
         state = data["optimizer"]
+        if turn_head_added:
+            state = grow_first_group(state, len(list(self.model.turn_head.parameters())))
         stored_aux = len(state["param_groups"]) > 1
         if stored_aux and self.aux_head is None:  # the config turned the head off
             ids = set(state["param_groups"][1]["params"])
@@ -422,6 +436,17 @@ class Trainer(PretrainMixin, ValidationMixin):
 
     def _write_tables(self) -> None:
         write_tables(self.out, self.history, self.validation, f"{self.cfg.method} PPO")
+
+
+def grow_first_group(state: dict, extra: int) -> dict:
+    """An optimizer ``state_dict`` whose first parameter group gets ``extra`` parameters at its
+    end, with no state (Adam starts their moments at the first step); other groups keep theirs.
+    For loading into an optimizer whose first group has gained trailing parameters."""
+    groups = [dict(g) for g in state["param_groups"]]
+    ids = [i for g in groups for i in g["params"]]
+    fresh = list(range(max(ids, default=-1) + 1, max(ids, default=-1) + 1 + extra))
+    groups[0]["params"] = list(groups[0]["params"]) + fresh
+    return {"state": dict(state["state"]), "param_groups": groups}
 
 
 def _first_scenario(cfg: TrainConfig):

@@ -289,6 +289,9 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     if not 0.0 <= ppo.aux_walker_coef <= 100.0:
         raise ConfigError(src, "ppo.aux_walker_coef",
                           f"must be in [0, 100], got {ppo.aux_walker_coef}")  # fmt: skip
+    if ppo.turn_modes == 1 or not 0 <= ppo.turn_modes <= 8:
+        raise ConfigError(src, "ppo.turn_modes",
+                          f"must be 0 (off) or 2-8, got {ppo.turn_modes}")  # fmt: skip
     if ppo.aux_walker_coef and (ppo.critic != "privileged" or not ppo.label_buffer):
         raise ConfigError(src, "ppo.aux_walker_coef", "its targets are the privileged vectors "
                           "a label buffer keeps: set ppo.critic: privileged and "
