@@ -154,3 +154,22 @@ def test_the_per_step_actor_chooses_the_same_candidate_as_the_network():
             assert torch.allclose(got, want, atol=1e-5)
             signs.add(float(torch.sign(want[0, 1])))
     assert signs == {-1.0, 1.0}
+
+
+def test_the_trust_region_follows_the_candidate_that_acted():
+    """A switch of candidate between rollout and update is the logits' choice, not a jump of
+    the action: ``mean_near`` holds the candidate nearest the action's old mean."""
+    net = _net(2, seed=8)
+    obs = {k: torch.randn_like(v) for k, v in example_observation(net, 8, 64).items()}
+    with torch.no_grad():
+        raw, modes, _ = net.raw_heads(net.actor(obs))
+        w = torch.tanh(modes) * 0.4
+        chosen = net.mean(obs)
+        for c in range(2):  # old means on candidate c: mean_near returns candidate c
+            old = chosen.clone()
+            old[:, 1] = w[:, c] + 0.001
+            near = net.mean_near(obs, old)
+            assert torch.allclose(near[:, 1], w[:, c]) and torch.equal(near[:, 0], chosen[:, 0])
+        assert torch.allclose(net.mean_near(obs, chosen), chosen)
+        plain = _net(0)
+        assert torch.equal(plain.mean_near(obs, torch.zeros(8, 2)), plain.mean(obs))

@@ -189,6 +189,18 @@ class ActorCritic(nn.Module):
         chosen = modes.gather(1, logits.argmax(dim=1, keepdim=True))
         return torch.cat([raw[:, :1], chosen], dim=1), modes, logits
 
+    def mean_near(self, obs: dict[str, torch.Tensor], old_mean: torch.Tensor) -> torch.Tensor:
+        """Like ``mean``, but with turn candidates w is the candidate nearest ``old_mean``'s w
+        (B, 2, command units) rather than the chosen one: PPO's trust region then holds each
+        candidate near where it acted, and which candidate acts is the logits' (the labels')
+        choice, where a switch of candidate would read as a jump of the whole action."""
+        raw, modes, _ = self.raw_heads(self.actor(obs))
+        if modes is not None:
+            w = torch.tanh(modes) * self.action_scale[1]
+            near = (w - old_mean[:, 1:]).abs().argmin(dim=1, keepdim=True)
+            raw = torch.cat([raw[:, :1], modes.gather(1, near)], dim=1)
+        return squash(raw, self.action_scale)
+
     def pre_squash(self, obs: dict[str, torch.Tensor]) -> torch.Tensor:
         """The mean head's output (B, 2) before the sigmoid (v) and tanh (w)."""
         return self.raw_heads(self.actor(obs))[0]

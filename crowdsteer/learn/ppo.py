@@ -411,7 +411,10 @@ def ppo_update(
         for start in range(0, n, cfg.minibatch):
             idx = perm[start : start + cfg.minibatch]
             obs = obs_to_float(take_obs(all_obs, idx))
-            mean, value = model.heads(obs)
+            if getattr(model, "turn_modes", 0):
+                mean, value = model.mean_near(obs, batch.means[idx]), model.value(obs)
+            else:
+                mean, value = model.heads(obs)
             std = model.std()
             logp = gaussian_log_prob(mean, std, batch.actions[idx])
             ratio = torch.exp(logp - batch.log_probs[idx])
