@@ -152,6 +152,12 @@ ppo:
   # walkers' states fits them hardly better), judged by the rule in docs/experiments.md,
   # 2026-12-18.
   aux_walker_coef: 0.5
+  # 2 from iteration 1800 of the second start (was 0, off): the actor's w is one of two
+  # candidate turn rates with logits, fitted by multiple-choice imitation (the candidate nearest
+  # a label takes it, the logits learn which wins), so labels that pass like walkers on either
+  # side are not averaged into a weak turn; started from the mean head's w. A branch judged by
+  # the rule in docs/experiments.md, 2026-12-19.
+  turn_modes: 2
   critic: privileged
 # From iteration 300 r_c fires 0.2 m from walls and boxes (2.3 cm of clearance for a Turtlebot)
 # and keeps the paper's 0.3 m for walkers and other robots: the paper's 0.3 m leaves a centred
