@@ -168,7 +168,7 @@ class ActorCritic(nn.Module):
         candidate on the side the current w points to is chosen and the policy drives as before
         (to within ``spread`` before the tanh), while the offsets break the candidates' symmetry."""
         k = self.turn_modes
-        offsets = torch.linspace(-1.0, 1.0, k) if k > 1 else torch.zeros(1)
+        offsets = torch.linspace(-1.0, 1.0, k)
         w_row, w_bias = self.mean_head.weight[1], self.mean_head.bias[1]
         self.turn_head.weight[:k] = w_row
         self.turn_head.bias[:k] = w_bias + spread * offsets
@@ -213,10 +213,6 @@ class ActorCritic(nn.Module):
         x = obs["privileged"] if self.privileged_dim else obs
         return self.value_head(self.critic(x)).squeeze(-1)
 
-    def heads(self, obs: dict[str, torch.Tensor]) -> tuple[torch.Tensor, torch.Tensor]:
-        """Action mean (B, 2) and value (B,)."""
-        return self.mean(obs), self.value(obs)
-
     def std(self) -> torch.Tensor:
         return torch.exp(self.log_std.clamp(-5.0, 1.0)) * self.action_scale
 
@@ -260,23 +256,25 @@ def turn_modes_of(state: dict[str, torch.Tensor]) -> int:
     return 0 if w is None else int(w.shape[0]) // 2
 
 
-def load_weights(model: ActorCritic, state: dict[str, torch.Tensor]) -> bool:
+def load_weights(
+    model: ActorCritic, state: dict[str, torch.Tensor], fresh: tuple[str, ...] = ()
+) -> bool:
     """``model.load_state_dict(state)``, where weights without a turn head may start a model with
-    one (its candidates then start from the loaded mean head: ``init_turn_modes``). Returns True
-    when the turn head was started so; any other mismatch raises like ``load_state_dict``."""
-    if model.turn_modes and turn_modes_of(state) == 0:
-        missing, unexpected = model.load_state_dict(state, strict=False)
-        stray = [k for k in missing if not k.startswith("turn_head.")]
-        if stray or unexpected:
-            raise RuntimeError(f"weights missing {stray[:3]}, unexpected {unexpected[:3]}")
+    one (its candidates then start from the loaded mean head: ``init_turn_modes``), and the
+    modules named by the key prefixes ``fresh`` keep their own weights. Returns True when the
+    turn head was started so; any other mismatch raises ``RuntimeError``."""
+    stored = turn_modes_of(state)
+    if stored and stored != model.turn_modes:
+        raise RuntimeError(f"weights hold {stored} turn modes, the network {model.turn_modes}")
+    added = bool(model.turn_modes) and not stored
+    allowed = fresh + (("turn_head.",) if added else ())
+    missing, unexpected = model.load_state_dict(state, strict=False)
+    stray = [k for k in missing if not k.startswith(allowed)]
+    if stray or unexpected:
+        raise RuntimeError(f"weights missing {stray[:3]}, unexpected {unexpected[:3]}")
+    if added:
         model.init_turn_modes()
-        return True
-    if turn_modes_of(state) != model.turn_modes:
-        raise RuntimeError(
-            f"weights hold {turn_modes_of(state)} turn modes, the network {model.turn_modes}"
-        )
-    model.load_state_dict(state)
-    return False
+    return added
 
 
 def make_network(method: str, **kwargs) -> ActorCritic:

@@ -411,10 +411,8 @@ def ppo_update(
         for start in range(0, n, cfg.minibatch):
             idx = perm[start : start + cfg.minibatch]
             obs = obs_to_float(take_obs(all_obs, idx))
-            if getattr(model, "turn_modes", 0):
-                mean, value = model.mean_near(obs, batch.means[idx]), model.value(obs)
-            else:
-                mean, value = model.heads(obs)
+            # the mean on the turn candidate each sample acted with (the plain mean without them)
+            mean, value = model.mean_near(obs, batch.means[idx]), model.value(obs)
             std = model.std()
             logp = gaussian_log_prob(mean, std, batch.actions[idx])
             ratio = torch.exp(logp - batch.log_probs[idx])

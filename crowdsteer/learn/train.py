@@ -113,13 +113,10 @@ class Trainer(PretrainMixin, ValidationMixin):
 
     def _load_actor(self, state: dict) -> None:
         """Load every weight of ``state`` but the critic's (which is another kind of critic)."""
-        actor = {k: v for k, v in state.items() if not k.startswith(("critic.", "value_head."))}
-        missing, unexpected = self.model.load_state_dict(actor, strict=False)
-        stray = [k for k in missing if not k.startswith(("critic.", "value_head.", "turn_head."))]
-        if stray or unexpected:
-            raise RuntimeError(f"actor weights missing {stray[:3]}, unexpected {unexpected[:3]}")
-        if self.model.turn_modes and turn_modes_of(state) == 0:
-            self.model.init_turn_modes()
+        critic = ("critic.", "value_head.")
+        load_weights(
+            self.model, {k: v for k, v in state.items() if not k.startswith(critic)}, critic
+        )
 
     # -- checkpoints --------------------------------------------------------------------------
     def payload(self) -> dict:
