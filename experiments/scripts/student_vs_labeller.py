@@ -21,10 +21,9 @@ import dataclasses
 import numpy as np
 import torch
 
-from crowdsteer.learn.checkpoint import load_checkpoint
+from crowdsteer.learn.checkpoint import load_checkpoint, net_kwargs
 from crowdsteer.learn.env import CrowdCore, EnvConfig
 from crowdsteer.learn.networks import make_network
-from crowdsteer.learn.privileged import PRIVILEGED_DIM
 from crowdsteer.learn.samples import stack_obs
 from crowdsteer.learn.teacher import Teacher
 from crowdsteer.learn.train_config import load_train_config
@@ -114,11 +113,7 @@ def main() -> None:
                       privileged=cfg.ppo.critic == "privileged")
         )  # fmt: skip
         lim = core.limits
-        model = make_network(
-            data["method"], num_beams=core.spec.num_beams, depth_shape=core.spec.depth_shape,
-            v_max=lim.v_max, w_max=lim.w_max,
-            privileged_dim=PRIVILEGED_DIM if cfg.ppo.critic == "privileged" else 0,
-        )  # fmt: skip
+        model = make_network(data["method"], **net_kwargs(data))
         model.load_state_dict(weights)
         model.eval()
         teacher = Teacher(core, tcfg)
