@@ -16,6 +16,7 @@ from crowdsteer.learn.ppo import (
     gaussian_kl,
     gaussian_log_prob,
     kl_penalty_loss,
+    label_weight,
 )
 
 
@@ -147,3 +148,18 @@ def test_bc_term_pulls_the_mean_toward_the_demonstrations():
     # bc_weight 0 (and no demos): the statistic stays zero, the objective is the paper's alone
     stats0, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator())
     assert stats0["bc_loss"] == 0.0
+
+
+def test_label_weight_holds_until_its_decay_start_then_decays_per_iteration():
+    from crowdsteer.learn.ppo import PPOConfig
+
+    cfg = PPOConfig(label_every=3, label_coef=2.0, label_decay=0.99, label_decay_from=1900)
+    assert label_weight(cfg, 0) == 2.0
+    assert label_weight(cfg, 1900) == 2.0
+    assert label_weight(cfg, 1901) == pytest.approx(2.0 * 0.99)
+    assert label_weight(cfg, 2000) == pytest.approx(2.0 * 0.99**100)  # ~0.73
+    # default start 0: the weight decays from the run's first iteration, as before the knob
+    assert label_weight(PPOConfig(label_every=3, label_coef=2.0, label_decay=0.99), 10) == (
+        pytest.approx(2.0 * 0.99**10)
+    )
+    assert label_weight(PPOConfig(label_every=0, label_coef=2.0), 5) == 0.0  # no online labels

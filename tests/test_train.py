@@ -130,6 +130,12 @@ def test_config_errors_name_file_field_reason(tmp_path):
     bad.write_text("method: lidar\npretrain: {steps: 64, teacher_sensed_only: maybe}\n" + stage)
     with pytest.raises(ConfigError, match=r"bad.yaml: pretrain.teacher_sensed_only: expected"):
         load_train_config(bad)
+    bad.write_text("method: lidar\nppo: {label_decay: 1.5}\n" + stage)
+    with pytest.raises(ConfigError, match=r"bad.yaml: ppo.label_decay: must be in \(0, 1\]"):
+        load_train_config(bad)
+    bad.write_text("method: lidar\nppo: {label_decay_from: -5}\n" + stage)
+    with pytest.raises(ConfigError, match=r"bad.yaml: ppo.label_decay_from: must be between 0 and"):
+        load_train_config(bad)
     bad.write_text("method: lidar\npretrain: {dagger_rounds: 2}\n" + stage)
     with pytest.raises(ConfigError, match="pretrain.dagger_rounds: needs pretrain.steps > 0"):
         load_train_config(bad)

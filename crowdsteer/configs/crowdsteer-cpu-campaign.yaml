@@ -106,7 +106,12 @@ ppo:
   # labeller by ~15 of 60 validation episodes while its label loss sat at 0.41-0.49 since
   # iteration 100; fitting the buffer offline lowers the held-out loss (0.46 -> 0.40 in 8
   # epochs), so the imitation term gets its full weight back and a buffer twice as large.
-  label_decay: 1.0
+  # 0.99 per iteration from iteration 1910 of the second start (1.0 before; label_decay_from
+  # below), with advantage_coef 1.0: the issue's last lead, PPO with the paper's reward from the
+  # student, its label term decaying (weight 2.0 -> 0.81 at 2000, 0.49 at 2050). A branch
+  # judged by the rule in docs/experiments.md, 2026-12-20.
+  label_decay: 0.99
+  label_decay_from: 1910
   # 90000 from iteration 1330 of the second start (was 60000), with label_near_walker_m below:
   # about twice the labels per iteration, so the buffer still spans ~30 iterations (~44).
   label_buffer: 90000
@@ -144,7 +149,8 @@ ppo:
   # across six label and weighting changes; near walkers the student drives faster than its
   # labels and turns the other way on 21-57% of its turns. This tests whether the reward term
   # (progress pays for speed) is what pulls it off its labels. docs/experiments.md, 2026-12-18.
-  advantage_coef: 0.0
+  # 1.0 again from iteration 1910, with the label term decaying (label_decay above).
+  advantage_coef: 1.0
   # 0.5 from iteration 1660 of the second start (was 0.0, off): a linear head on the actor's
   # features regresses the nearby agents' true states, which the label buffer keeps with each
   # label, so that the sensor branches are trained to carry them (the head never acts). A bet

@@ -55,6 +55,11 @@ class PPOConfig:
     label_every: int = 0
     label_coef: float = 0.0
     label_decay: float = 1.0
+    # The iteration the decay counts from: before it the label term keeps label_coef, from it
+    # the weight is label_coef * label_decay**(iteration - label_decay_from), so a resumed run
+    # can hand its actor over from the labels to the reward gradually. 0 (default): from the
+    # run's first iteration, as above.
+    label_decay_from: int = 0
     # > 0: the labelled samples of the last label_buffer rollout samples are kept (a bounded
     # DAgger aggregate, crowdsteer.learn.imitation.LabelBuffer) and the label term draws its
     # minibatches from them instead of from the current batch alone.
@@ -89,6 +94,14 @@ class PPOConfig:
     # "privileged" (asymmetric actor-critic: an MLP critic on the simulator's state of the goal,
     # the nearby walkers and robots and a pooled scan, crowdsteer/learn/privileged.py).
     critic: str = "sensors"
+
+
+def label_weight(cfg: PPOConfig, iteration: int) -> float:
+    """Weight of the online-label term at ``iteration``: ``label_coef``, decayed by
+    ``label_decay`` per iteration from ``label_decay_from`` on; 0 without online labels."""
+    if not cfg.label_every:
+        return 0.0
+    return cfg.label_coef * cfg.label_decay ** max(0, iteration - cfg.label_decay_from)
 
 
 def gae(

@@ -33,6 +33,7 @@ from crowdsteer.learn.checkpoint import (
 from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.imitation import LabelBuffer
 from crowdsteer.learn.networks import load_weights, make_network, turn_modes_of
+from crowdsteer.learn.ppo import label_weight as ppo_label_weight
 from crowdsteer.learn.ppo import ppo_update
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
 from crowdsteer.learn.rollout import WorkerTask
@@ -253,7 +254,7 @@ class Trainer(PretrainMixin, ValidationMixin):
         )
         use_bc = self.demos is not None and not critic_only
         bc_weight = cfg.ppo.bc_coef * cfg.ppo.bc_decay**it if use_bc else 0.0
-        label_weight = cfg.ppo.label_coef * cfg.ppo.label_decay**it if cfg.ppo.label_every else 0.0
+        label_weight = ppo_label_weight(cfg.ppo, it)
         buffer = aux = None
         if self.labels is not None and batch.expert is not None:
             lab = torch.isfinite(batch.expert).all(dim=1)

@@ -164,6 +164,7 @@ _ZERO_OK = {
     "every",
     "seed",
     "label_buffer",
+    "label_decay_from",
 }
 
 
@@ -277,6 +278,8 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     if not 0.0 <= ppo.label_keyframe_weight <= 100.0:
         raise ConfigError(src, "ppo.label_keyframe_weight",
                           f"must be in [0, 100], got {ppo.label_keyframe_weight}")  # fmt: skip
+    if not 0.0 < ppo.label_decay <= 1.0:
+        raise ConfigError(src, "ppo.label_decay", f"must be in (0, 1], got {ppo.label_decay}")
     if not 0.0 <= ppo.advantage_coef <= 10.0:
         raise ConfigError(src, "ppo.advantage_coef",
                           f"must be in [0, 10], got {ppo.advantage_coef}")  # fmt: skip
