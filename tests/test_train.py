@@ -119,26 +119,20 @@ def test_config_errors_name_file_field_reason(tmp_path):
     with pytest.raises(ConfigError, match="method: must be one of"):
         load_train_config(bad)
     stage = "stages: [{name: a, scenarios: empty, iterations: 1}]\n"
-    bad.write_text(
-        "method: lidar\npretrain: {steps: 64, dagger_rounds: 1, dagger_beta: 1.5}\n" + stage
-    )
-    with pytest.raises(ConfigError, match=r"bad.yaml: pretrain.dagger_beta: must be in \[0, 1\]"):
-        load_train_config(bad)
-    bad.write_text("method: lidar\npretrain: {steps: 64, expert: oracle}\n" + stage)
-    with pytest.raises(ConfigError, match=r"bad.yaml: pretrain.expert: must be one of"):
-        load_train_config(bad)
-    bad.write_text("method: lidar\npretrain: {steps: 64, teacher_sensed_only: maybe}\n" + stage)
-    with pytest.raises(ConfigError, match=r"bad.yaml: pretrain.teacher_sensed_only: expected"):
-        load_train_config(bad)
-    bad.write_text("method: lidar\nppo: {label_decay: 1.5}\n" + stage)
-    with pytest.raises(ConfigError, match=r"bad.yaml: ppo.label_decay: must be in \(0, 1\]"):
-        load_train_config(bad)
-    bad.write_text("method: lidar\nppo: {label_decay_from: -5}\n" + stage)
-    with pytest.raises(ConfigError, match=r"bad.yaml: ppo.label_decay_from: must be between 0 and"):
-        load_train_config(bad)
-    bad.write_text("method: lidar\npretrain: {dagger_rounds: 2}\n" + stage)
-    with pytest.raises(ConfigError, match="pretrain.dagger_rounds: needs pretrain.steps > 0"):
-        load_train_config(bad)
+    cases = [  # (the YAML's faulty section, what the error must say)
+        ("pretrain: {steps: 64, dagger_rounds: 1, dagger_beta: 1.5}",
+         r"bad.yaml: pretrain.dagger_beta: must be in \[0, 1\]"),
+        ("pretrain: {steps: 64, expert: oracle}", r"bad.yaml: pretrain.expert: must be one of"),
+        ("pretrain: {steps: 64, teacher_sensed_only: maybe}",
+         r"bad.yaml: pretrain.teacher_sensed_only: expected"),
+        ("ppo: {label_decay: 1.5}", r"bad.yaml: ppo.label_decay: must be in \(0, 1\]"),
+        ("ppo: {label_decay_from: -5}", r"bad.yaml: ppo.label_decay_from: must be between 0 and"),
+        ("pretrain: {dagger_rounds: 2}", "pretrain.dagger_rounds: needs pretrain.steps > 0"),
+    ]  # fmt: skip
+    for section, match in cases:
+        bad.write_text(f"method: lidar\n{section}\n" + stage)
+        with pytest.raises(ConfigError, match=match):
+            load_train_config(bad)
     assert main(["train", "--config", str(tmp_path / "missing.yaml"), "--out", str(tmp_path)]) == 2
 
 
