@@ -165,6 +165,7 @@ _ZERO_OK = {
     "seed",
     "label_buffer",
     "label_decay_from",
+    "turn_modes",
 }
 
 
