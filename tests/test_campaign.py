@@ -9,7 +9,8 @@ import torch
 from tests_helpers import straight_and_resumed
 
 from crowdsteer.learn.checkpoint import load_checkpoint
-from crowdsteer.learn.ppo import PPOConfig, bc_loss, ppo_update, presquash_targets
+from crowdsteer.learn.cloning import bc_loss, presquash_targets
+from crowdsteer.learn.ppo import PPOConfig, ppo_update
 from crowdsteer.learn.train_config import (
     ConfigError,
     GeneratedScenes,
@@ -54,8 +55,8 @@ def test_presquash_loss_keeps_a_gradient_where_the_sigmoid_saturates():
 def test_keyframe_weights_count_turn_changes_and_zero_is_the_plain_loss():
     """A label that reverses the current turn weighs 1 + k, one that keeps it 1; the weighted
     loss is the weighted mean of the per-sample losses, and weight 0 is the unweighted loss."""
+    from crowdsteer.learn.cloning import keyframe_weights
     from crowdsteer.learn.networks import make_network
-    from crowdsteer.learn.ppo import keyframe_weights
 
     scale = torch.tensor([1.0, 0.4])
     labels = torch.tensor([[1.0, 0.4], [1.0, -0.4], [0.5, 0.0], [0.5, 0.2]])
@@ -114,7 +115,7 @@ def test_online_labels_pull_the_mean_and_only_labelled_samples_count():
 
 
 def test_turn_agreement_splits_full_turn_labels_by_the_current_turn():
-    from crowdsteer.learn.ppo import turn_agreement
+    from crowdsteer.learn.cloning import turn_agreement
 
     label = torch.tensor([1.0, -1.0, 0.8, -0.9, 1.0, 0.5])
     now = torch.tensor([0.5, 0.5, 0.6, -0.05, -0.3, -0.9])
@@ -129,8 +130,8 @@ def test_turn_agreement_splits_full_turn_labels_by_the_current_turn():
 def test_ppo_update_reports_the_label_terms_turn_agreement():
     """With a frozen model (learning rate 0) the reported shares are those of the labelled
     samples under that model: every epoch visits each labelled sample once."""
+    from crowdsteer.learn.cloning import turn_agreement
     from crowdsteer.learn.networks import make_network
-    from crowdsteer.learn.ppo import turn_agreement
 
     torch.manual_seed(0)
     model = make_network("lidar")

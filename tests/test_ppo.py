@@ -125,8 +125,9 @@ def test_critic_only_update_leaves_the_actor_and_beta_untouched():
 def test_bc_term_pulls_the_mean_toward_the_demonstrations():
     """With only the BC term acting (zero advantages, clipped objective: no KL pull back), the
     policy mean approaches the expert."""
+    from crowdsteer.learn.cloning import bc_loss
     from crowdsteer.learn.networks import make_network
-    from crowdsteer.learn.ppo import PPOConfig, bc_loss, ppo_update
+    from crowdsteer.learn.ppo import PPOConfig, ppo_update
 
     torch.manual_seed(0)
     model = make_network("lidar")

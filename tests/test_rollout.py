@@ -11,7 +11,7 @@ from test_ppo import reference_gae
 from crowdsteer.deploy.export import OnnxActor
 from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.networks import make_network, traced_mean
-from crowdsteer.learn.ppo import channels_last_obs, obs_to_float, take_obs
+from crowdsteer.learn.obs_tensors import channels_last_obs, obs_to_float, take_obs
 from crowdsteer.learn.rollout import RolloutWorker, WorkerTask, _compact, _Stream, stack_obs
 
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 import torch
 
+from crowdsteer.learn.cloning import bc_terms, turn_mode_terms
 from crowdsteer.learn.networks import example_observation, load_weights, make_network
-from crowdsteer.learn.ppo import _bc_terms, turn_mode_terms
 from crowdsteer.learn.train import grow_first_group
 
 
@@ -69,7 +69,7 @@ def test_two_sided_labels_in_one_state_are_kept_not_averaged(space):
         labels = torch.stack([torch.full((64,), 0.5), w], dim=1)
         opt = torch.optim.Adam(net.actor_parameters(), lr=3e-3)
         for _ in range(300):
-            loss, _, extra = _bc_terms(net, obs, labels, space, 0.0)
+            loss, _, extra = bc_terms(net, obs, labels, space, 0.0)
             opt.zero_grad()
             loss.backward()
             opt.step()

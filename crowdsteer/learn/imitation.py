@@ -93,8 +93,9 @@ def behaviour_cloning(
     model, obs: dict[str, torch.Tensor], actions: torch.Tensor, epochs: int, lr: float,
     minibatch: int, seed: int, space: str = "action",
 ) -> list[float]:  # fmt: skip
-    """Fit the policy mean to expert ``actions`` (``ppo.bc_loss`` in ``space``)."""
-    from crowdsteer.learn.ppo import bc_loss, channels_last_obs, take_obs
+    """Fit the policy mean to expert ``actions`` (``cloning.bc_loss`` in ``space``)."""
+    from crowdsteer.learn.cloning import bc_loss
+    from crowdsteer.learn.obs_tensors import channels_last_obs, take_obs
 
     gen = torch.Generator().manual_seed(seed)
     opt = torch.optim.Adam(model.actor_parameters(), lr=lr)
@@ -126,7 +127,7 @@ class LabelBuffer:
     """The last ``capacity`` teacher-labelled samples of PPO's rollouts (DAgger's aggregate,
     bounded): imitation minibatches are drawn from it, so each label is fitted over many
     iterations instead of only the one that collected it. A ring of preallocated tensors, images
-    channels-last (what ``ppo.take_obs`` gathers fastest)."""
+    channels-last (what ``obs_tensors.take_obs`` gathers fastest)."""
 
     def __init__(self, capacity: int):
         self.capacity = int(capacity)

@@ -18,8 +18,8 @@ import numpy as np
 import torch
 
 from crowdsteer.learn.auxiliary import walker_state_loss
-from crowdsteer.learn.networks import squash
-from crowdsteer.learn.observation import DEPTH_LEVELS
+from crowdsteer.learn.cloning import bc_loss, bc_terms, turn_agreement
+from crowdsteer.learn.obs_tensors import channels_last_obs, obs_to_float, take_obs
 
 
 @dataclass(frozen=True)
@@ -196,166 +196,6 @@ class Batch:
         return int(self.actions.shape[0])
 
 
-def obs_to_float(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-    """Depth is stored as uint8 levels (see crowdsteer.learn.observation); the networks take floats.
-
-    Batches of images come out channels-last (NHWC in memory; same shape and values): oneDNN's
-    convolutions run about 12% faster that way in the PPO update on the 2-core CPU.
-    """
-    out = dict(obs)
-    if "depth" in out and out["depth"].dtype == torch.uint8:
-        d = out["depth"]
-        if d.dim() == 4 and d.device.type == "cpu":
-            # numpy's cast-and-divide is one vectorized pass, ~2.4x faster here than torch's
-            # .float().div_() (two passes); IEEE division makes the values identical.
-            nhwc = d.contiguous(memory_format=torch.channels_last).permute(0, 2, 3, 1)
-            levels = np.divide(nhwc.numpy(), np.float32(DEPTH_LEVELS), dtype=np.float32)
-            out["depth"] = torch.from_numpy(levels).permute(0, 3, 1, 2)
-        else:
-            out["depth"] = d.float().div_(DEPTH_LEVELS)
-    return out
-
-
-def channels_last_obs(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-    """The same observations with image batches stored channels-last, once per update, so that
-    :func:`take_obs` gathers whole contiguous samples."""
-    return {
-        k: v.contiguous(memory_format=torch.channels_last) if v.dim() == 4 else v
-        for k, v in obs.items()
-    }
-
-
-def take_obs(obs: dict[str, torch.Tensor], idx: torch.Tensor) -> dict[str, torch.Tensor]:
-    """Rows ``idx`` of every observation. ``index_select`` (not ``v[idx]``: ~15x slower on a
-    uint8 image batch here), along contiguous NHWC rows for channels-last images."""
-    out = {}
-    for k, v in obs.items():
-        if (
-            v.dim() == 4
-            and not v.is_contiguous()
-            and v.is_contiguous(memory_format=torch.channels_last)
-        ):
-            out[k] = v.permute(0, 2, 3, 1).index_select(0, idx).permute(0, 3, 1, 2)
-        else:
-            out[k] = v.index_select(0, idx)
-    return out
-
-
-BC_SPACES = ("action", "presquash")
-PRESQUASH_CLIP = 0.95  # labels are moved inside (1 - c, c) of v's and (-c, c) of w's range
-
-
-def presquash_targets(actions: torch.Tensor, scale: torch.Tensor) -> torch.Tensor:
-    """Expert actions (N, 2) in m/s, rad/s -> the mean head's outputs that produce them, after
-    clipping into the open range (logit for v's sigmoid, atanh for w's tanh)."""
-    c = PRESQUASH_CLIP
-    u = actions / scale
-    v = u[:, 0].clamp(1.0 - c, c)
-    w = u[:, 1].clamp(-c, c)
-    return torch.stack([torch.logit(v), torch.atanh(w)], dim=-1)
-
-
-def keyframe_weights(
-    actions: torch.Tensor, velocity: torch.Tensor, scale: torch.Tensor, weight: float
-) -> torch.Tensor:
-    """Per-sample weights (N,) ``1 + weight |w_label - w_now| / 2``: expert ``actions`` (N, 2) in
-    m/s, rad/s against the observation's ``velocity`` (N, 2) in units of the limits, so a full
-    reversal weighs ``1 + weight`` and a label that keeps the current turn 1."""
-    dw = (actions[:, 1] / scale[1] - velocity[:, 1]).abs().clamp(max=2.0)
-    return 1.0 + weight * dw / 2.0
-
-
-FULL_TURN = 0.75  # |w| / w_max of a full-turn label
-TURNING = 0.1  # |w| / w_max above which the robot counts as turning
-
-
-def turn_agreement(
-    pred_w: torch.Tensor, label_w: torch.Tensor, now_w: torch.Tensor
-) -> dict[str, tuple[int, int]]:
-    """(agreeing, total) counts of full-turn labels (|label_w| >= FULL_TURN) whose sign the
-    prediction shares, by kind: ``reversal`` (the robot turns, |now_w| > TURNING, the other
-    way), ``continuation`` (the same way), ``from_straight`` and ``all``. All w in units of
-    w_max; ``now_w`` is the observation's current turn rate."""
-    strong = label_w.abs() >= FULL_TURN
-    turning = now_w.abs() > TURNING
-    same = torch.sign(now_w) == torch.sign(label_w)
-    agree = torch.sign(pred_w) == torch.sign(label_w)
-    kinds = {"reversal": strong & turning & ~same, "continuation": strong & turning & same,
-             "from_straight": strong & ~turning, "all": strong}  # fmt: skip
-    return {k: (int((agree & m).sum()), int(m.sum())) for k, m in kinds.items()}
-
-
-TURN_RELAX = 0.05  # weight of the candidates that did not win a label (none stays unfitted)
-
-
-def turn_mode_terms(
-    errors: torch.Tensor, logits: torch.Tensor, relax: float = TURN_RELAX
-) -> torch.Tensor:
-    """Multiple-choice imitation of w: ``errors`` (N, K) of each turn candidate against the
-    label, ``logits`` (N, K). Per sample (N,): the smallest error (the winner takes the label),
-    ``relax`` x the mean error of the others, and the cross-entropy that teaches the logits to
-    pick the winner."""
-    k = errors.shape[1]
-    best, winner = errors.min(dim=1)
-    rest = (errors.sum(dim=1) - best) / max(k - 1, 1)
-    ce = torch.nn.functional.cross_entropy(logits, winner.detach(), reduction="none")
-    return best + relax * rest + ce
-
-
-def _bc_terms(
-    model, obs, actions, space, keyframe_weight, features: torch.Tensor | None = None
-) -> tuple[torch.Tensor, torch.Tensor, dict[str, float]]:
-    """:func:`bc_loss`, the policy mean's w (N,) in units of w_max (detached), which it
-    computes anyway, and with turn candidates their statistics (``turn_split``: the mean gap
-    between the widest candidates in units of w_max; ``turn_hit``: the share of labels whose
-    nearest candidate is the chosen one). ``features``: the actor body's output on ``obs``, if
-    already computed."""
-    if features is None:
-        features = model.actor(obs_to_float(obs))
-    raw, modes, logits = model.raw_heads(features)
-    if space == "presquash":
-        target = presquash_targets(actions, model.action_scale)
-        per = torch.nn.functional.smooth_l1_loss(raw, target, reduction="none")
-        if modes is not None:
-            err = torch.nn.functional.smooth_l1_loss(
-                modes, target[:, 1:].expand_as(modes), reduction="none"
-            )
-        pred_w = torch.tanh(raw[:, 1].detach())
-    else:
-        mean = squash(raw, model.action_scale)
-        per = ((mean - actions) / model.action_scale) ** 2
-        if modes is not None:
-            err = (torch.tanh(modes) - actions[:, 1:] / model.action_scale[1]) ** 2
-        pred_w = mean[:, 1].detach() / model.action_scale[1]
-    extra: dict[str, float] = {}
-    if modes is not None:
-        per = torch.stack([per[:, 0], turn_mode_terms(err, logits)], dim=-1)
-        with torch.no_grad():
-            w = torch.tanh(modes)
-            extra["turn_split"] = float((w.max(dim=1).values - w.min(dim=1).values).mean())
-            hit = err.argmin(dim=1) == logits.argmax(dim=1)
-            extra["turn_hit"] = float(hit.float().mean())
-    if keyframe_weight <= 0.0:
-        return per.mean(), pred_w, extra
-    velocity = obs["velocity"].float()
-    wgt = keyframe_weights(actions, velocity, model.action_scale, keyframe_weight)
-    return (wgt * per.mean(dim=-1)).sum() / wgt.sum(), pred_w, extra
-
-
-def bc_loss(
-    model,
-    obs: dict[str, torch.Tensor],
-    actions: torch.Tensor,
-    space: str = "action",
-    keyframe_weight: float = 0.0,
-) -> torch.Tensor:
-    """Imitation loss of the policy mean against expert ``actions``: ``action``, MSE in units of
-    the action limits (so v and w errors weigh alike); ``presquash``, Huber (delta 1) between the
-    head's output and :func:`presquash_targets`. ``keyframe_weight`` > 0: the weighted mean
-    over samples with :func:`keyframe_weights` (0: the plain mean)."""
-    return _bc_terms(model, obs, actions, space, keyframe_weight)[0]
-
-
 def _add_extra(stats: dict, extra: dict[str, float]) -> None:
     for k, v in extra.items():
         stats[k] = stats.get(k, 0.0) + v
@@ -455,7 +295,7 @@ def ppo_update(
                     al = walker_state_loss(aux[0](feats), aux[1][j])
                     loss = loss + cfg.aux_walker_coef * al
                     stats["aux_loss"] += al.item()
-                lb, pred_w, extra = _bc_terms(
+                lb, pred_w, extra = bc_terms(
                     model, l_obs, b_act[j], cfg.bc_space, cfg.label_keyframe_weight, feats
                 )
                 loss = loss + label_weight * lb
@@ -466,7 +306,7 @@ def ppo_update(
                 lab = idx[labelled[idx]]
                 if len(lab):
                     l_obs = take_obs(all_obs, lab)
-                    lb, pred_w, extra = _bc_terms(
+                    lb, pred_w, extra = bc_terms(
                         model, l_obs, batch.expert[lab], cfg.bc_space, cfg.label_keyframe_weight
                     )
                     loss = loss + label_weight * lb

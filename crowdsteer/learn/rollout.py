@@ -24,7 +24,8 @@ import torch
 
 from crowdsteer.learn.env import CrowdCore, EnvConfig
 from crowdsteer.learn.networks import make_network, traced_mean, turn_modes_of
-from crowdsteer.learn.ppo import gae, gaussian_log_prob, obs_to_float
+from crowdsteer.learn.obs_tensors import obs_to_float
+from crowdsteer.learn.ppo import gae, gaussian_log_prob
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
 from crowdsteer.learn.reward import TERMS
 from crowdsteer.learn.samples import WorkerTask, _compact, _pack, stack_obs, task_seed

@@ -12,8 +12,9 @@ from typing import Any
 
 import yaml
 
+from crowdsteer.learn.cloning import BC_SPACES
 from crowdsteer.learn.networks import METHODS
-from crowdsteer.learn.ppo import BC_SPACES, PPOConfig
+from crowdsteer.learn.ppo import PPOConfig
 from crowdsteer.learn.reward import RewardConfig
 from crowdsteer.world.scenario import ScenarioError, _Loader, expand_scenarios, resolve_scenario
 

@@ -34,15 +34,9 @@ from pathlib import Path
 import torch
 
 from crowdsteer.learn.checkpoint import load_checkpoint, load_tensors, save_checkpoint
+from crowdsteer.learn.cloning import keyframe_weights, presquash_targets, turn_agreement
 from crowdsteer.learn.networks import make_network
-from crowdsteer.learn.ppo import (
-    channels_last_obs,
-    keyframe_weights,
-    obs_to_float,
-    presquash_targets,
-    take_obs,
-    turn_agreement,
-)
+from crowdsteer.learn.obs_tensors import channels_last_obs, obs_to_float, take_obs
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
 from crowdsteer.learn.train_config import load_train_config
 

@@ -50,14 +50,9 @@ from crowdsteer.learn.auxiliary import (
     walker_state_targets,
 )
 from crowdsteer.learn.checkpoint import load_checkpoint, load_tensors, save_checkpoint
+from crowdsteer.learn.cloning import presquash_targets, turn_agreement
 from crowdsteer.learn.networks import make_network, squash
-from crowdsteer.learn.ppo import (
-    channels_last_obs,
-    obs_to_float,
-    presquash_targets,
-    take_obs,
-    turn_agreement,
-)
+from crowdsteer.learn.obs_tensors import channels_last_obs, obs_to_float, take_obs
 from crowdsteer.learn.privileged import AGENTS, PRIVILEGED_DIM
 
 
