@@ -430,6 +430,16 @@ def test_compute_hours_accumulate_rollout_and_update_time():
     assert compute_hours(rows[:1]) is None and compute_hours([{"iteration": 0}] * 3) is None
 
 
+def test_hour_ticks_stay_inside_the_run():
+    from crowdsteer.learn.run_records import hour_ticks
+
+    # 31.4 h: the default locator would add 35, drawn at the clamped end beside 30
+    ticks = hour_ticks(31.4)
+    assert ticks[0] == 0.0 and ticks[-1] == 30.0 and len(ticks) <= 8
+    assert ticks == sorted(set(ticks))
+    assert hour_ticks(0.4)[-1] <= 0.4 and len(hour_ticks(0.4)) >= 2
+
+
 def test_weight_average_blends_floats_and_copies_the_rest():
     from crowdsteer.learn.averaging import update_average
 

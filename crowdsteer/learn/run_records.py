@@ -75,6 +75,7 @@ def write_reward_curve(
         top = axes[0, 0].secondary_xaxis(
             "top", functions=(lambda x: np.interp(x, its, h), lambda y: np.interp(y, h, its))
         )
+        top.set_xticks(hour_ticks(float(h[-1])))
         top.set_xlabel("PPO compute, h (rollouts + updates)", fontsize=8)
     fig.tight_layout()
     fig.savefig(path)
@@ -91,6 +92,16 @@ def compute_hours(history: list[dict]) -> tuple[np.ndarray, np.ndarray] | None:
     its = np.array([h["iteration"] for h in rows], float)
     secs = np.array([h["rollout_s"] + h["update_s"] for h in rows], float)
     return its, np.cumsum(np.nan_to_num(secs)) / 3600.0
+
+
+def hour_ticks(end_h: float, most: int = 8) -> list[float]:
+    """Round tick positions in hours from 0 to ``end_h``, no more than ``most``. Only those inside
+    the run: the hours axis clamps beyond its last iteration, so a tick past the end would be
+    drawn on top of the last one."""
+    from matplotlib.ticker import MaxNLocator
+
+    ticks = MaxNLocator(nbins=most - 1, steps=[1, 2, 2.5, 5, 10]).tick_values(0.0, end_h)
+    return [float(t) for t in ticks if 0.0 <= t <= end_h + 1e-9]
 
 
 def write_tables(out: Path, history: list[dict], validation: list[dict], title: str) -> None:
