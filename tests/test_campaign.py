@@ -430,6 +430,17 @@ def test_compute_hours_accumulate_rollout_and_update_time():
     assert compute_hours(rows[:1]) is None and compute_hours([{"iteration": 0}] * 3) is None
 
 
+def test_hours_axis_is_invertible_past_the_run():
+    from crowdsteer.learn.run_records import hours_axis
+
+    its = np.array([0.0, 1.0, 2.0, 3.0])
+    hours = np.array([1.0, 2.0, 4.0, 5.0])  # uneven: the middle iteration took twice as long
+    fwd, inv = hours_axis(its, hours)
+    x = np.array([-5.0, 0.0, 1.5, 3.0, 7.0])  # margins on both sides, as matplotlib plots them
+    assert np.allclose(fwd(x), [1.0 - 5 * 4 / 3, 1.0, 3.0, 5.0, 5.0 + 4 * 4 / 3])  # mean rate 4/3 h
+    assert np.allclose(inv(fwd(x)), x)
+
+
 def test_hour_ticks_stay_inside_the_run():
     from crowdsteer.learn.run_records import hour_ticks
 

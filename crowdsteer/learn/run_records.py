@@ -72,9 +72,7 @@ def write_reward_curve(
     hours = compute_hours(history)
     if hours is not None:  # the run's own compute clock over the iterations, for long runs
         its, h = hours
-        top = axes[0, 0].secondary_xaxis(
-            "top", functions=(lambda x: np.interp(x, its, h), lambda y: np.interp(y, h, its))
-        )
+        top = axes[0, 0].secondary_xaxis("top", functions=hours_axis(its, h))
         top.set_xticks(hour_ticks(float(h[-1])))
         top.set_xlabel("PPO compute, h (rollouts + updates)", fontsize=8)
     fig.tight_layout()
@@ -92,6 +90,30 @@ def compute_hours(history: list[dict]) -> tuple[np.ndarray, np.ndarray] | None:
     its = np.array([h["iteration"] for h in rows], float)
     secs = np.array([h["rollout_s"] + h["update_s"] for h in rows], float)
     return its, np.cumsum(np.nan_to_num(secs)) / 3600.0
+
+
+def hours_axis(its: np.ndarray, hours: np.ndarray):
+    """(iteration -> hours, hours -> iteration) through the run's compute clock, extended past
+    both ends at the run's mean rate. Matplotlib lays a secondary axis out with these over the
+    whole plotted range, margins included; functions that clamped at the ends would misplace
+    every tick (by ~90 iterations at 33 h)."""
+    its, hours = np.asarray(its, float), np.asarray(hours, float)
+    rate = (hours[-1] - hours[0]) / max(its[-1] - its[0], 1e-9)
+
+    def forward(x):
+        x = np.asarray(x, float)
+        y = np.interp(x, its, hours)
+        return np.where(x < its[0], hours[0] + (x - its[0]) * rate,
+                        np.where(x > its[-1], hours[-1] + (x - its[-1]) * rate, y))  # fmt: skip
+
+    def inverse(y):
+        y = np.asarray(y, float)
+        x = np.interp(y, hours, its)
+        r = max(rate, 1e-12)
+        return np.where(y < hours[0], its[0] + (y - hours[0]) / r,
+                        np.where(y > hours[-1], its[-1] + (y - hours[-1]) / r, x))  # fmt: skip
+
+    return forward, inverse
 
 
 def hour_ticks(end_h: float, most: int = 8) -> list[float]:
