@@ -444,7 +444,7 @@ def test_hours_axis_is_invertible_past_the_run():
 def test_hour_ticks_stay_inside_the_run():
     from crowdsteer.learn.run_records import hour_ticks
 
-    # 31.4 h: the default locator would add 35, drawn at the clamped end beside 30
+    # 31.4 h: the default locator would add 35, past the run's measured clock
     ticks = hour_ticks(31.4)
     assert ticks[0] == 0.0 and ticks[-1] == 30.0 and len(ticks) <= 8
     assert ticks == sorted(set(ticks))

@@ -118,8 +118,8 @@ def hours_axis(its: np.ndarray, hours: np.ndarray):
 
 def hour_ticks(end_h: float, most: int = 8) -> list[float]:
     """Round tick positions in hours from 0 to ``end_h``, no more than ``most``. Only those inside
-    the run: the hours axis clamps beyond its last iteration, so a tick past the end would be
-    drawn on top of the last one."""
+    the run: past its last iteration :func:`hours_axis` is an extrapolation, not a measured
+    clock."""
     from matplotlib.ticker import MaxNLocator
 
     ticks = MaxNLocator(nbins=most - 1, steps=[1, 2, 2.5, 5, 10]).tick_values(0.0, end_h)
