@@ -9,7 +9,7 @@ import torch
 
 from crowdsteer.learn.cloning import bc_terms, turn_mode_terms
 from crowdsteer.learn.networks import example_observation, load_weights, make_network
-from crowdsteer.learn.train import grow_first_group
+from crowdsteer.learn.resume import grow_first_group
 
 
 def _net(turn_modes: int = 0, seed: int = 0):
