@@ -22,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from crowdsteer.learn.run_records import compute_hours
+
 RUN = Path("experiments/campaign/crowdsteer-cpu-campaign")
 
 
@@ -37,8 +39,9 @@ def trend(hours: np.ndarray, success: np.ndarray) -> tuple[float, float]:
 def points(run: Path, categories: list[str], warm_h: float) -> tuple[np.ndarray, ...]:
     """(iterations, compute hours, success) of every validation point of ``run``."""
     with open(run / "metrics.csv") as f:
-        ppo = {int(r["iteration"]): float(r["rollout_s"]) + float(r["update_s"])
-               for r in csv.DictReader(f)}  # fmt: skip
+        rows = [{k: float(r[k]) for k in ("iteration", "rollout_s", "update_s")}
+                for r in csv.DictReader(f)]  # fmt: skip
+    ppo_its, ppo_h = compute_hours(rows)  # cumulative hours at the end of each iteration
     with open(run / "validation.csv") as f:
         val = list(csv.DictReader(f))
     its, hrs, succ = [], [], []
@@ -49,8 +52,8 @@ def points(run: Path, categories: list[str], warm_h: float) -> tuple[np.ndarray,
         rates = [r.get(f"success/val-{c}", "") for c in categories]
         if any(x == "" for x in rates):  # a category the suite did not have yet
             continue
-        its.append(it)
-        hrs.append(warm_h + (sum(s for k, s in ppo.items() if k < it) + val_s) / 3600.0)
+        its.append(it)  # validation at ``it`` follows PPO iterations 0 .. it - 1
+        hrs.append(warm_h + float(np.interp(it - 1, ppo_its, ppo_h)) + val_s / 3600.0)
         succ.append(float(np.mean([float(x) for x in rates])))
     return np.array(its), np.array(hrs), np.array(succ)
 
