@@ -31,15 +31,7 @@ from pydrake.geometry import Rgba as _Rgba
 from pydrake.math import RigidTransform, RotationMatrix
 
 from crowdsteer.paths import sdf_dir
-
-# Where pedestrians that are not in the scene wait: far beyond every sensor's range.
-PARKED_XY = np.array([1.0e4, 1.0e4])
-# A walker's shoulders: the disc the crowd model keeps between walkers (social force, LPS).
-BODY_RADIUS_M = 0.25
-# What a robot can touch: everything of a walker below the torso (0.85 m, above both robots'
-# tops) is the two legs, 0.11 m either side of the centre with 0.07 m radius, so contact is the
-# 0.18 m disc that holds them - the same shape the knee-height lidar sees.
-CONTACT_RADIUS_M = 0.18
+from crowdsteer.world.crowd import BODY_RADIUS_M, CONTACT_RADIUS_M, PARKED_XY  # noqa: F401
 
 _MESH = sdf_dir() / "pedestrian" / "pedestrian.obj"
 _PARTS = (
@@ -89,10 +81,3 @@ def write_poses(
     output.clear()
     for fid, (x, y), th in zip(frames, xy, heading, strict=True):
         output.set_value(fid, RigidTransform(RotationMatrix.MakeZRotation(th), [x, y, 0.0]))
-
-
-def parked_positions(count: int) -> np.ndarray:
-    """Distinct far-away positions (count, 2) for absent pedestrians."""
-    xy = np.tile(PARKED_XY, (count, 1))
-    xy[:, 0] += 10.0 * np.arange(count)
-    return xy

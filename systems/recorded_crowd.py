@@ -8,16 +8,12 @@ with nobody in it is parked far outside the scene.
 from __future__ import annotations
 
 import numpy as np
-from crowdsteer.systems.pedestrian_body import (
-    parked_positions,
-    register_pedestrian_bodies,
-    write_poses,
-)
-from crowdsteer.systems.pedestrians import AGENT_SIZE
+from crowdsteer.systems.pedestrian_body import register_pedestrian_bodies, write_poses
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import FramePoseVector, SceneGraph
 from pydrake.systems.framework import BasicVector, Context, LeafSystem, ValueProducer
 
+from crowdsteer.world.crowd import AGENT_SIZE, parked_positions
 from crowdsteer.world.trajectories import RecordedCrowdData
 
 

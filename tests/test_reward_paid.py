@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from crowdsteer.systems.pedestrian_body import CONTACT_RADIUS_M
 
 from crowdsteer.learn.env import CrowdCore, EnvConfig
 from crowdsteer.learn.reward import RewardConfig
+from crowdsteer.world.crowd import CONTACT_RADIUS_M
 
 WALL_X = 8.0  # inner face of the open room's east wall (sdf/worlds/make_worlds.py)
 

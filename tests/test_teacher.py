@@ -265,7 +265,7 @@ def test_teacher_memory_keeps_walkers_seen_within_its_window_and_forgets_a_new_e
 
 
 def test_reused_forecast_equals_a_fresh_one(monkeypatch):
-    import crowdsteer.systems.pedestrians as peds
+    import crowdsteer.world.crowd as peds
 
     calls = []
     real = peds.pedestrian_step

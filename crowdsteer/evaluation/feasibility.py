@@ -59,9 +59,8 @@ def clairvoyant_reach_time(name: str, seed: int, res: float = 0.05) -> float | N
     """The bound for episode ``seed`` of scenario ``name`` (robot 0; time in s or None)."""
     from crowdsteer.evaluation.lps import clearance_grid
     from crowdsteer.systems.dwa import _bounds
-    from crowdsteer.systems.pedestrian_body import CONTACT_RADIUS_M
-    from crowdsteer.systems.pedestrians import initial_state, pedestrian_step
     from crowdsteer.world.builder import build_world
+    from crowdsteer.world.crowd import CONTACT_RADIUS_M, initial_state, pedestrian_step
     from crowdsteer.world.robots import get_profile
     from crowdsteer.world.scenario import load_scenario
 

@@ -56,7 +56,7 @@ def plot_trajectories(
     from matplotlib.collections import LineCollection
     from matplotlib.patches import Circle
 
-    from crowdsteer.systems.pedestrian_body import CONTACT_RADIUS_M
+    from crowdsteer.world.crowd import CONTACT_RADIUS_M
 
     fig, ax = plt.subplots(figsize=(8, 6), dpi=110)
     draw_static_map(ax, static_map)

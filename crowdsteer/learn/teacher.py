@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from crowdsteer.learn.planner import StaticField, TeacherConfig, plan_command
-from crowdsteer.systems.pedestrian_body import CONTACT_RADIUS_M
+from crowdsteer.world.crowd import CONTACT_RADIUS_M
 from crowdsteer.world.geometry import beam_angles, body_point_in_world, wrap_angle
 
 
@@ -91,7 +91,7 @@ class Teacher:
 
     def predict_crowd(self) -> np.ndarray:
         """Walker centres (H, N, 2) at steps 1..H, robots held where they are now."""
-        from crowdsteer.systems.pedestrians import pedestrian_step
+        from crowdsteer.world.crowd import pedestrian_step
 
         if self.crowd is None or self.crowd.count == 0:
             return np.zeros((self.horizon, 0, 2))

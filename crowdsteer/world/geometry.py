@@ -116,46 +116,49 @@ def raycast_circles(
 
 
 def distance_to_rectangles(points: np.ndarray, rects: np.ndarray) -> np.ndarray:
-    """Signed distance (P, R) from points (P, 2) to rectangles; negative inside."""
-    if rects.shape[0] == 0:
-        return np.full((points.shape[0], 0), np.inf)
-    c, s = np.cos(rects[:, 2]), np.sin(rects[:, 2])
-    rel = points[:, None, :] - rects[None, :, :2]
+    """Signed distance (..., P, R) from points (..., P, 2) to rectangles (..., R, 5); negative
+    inside. Leading axes (a batch of worlds) broadcast."""
+    if rects.shape[-2] == 0:
+        return np.full((*points.shape[:-1], 0), np.inf)
+    c, s = np.cos(rects[..., None, :, 2]), np.sin(rects[..., None, :, 2])
+    rel = points[..., :, None, :] - rects[..., None, :, :2]
     lx = c * rel[..., 0] + s * rel[..., 1]
     ly = -s * rel[..., 0] + c * rel[..., 1]
-    qx = np.abs(lx) - rects[:, 3]
-    qy = np.abs(ly) - rects[:, 4]
+    qx = np.abs(lx) - rects[..., None, :, 3]
+    qy = np.abs(ly) - rects[..., None, :, 4]
     outside = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0))
     inside = np.minimum(np.maximum(qx, qy), 0.0)
     return outside + inside
 
 
 def distance_to_circles(points: np.ndarray, circles: np.ndarray) -> np.ndarray:
-    """Signed distance (P, C) from points (P, 2) to circles; negative inside."""
-    if circles.shape[0] == 0:
-        return np.full((points.shape[0], 0), np.inf)
-    rel = points[:, None, :] - circles[None, :, :2]
-    return np.hypot(rel[..., 0], rel[..., 1]) - circles[:, 2]
+    """Signed distance (..., P, C) from points (..., P, 2) to circles (..., C, 3); negative
+    inside."""
+    if circles.shape[-2] == 0:
+        return np.full((*points.shape[:-1], 0), np.inf)
+    rel = points[..., :, None, :] - circles[..., None, :, :2]
+    return np.hypot(rel[..., 0], rel[..., 1]) - circles[..., None, :, 2]
 
 
 def nearest_on_rectangles(points: np.ndarray, rects: np.ndarray) -> np.ndarray:
-    """Closest boundary-or-interior point (P, R, 2) of each rectangle to each point."""
-    c, s = np.cos(rects[:, 2]), np.sin(rects[:, 2])
-    rel = points[:, None, :] - rects[None, :, :2]
-    lx = np.clip(c * rel[..., 0] + s * rel[..., 1], -rects[:, 3], rects[:, 3])
-    ly = np.clip(-s * rel[..., 0] + c * rel[..., 1], -rects[:, 4], rects[:, 4])
-    wx = rects[:, 0] + c * lx - s * ly
-    wy = rects[:, 1] + s * lx + c * ly
+    """Closest boundary-or-interior point (..., P, R, 2) of each rectangle to each point."""
+    c, s = np.cos(rects[..., None, :, 2]), np.sin(rects[..., None, :, 2])
+    hx, hy = rects[..., None, :, 3], rects[..., None, :, 4]
+    rel = points[..., :, None, :] - rects[..., None, :, :2]
+    lx = np.clip(c * rel[..., 0] + s * rel[..., 1], -hx, hx)
+    ly = np.clip(-s * rel[..., 0] + c * rel[..., 1], -hy, hy)
+    wx = rects[..., None, :, 0] + c * lx - s * ly
+    wy = rects[..., None, :, 1] + s * lx + c * ly
     return np.stack([wx, wy], axis=-1)
 
 
 def min_distance(points: np.ndarray, rects: np.ndarray, circles: np.ndarray) -> np.ndarray:
-    """Signed distance (P,) from each point to the nearest of all shapes (inf if none)."""
-    d = np.full(points.shape[0], np.inf)
-    if rects.shape[0]:
-        d = np.minimum(d, distance_to_rectangles(points, rects).min(axis=1))
-    if circles.shape[0]:
-        d = np.minimum(d, distance_to_circles(points, circles).min(axis=1))
+    """Signed distance (..., P) from each point to the nearest of all shapes (inf if none)."""
+    d = np.full(points.shape[:-1], np.inf)
+    if rects.shape[-2]:
+        d = np.minimum(d, distance_to_rectangles(points, rects).min(axis=-1))
+    if circles.shape[-2]:
+        d = np.minimum(d, distance_to_circles(points, circles).min(axis=-1))
     return d
 
 

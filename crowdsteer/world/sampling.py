@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crowdsteer.systems.pedestrians import END_LOOP, END_STOP, PedestrianPlan
+from crowdsteer.world.crowd import END_LOOP, END_STOP, PedestrianPlan
 from crowdsteer.world.geometry import min_distance
 from crowdsteer.world.robots import get_profile
 from crowdsteer.world.scenario import PedestrianGroupSpec, Pose2, Range, Scenario, ScenarioError

@@ -48,15 +48,17 @@ def _exp_repulsion(overlap: np.ndarray, strength: float, rng: float) -> np.ndarr
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
-    """Rows of ``v`` (N, 2) scaled to unit length; zero rows stay zero."""
-    n = np.sqrt(v[:, 0] ** 2 + v[:, 1] ** 2)[:, None]
+    """Rows of ``v`` (..., N, 2) scaled to unit length; zero rows stay zero."""
+    n = np.sqrt(v[..., 0] ** 2 + v[..., 1] ** 2)[..., None]
     return np.divide(v, n, out=np.zeros_like(v), where=n > 1e-6)
 
 
 def _anisotropic_weight(e: np.ndarray, n_from_other: np.ndarray, lam: float) -> np.ndarray:
-    """Weight lam + (1 - lam)(1 + cos phi)/2; phi between own heading ``e`` (unit, (N, 2)) and
-    the direction to the other."""
-    cos_phi = -(e[:, None, 0] * n_from_other[..., 0] + e[:, None, 1] * n_from_other[..., 1])
+    """Weight lam + (1 - lam)(1 + cos phi)/2; phi between own heading ``e`` (unit, (..., N, 2))
+    and the direction to the other."""
+    cos_phi = -(
+        e[..., :, None, 0] * n_from_other[..., 0] + e[..., :, None, 1] * n_from_other[..., 1]
+    )
     return lam + (1.0 - lam) * (1.0 + cos_phi) / 2.0
 
 
@@ -72,49 +74,51 @@ def social_acceleration(
     robot_aware: np.ndarray,
     p: SocialForceParams = SocialForceParams(),
 ) -> np.ndarray:
-    """Acceleration (N, 2) of each pedestrian.
+    """Acceleration (..., N, 2) of each pedestrian.
 
-    ``active`` (N,) bool: inactive pedestrians neither move nor push. ``group`` (N,) int, -1 for
-    none: members of a group are pulled back to ``group_spacing_m`` from each other.
-    ``robot_aware`` (N,) bool: only those pedestrians are repelled by the robots at ``robot_pos``
-    (M, 2); robot-blind pedestrians leave all avoidance to the robot.
+    ``active`` (..., N) bool: inactive pedestrians neither move nor push. ``group`` (..., N) int,
+    -1 for none: members of a group are pulled back to ``group_spacing_m`` from each other.
+    ``robot_aware`` (..., N) bool: only those pedestrians are repelled by the robots at
+    ``robot_pos`` (..., M, 2); robot-blind pedestrians leave all avoidance to the robot.
+    Leading axes are a batch of independent worlds (walls (..., W, 5) and (..., C, 3) each).
     """
-    n = pos.shape[0]
+    n = pos.shape[-2]
     acc = (desired_vel - vel) / p.tau_s
     if n == 0:
         return acc
     e = _unit(vel)
     # Pedestrian-pedestrian repulsion.
-    diff = pos[:, None, :] - pos[None, :, :]
+    diff = pos[..., :, None, :] - pos[..., None, :, :]
     dist = np.sqrt(diff[..., 0] ** 2 + diff[..., 1] ** 2)
-    np.fill_diagonal(dist, np.inf)
-    pair = active[:, None] & active[None, :]
+    eye = np.arange(n)
+    dist[..., eye, eye] = np.inf
+    pair = active[..., :, None] & active[..., None, :]
     nvec = diff / np.maximum(dist, 1e-6)[..., None]
     mag = _exp_repulsion(2 * p.radius_m - dist, p.ped_strength, p.ped_range_m)
     mag *= _anisotropic_weight(e, nvec, p.anisotropy)
     mag = np.where(pair & np.isfinite(dist), mag, 0.0)
-    acc += np.einsum("ij,ijk->ik", mag, nvec)
+    acc += np.einsum("...ij,...ijk->...ik", mag, nvec)
     acc += _evasion(e, nvec, mag, p.evasion_gain)
     # Group cohesion: only pulls when partners drift apart.
-    same = (group[:, None] == group[None, :]) & (group[:, None] >= 0) & pair
+    same = (group[..., :, None] == group[..., None, :]) & (group[..., :, None] >= 0) & pair
     stretch = np.where(same & np.isfinite(dist), np.maximum(dist - p.group_spacing_m, 0.0), 0.0)
-    acc -= p.group_strength * np.sum(stretch[..., None] * nvec, axis=1)
+    acc -= p.group_strength * np.sum(stretch[..., None] * nvec, axis=-2)
     # Walls.
     acc += _wall_acceleration(pos, wall_rects, wall_circles, p)
     # Robots.
-    if robot_pos.shape[0]:
-        rd = pos[:, None, :] - robot_pos[None, :, :]
+    if robot_pos.shape[-2]:
+        rd = pos[..., :, None, :] - robot_pos[..., None, :, :]
         rdist = np.sqrt(rd[..., 0] ** 2 + rd[..., 1] ** 2)
         rn = rd / np.maximum(rdist, 1e-6)[..., None]
         rmag = _exp_repulsion(
             p.radius_m + p.robot_radius_m - rdist, p.robot_strength, p.robot_range_m
         )
         rmag *= _anisotropic_weight(e, rn, p.anisotropy)
-        rmag = np.where(robot_aware[:, None], rmag, 0.0)
-        acc += np.einsum("ij,ijk->ik", rmag, rn)
+        rmag = np.where(robot_aware[..., :, None], rmag, 0.0)
+        acc += np.einsum("...ij,...ijk->...ik", rmag, rn)
         if p.robot_evasion_gain:
             acc += _evasion(e, rn, rmag, p.robot_evasion_gain)
-    return np.where(active[:, None], acc, 0.0)
+    return np.where(active[..., None], acc, 0.0)
 
 
 def _evasion(e: np.ndarray, nvec: np.ndarray, mag: np.ndarray, gain: float) -> np.ndarray:
@@ -123,59 +127,64 @@ def _evasion(e: np.ndarray, nvec: np.ndarray, mag: np.ndarray, gain: float) -> n
     The push is perpendicular to the walking direction, away from the other person, and to the
     right when they are dead ahead (people keep right).
     """
-    along = nvec[..., 0] * e[:, None, 0] + nvec[..., 1] * e[:, None, 1]  # n points from j to i
+    ei = e[..., :, None, :]
+    along = nvec[..., 0] * ei[..., 0] + nvec[..., 1] * ei[..., 1]  # n points from j to i
     front = np.maximum(-along, 0.0)  # > 0 when j is ahead of i
-    lateral = nvec - along[..., None] * e[:, None, :]
+    lateral = nvec - along[..., None] * ei
     norm = np.sqrt(lateral[..., 0] ** 2 + lateral[..., 1] ** 2)[..., None]
-    right = np.stack([e[:, 1], -e[:, 0]], axis=-1)[:, None, :]
+    right = np.stack([e[..., 1], -e[..., 0]], axis=-1)[..., :, None, :]
     side = np.where(norm > 1e-3, lateral / np.maximum(norm, 1e-9), right)
-    return gain * np.einsum("ij,ijk->ik", mag * front, side)
+    return gain * np.einsum("...ij,...ijk->...ik", mag * front, side)
 
 
 def _wall_acceleration(
     pos: np.ndarray, rects: np.ndarray, circles: np.ndarray, p: SocialForceParams
 ) -> np.ndarray:
     acc = np.zeros_like(pos)
-    if rects.shape[0]:
+    if rects.shape[-2]:
         # Distance from the nearest point (0 inside a wall, where push_out_of_walls takes over).
-        away = pos[:, None, :] - nearest_on_rectangles(pos, rects)
+        away = pos[..., :, None, :] - nearest_on_rectangles(pos, rects)
         d = np.sqrt(away[..., 0] ** 2 + away[..., 1] ** 2)
         n = np.divide(away, d[..., None], out=np.zeros_like(away), where=d[..., None] > 1e-9)
         mag = _exp_repulsion(p.radius_m - d, p.wall_strength, p.wall_range_m)
-        acc += np.einsum("ij,ijk->ik", mag, n)
-    if circles.shape[0]:
+        acc += np.einsum("...ij,...ijk->...ik", mag, n)
+    if circles.shape[-2]:
         d = distance_to_circles(pos, circles)
-        away = pos[:, None, :] - circles[None, :, :2]
+        away = pos[..., :, None, :] - circles[..., None, :, :2]
         n = away / np.maximum(np.linalg.norm(away, axis=-1, keepdims=True), 1e-9)
         mag = _exp_repulsion(p.radius_m - d, p.wall_strength, p.wall_range_m)
-        acc += np.sum(mag[..., None] * n, axis=1)
+        acc += np.sum(mag[..., None] * n, axis=-2)
     return acc
 
 
 def clamp_speed(vel: np.ndarray, max_speed: np.ndarray) -> np.ndarray:
-    """Scale each velocity (N, 2) down to at most ``max_speed`` (N,)."""
-    speed = np.linalg.norm(vel, axis=1)
+    """Scale each velocity (..., N, 2) down to at most ``max_speed`` (..., N)."""
+    speed = np.linalg.norm(vel, axis=-1)
     scale = np.where(speed > max_speed, max_speed / np.maximum(speed, 1e-9), 1.0)
-    return vel * scale[:, None]
+    return vel * scale[..., None]
 
 
 def push_out_of_walls(
     pos: np.ndarray, rects: np.ndarray, circles: np.ndarray, radius: float
 ) -> np.ndarray:
-    """Move discs that penetrate a wall back to touching it (keeps bodies out of walls)."""
+    """Move discs (..., N, 2) that penetrate a wall back to touching it (keeps bodies out of
+    walls). Walls are taken in their order, each against the position the previous one left."""
     out = pos.copy()
-    if rects.shape[0]:
+    if rects.shape[-2]:
         d = distance_to_rectangles(out, rects)
         near = nearest_on_rectangles(out, rects)
-        for i, j in zip(*np.nonzero(d < radius), strict=True):
-            away = out[i] - near[i, j]
-            norm = np.linalg.norm(away)
-            if norm > 1e-9:  # centre outside the box: push along the normal
-                out[i] = near[i, j] + away / norm * radius
-    if circles.shape[0]:
+        for j in np.nonzero(np.any(d < radius, axis=tuple(range(d.ndim - 1))))[0]:
+            away = out - near[..., j, :]
+            norm = np.linalg.norm(away, axis=-1, keepdims=True)
+            # A centre inside the box (norm 0) stays; outside it is pushed along the normal.
+            fix = (d[..., j] < radius)[..., None] & (norm > 1e-9)
+            out = np.where(fix, near[..., j, :] + away / np.maximum(norm, 1e-9) * radius, out)
+    if circles.shape[-2]:
         d = distance_to_circles(out, circles)
-        for i, j in zip(*np.nonzero(d < radius), strict=True):
-            away = out[i] - circles[j, :2]
-            norm = max(np.linalg.norm(away), 1e-9)
-            out[i] = circles[j, :2] + away / norm * (circles[j, 2] + radius)
+        for j in np.nonzero(np.any(d < radius, axis=tuple(range(d.ndim - 1))))[0]:
+            c = circles[..., j, None, :]
+            away = out - c[..., :2]
+            norm = np.maximum(np.linalg.norm(away, axis=-1, keepdims=True), 1e-9)
+            fix = (d[..., j] < radius)[..., None]
+            out = np.where(fix, c[..., :2] + away / norm * (c[..., 2:3] + radius), out)
     return out
