@@ -10,8 +10,6 @@ SceneGraph, the depth camera and Meshcat see the SDF geometry where the base say
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
@@ -19,47 +17,8 @@ from pydrake.multibody.tree import ModelInstanceIndex, PlanarJoint, RigidBody
 from pydrake.systems.framework import BasicVector, Context, DiscreteValues, LeafSystem
 
 from crowdsteer.paths import sdf_dir
+from crowdsteer.world.kinematics import STATE_SIZE, diff_drive_step  # noqa: F401 (re-exported)
 from crowdsteer.world.robots import RobotLimits, RobotProfile
-
-STATE_SIZE = 5  # x, y, yaw, v, w
-
-
-def diff_drive_step(
-    state: np.ndarray,
-    command: np.ndarray,
-    limits: RobotLimits,
-    max_accel: float,
-    max_alpha: float,
-    dt: float,
-    substeps: int = 4,
-) -> np.ndarray:
-    """Advance (x, y, yaw, v, w) by ``dt`` seconds under command (v, w).
-
-    The command is clipped to ``limits``; v and w move toward it at most ``max_accel`` m/s^2 and
-    ``max_alpha`` rad/s^2; each substep integrates the exact circular arc, so there is no lateral
-    slip. Non-finite commands are treated as zero (stop).
-    """
-    # Scalar maths on Python floats: np.clip on scalars cost ~3x this whole loop.
-    x, y, th, v, w = (float(s) for s in state)
-    c0, c1 = (float(c) if math.isfinite(c) else 0.0 for c in command[:2])
-    v_cmd = min(max(c0, limits.v_min), limits.v_max)
-    w_cmd = min(max(c1, -limits.w_max), limits.w_max)
-    h = dt / substeps
-    dv, dw = max_accel * h, max_alpha * h
-    for _ in range(substeps):
-        v += min(max(v_cmd - v, -dv), dv)
-        w += min(max(w_cmd - w, -dw), dw)
-        if abs(w) < 1e-9:
-            x += v * h * math.cos(th)
-            y += v * h * math.sin(th)
-        else:
-            th_new = th + w * h
-            x += v / w * (math.sin(th_new) - math.sin(th))
-            y += -v / w * (math.cos(th_new) - math.cos(th))
-        th += w * h
-    th = (th + math.pi) % (2.0 * math.pi) - math.pi  # wrap_angle, on a float
-    return np.array([x, y, th, v, w])
-
 
 class DiffDriveBase(LeafSystem):
     """Kinematic differential-drive base.

@@ -55,11 +55,12 @@ def normalize_depth(depth: np.ndarray, near_m: float, far_m: float) -> np.ndarra
 
 
 def goal_in_robot_frame(state: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """Target (x, y) in W -> (x, y) in the robot frame B (m). ``state`` is (x, y, yaw, v, w)."""
+    """Target (..., 2) in W -> (..., 2) in the robot frame B (m); ``state`` is (..., 5) =
+    (x, y, yaw, v, w)."""
     s = np.asarray(state, float)
-    d = np.asarray(target, float) - s[:2]
-    c, sn = np.cos(s[2]), np.sin(s[2])
-    return np.array([c * d[0] + sn * d[1], -sn * d[0] + c * d[1]])
+    d = np.asarray(target, float) - s[..., :2]
+    c, sn = np.cos(s[..., 2]), np.sin(s[..., 2])
+    return np.stack([c * d[..., 0] + sn * d[..., 1], -sn * d[..., 0] + c * d[..., 1]], axis=-1)
 
 
 def normalize_goal(goal_b: np.ndarray) -> np.ndarray:
@@ -69,8 +70,9 @@ def normalize_goal(goal_b: np.ndarray) -> np.ndarray:
 
 
 def normalize_velocity(state: np.ndarray, limits: RobotLimits) -> np.ndarray:
-    v, w = float(state[3]), float(state[4])
-    out = np.array([v / limits.v_max, w / limits.w_max])
+    """(v / v_max, w / w_max) of states (..., 5), clipped to [-1.5, 1.5]."""
+    s = np.asarray(state, float)
+    out = np.stack([s[..., 3] / limits.v_max, s[..., 4] / limits.w_max], axis=-1)
     return np.clip(np.where(np.isfinite(out), out, 0.0), -1.5, 1.5).astype(np.float32)
 
 

@@ -59,35 +59,45 @@ def goal_term(
     return cfg.progress_gain * (float(np.linalg.norm(prev_xy - goal)) - d_goal)
 
 
+def _out(x: np.ndarray) -> float | np.ndarray:
+    """A float for one robot, the array for a batch (the terms take either)."""
+    return float(x) if np.ndim(x) == 0 else x
+
+
 def collision_term(
-    obstacle_dist_m: float, cfg: RewardConfig, static_dist_m: float = float("inf")
-) -> float:
+    obstacle_dist_m: float | np.ndarray,
+    cfg: RewardConfig,
+    static_dist_m: float | np.ndarray = float("inf"),
+) -> float | np.ndarray:
     """r_c from the distance (m) between the robot position and the nearest obstacle surface.
 
     With ``cfg.collision_dist_static_m`` set, ``obstacle_dist_m`` is the distance to the nearest
     moving obstacle (walker, other robot) and ``static_dist_m`` the distance to walls and boxes,
-    each held to its own threshold; otherwise ``obstacle_dist_m`` covers everything.
+    each held to its own threshold; otherwise ``obstacle_dist_m`` covers everything. Takes floats
+    or arrays over robots.
     """
+    d, ds = np.asarray(obstacle_dist_m, float), np.asarray(static_dist_m, float)
     static_lim = cfg.collision_dist_static_m
     if static_lim is None:
-        near = min(obstacle_dist_m, static_dist_m) < cfg.collision_dist_m
+        near = np.minimum(d, ds) < cfg.collision_dist_m
     else:
-        near = obstacle_dist_m < cfg.collision_dist_m or static_dist_m < static_lim
-    return cfg.r_collision if near else 0.0
+        near = (d < cfg.collision_dist_m) | (ds < static_lim)
+    return _out(np.where(near, cfg.r_collision, 0.0))
 
 
-def oscillation_term(w_rad_s: float, cfg: RewardConfig) -> float:
+def oscillation_term(w_rad_s: float | np.ndarray, cfg: RewardConfig) -> float | np.ndarray:
     """r_osc: penalizes large angular velocity commands."""
-    if not cfg.use_osc or abs(w_rad_s) <= cfg.osc_threshold_rad_s:
-        return 0.0
-    return -cfg.osc_gain * abs(w_rad_s)
+    w = np.abs(np.asarray(w_rad_s, float))
+    if not cfg.use_osc:
+        return _out(np.zeros_like(w))
+    return _out(np.where(w <= cfg.osc_threshold_rad_s, 0.0, -cfg.osc_gain * w))
 
 
-def safedist_term(min_range_m: float, cfg: RewardConfig) -> float:
+def safedist_term(min_range_m: float | np.ndarray, cfg: RewardConfig) -> float | np.ndarray:
     """r_safedist from the smallest lidar range (m) of the step."""
-    if min_range_m >= cfg.safe_dist_max_m:
-        return 0.0
-    return -cfg.safedist_gain * abs(cfg.safe_dist_max_m - min_range_m)
+    r = np.asarray(min_range_m, float)
+    pay = -cfg.safedist_gain * np.abs(cfg.safe_dist_max_m - r)
+    return _out(np.where(r >= cfg.safe_dist_max_m, 0.0, pay))
 
 
 def reward_terms(
@@ -110,14 +120,15 @@ def reward_terms(
 
 
 def goal_term_from_events(
-    reached_goal: bool,
-    reached_waypoint: bool,
+    reached_goal: bool | np.ndarray,
+    reached_waypoint: bool | np.ndarray,
     prev_xy: np.ndarray,
     xy: np.ndarray,
     target: np.ndarray,
     cfg: RewardConfig,
-) -> float:
-    """r_g as the environment pays it, from the episode monitor's events.
+) -> float | np.ndarray:
+    """r_g as the environment pays it, from the episode monitor's events (one robot, or arrays
+    over robots with positions (..., 2)).
 
     The monitor decides "reached" with the scenario's tolerances (``events`` in the scenario file;
     0.3 m goal / 0.5 m waypoint by default), not the paper's 0.1 m: at 1 m/s and 0.1 s control
@@ -125,11 +136,9 @@ def goal_term_from_events(
     Progress is measured toward ``target``, the waypoint or goal that was current before the step,
     so a route with waypoints pays for following it rather than for cutting toward the goal.
     """
-    if reached_goal:
-        return cfg.r_goal
-    if reached_waypoint:
-        return cfg.r_waypoint
     t = np.asarray(target, float)
-    return cfg.progress_gain * (
-        float(np.linalg.norm(np.asarray(prev_xy) - t)) - float(np.linalg.norm(np.asarray(xy) - t))
-    )
+    d0 = np.linalg.norm(np.asarray(prev_xy, float) - t, axis=-1)
+    d1 = np.linalg.norm(np.asarray(xy, float) - t, axis=-1)
+    progress = cfg.progress_gain * (d0 - d1)
+    paid = np.where(reached_goal, cfg.r_goal, np.where(reached_waypoint, cfg.r_waypoint, progress))
+    return _out(paid)

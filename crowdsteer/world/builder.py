@@ -42,13 +42,13 @@ from crowdsteer.systems.pedestrians import Pedestrians
 from crowdsteer.systems.planar_scene import PlanarScene, build_planar_scene
 from crowdsteer.systems.recorded_crowd import RecordedCrowd
 from crowdsteer.world.robots import RobotLimits, get_profile
-from crowdsteer.world.sampling import EpisodeSpec, PlacementError, sample_episode
+from crowdsteer.world.sampling import EpisodeSpec, sample_placed
 from crowdsteer.world.scenario import Scenario, ScenarioError
 from crowdsteer.world.trajectories import RecordedCrowdData
 
 STATIC_BAND_M = (0.02, 2.5)  # height band whose static shapes are the collision map
 
-RESAMPLE_TRIES = 20  # seeds tried by World.sample before a placement error stands
+RESAMPLE_TRIES = 20  # draws of a recorded crowd's time offset (see World._free_start)
 START_CLEARANCE_M = 1.0  # least distance from a robot's start to a recorded person at t = 0
 
 
@@ -105,19 +105,7 @@ class World:
         return replace(episode, recorded_time_offset_s=float(best[1]))
 
     def _sample_placed(self, seed: int) -> EpisodeSpec:
-        """The episode of ``seed``. Where its draws find no free spot (crowded generated scenes),
-        seeds derived from it are tried, up to ``RESAMPLE_TRIES`` in all, before the error
-        stands; a seed that samples is never changed, so frozen scenes keep their episodes."""
-        for k in range(RESAMPLE_TRIES):
-            try:
-                return sample_episode(
-                    self.scenario, seed if k == 0 else (seed * 7919 + k) % (2**31 - 1),
-                    self.static_map,
-                )  # fmt: skip
-            except PlacementError:
-                if k == RESAMPLE_TRIES - 1:
-                    raise
-        raise AssertionError("unreachable")
+        return sample_placed(self.scenario, seed, self.static_map)
 
     def _sub(self, system, context: Context) -> Context:
         return self.diagram.GetMutableSubsystemContext(system, context)

@@ -96,6 +96,26 @@ def sample_episode(
     return EpisodeSpec(seed, np.array(poses), targets, plan, offset)
 
 
+RESAMPLE_TRIES = 20  # seeds tried by ``sample_placed`` before a placement error stands
+
+
+def sample_placed(
+    scenario: Scenario, seed: int, walls: tuple[np.ndarray, np.ndarray]
+) -> EpisodeSpec:
+    """The episode of ``seed``. Where its draws find no free spot (crowded generated scenes),
+    seeds derived from it are tried, up to ``RESAMPLE_TRIES`` in all, before the error stands;
+    a seed that samples is never changed, so frozen scenes keep their episodes."""
+    for k in range(RESAMPLE_TRIES):
+        try:
+            return sample_episode(
+                scenario, seed if k == 0 else (seed * 7919 + k) % (2**31 - 1), walls
+            )
+        except PlacementError:
+            if k == RESAMPLE_TRIES - 1:
+                raise
+    raise AssertionError("unreachable")
+
+
 def _sample_crowd(
     scenario: Scenario, rng: np.random.Generator, walls, robot_xy: np.ndarray
 ) -> PedestrianPlan:
