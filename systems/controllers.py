@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from crowdsteer.evaluation.events import Outcome
+from crowdsteer.world.events import Outcome
 from crowdsteer.world.geometry import wrap_angle
 from crowdsteer.world.robots import RobotLimits
 

@@ -20,6 +20,7 @@ from crowdsteer.paths import sdf_dir
 from crowdsteer.world.kinematics import STATE_SIZE, diff_drive_step  # noqa: F401 (re-exported)
 from crowdsteer.world.robots import RobotLimits, RobotProfile
 
+
 class DiffDriveBase(LeafSystem):
     """Kinematic differential-drive base.
 

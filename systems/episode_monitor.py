@@ -15,7 +15,7 @@ from pydrake.systems.framework import (
     ValueProducer,
 )
 
-from crowdsteer.evaluation.events import Outcome, advance_waypoints, classify, clearance_parts
+from crowdsteer.world.events import Outcome, advance_waypoints, classify, clearance_parts
 
 MONITOR_STATE = 3  # per robot: outcome, waypoint index, outcome time
 

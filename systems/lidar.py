@@ -9,7 +9,8 @@ from crowdsteer.systems.planar_scene import PlanarScene
 from pydrake.geometry import QueryObject
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from crowdsteer.world.geometry import (
+from crowdsteer.world.geometry import (  # noqa: F401 (add_range_noise re-exported)
+    add_range_noise,
     beam_directions,
     body_point_in_world,
     raycast_circles,
@@ -45,16 +46,6 @@ def scan(
         rects = rects[reach <= cfg.max_range_m]
     r = raycast_rectangles(origin_xy, dirs, rects, cfg.max_range_m)
     return np.minimum(r, raycast_circles(origin_xy, dirs, circles, cfg.max_range_m))
-
-
-def add_range_noise(
-    ranges: np.ndarray, std: float, rng: np.random.Generator, max_range: float
-) -> np.ndarray:
-    """Gaussian range noise, kept inside [0, max_range]; max-range (no-hit) beams stay max."""
-    if std <= 0.0:
-        return ranges
-    noisy = ranges + rng.normal(0.0, std, ranges.shape)
-    return np.where(ranges >= max_range, max_range, np.clip(noisy, 0.0, max_range))
 
 
 class Lidar2D(LeafSystem):

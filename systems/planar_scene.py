@@ -154,12 +154,14 @@ def build_planar_scene(
     dynamic_frames: list[FrameId],
     static_frame_poses: dict[FrameId, RigidTransform],
     role: Role = Role.kPerception,
+    exclude_frames: tuple[FrameId, ...] = (),
 ) -> PlanarScene:
     """Read every geometry with ``role`` and convert it to planar shapes.
 
     ``static_frame_poses`` gives X_WF of frames that never move (anchored geometry uses the world
     frame, which need not be listed). Raises UnsupportedGeometryError naming the geometry for
-    shapes that cannot be represented (meshes, ellipsoids, tilted boxes or cylinders).
+    shapes that cannot be represented (meshes, ellipsoids, tilted boxes or cylinders). Geometry
+    on ``exclude_frames`` is skipped (the batched world reads the walkers' mesh itself).
     """
     scene = PlanarScene(dynamic_frames=list(dynamic_frames))
     frame_index = {fid: i for i, fid in enumerate(dynamic_frames)}
@@ -167,6 +169,8 @@ def build_planar_scene(
     for gid in inspector.GetGeometryIds(GeometrySet(inspector.GetAllGeometryIds()), role):
         name = inspector.GetName(gid)
         fid = inspector.GetFrameId(gid)
+        if fid in exclude_frames:
+            continue
         X_FG = inspector.GetPoseInFrame(gid)
         if fid in frame_index:
             idx, X = frame_index[fid], X_FG

@@ -26,7 +26,7 @@ from pydrake.systems.framework import (
     ValueProducer,
 )
 
-from crowdsteer.learn.observation import (
+from crowdsteer.world.observation import (
     FRAMES,
     goal_in_robot_frame,
     normalize_depth,
@@ -40,7 +40,7 @@ from crowdsteer.world.robots import RobotLimits
 class PolicyController(LeafSystem):
     """Runs ``model`` (an ``ActorCritic``) on the observation; its mean action is the command.
 
-    Non-finite readings are normalized away (see crowdsteer/learn/observation.py) and the command is
+    Non-finite readings are normalized away (see crowdsteer/world/observation.py) and the command is
     clipped to ``limits``, so faulty sensors can never produce a command outside the robot's range.
     """
 

@@ -9,7 +9,7 @@ from gymnasium.utils.env_checker import check_env
 
 import crowdsteer  # noqa: F401  (registers CrowdSteer-v0)
 from crowdsteer.learn.env import CrowdCore, EnvConfig
-from crowdsteer.learn.reward import TERMS
+from crowdsteer.world.reward import TERMS
 
 
 def test_registered_env_passes_check_env():

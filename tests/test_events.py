@@ -3,13 +3,13 @@
 import numpy as np
 
 from crowdsteer.evaluation.episode import run_episode
-from crowdsteer.evaluation.events import (
+from crowdsteer.world.builder import build_world
+from crowdsteer.world.events import (
     Outcome,
     advance_waypoints,
     classify,
     clearance_parts,
 )
-from crowdsteer.world.builder import build_world
 from crowdsteer.world.scenario import load_scenario
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from crowdsteer.learn.observation import (
+from crowdsteer.world.observation import (
     FrameStack,
     goal_in_robot_frame,
     normalize_depth,

@@ -10,8 +10,8 @@ from crowdsteer.systems.policy import PolicyController
 from crowdsteer.evaluation.methods import sensors_for
 from crowdsteer.learn.env import observation_spec
 from crowdsteer.learn.networks import make_network
-from crowdsteer.learn.observation import ObservationBuilder
 from crowdsteer.world.builder import advance_one_step, build_world
+from crowdsteer.world.observation import ObservationBuilder
 from crowdsteer.world.robots import RobotLimits
 from crowdsteer.world.scenario import load_scenario
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from crowdsteer.learn.reward import (
+from crowdsteer.world.reward import (
     RewardConfig,
     collision_term,
     goal_term,

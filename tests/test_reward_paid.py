@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from crowdsteer.learn.env import CrowdCore, EnvConfig
-from crowdsteer.learn.reward import RewardConfig
 from crowdsteer.world.crowd import CONTACT_RADIUS_M
+from crowdsteer.world.reward import RewardConfig
 
 WALL_X = 8.0  # inner face of the open room's east wall (sdf/worlds/make_worlds.py)
 

@@ -7,7 +7,7 @@ The three streams (a ``sensor_msgs/LaserScan``, a depth ``sensor_msgs/Image`` in
 message at or before the tick (log time). Each scan becomes the policy's 512 beams over 240 deg
 (nearest beam of the scan's own angle grid, which must cover 240 deg), each depth image the
 150x120 image (nearest pixel), the goal is put in the robot frame from odometry, and the frame
-stacks and normalization are the simulator's (``crowdsteer.learn.observation``). Needs the robot
+stacks and normalization are the simulator's (``crowdsteer.world.observation``). Needs the robot
 extra.
 """
 
@@ -158,7 +158,7 @@ class PolicyStepper:
     policy's limits, as ``PolicyController`` does in the Diagram (drive-log and ros-bridge)."""
 
     def __init__(self, model, lidar_max_m: float = 4.0):
-        from crowdsteer.learn.observation import ObservationBuilder, ObservationSpec
+        from crowdsteer.world.observation import ObservationBuilder, ObservationSpec
         from crowdsteer.world.robots import RobotLimits
 
         self.model = model

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
-from crowdsteer.evaluation.events import Outcome, nearest_pedestrian_distance
 from crowdsteer.world.builder import World, advance_one_step, build_world
+from crowdsteer.world.events import Outcome, nearest_pedestrian_distance
 from crowdsteer.world.scenario import Scenario
 
 

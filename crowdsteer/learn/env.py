@@ -18,14 +18,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from crowdsteer.evaluation.events import Outcome
-from crowdsteer.learn.observation import (
+from crowdsteer.systems.controllers import go_to_goal
+from crowdsteer.world.builder import advance_one_step, build_world
+from crowdsteer.world.events import Outcome
+from crowdsteer.world.observation import (
     FRAMES,
     GOAL_CLIP,
     ObservationBuilder,
     ObservationSpec,
 )
-from crowdsteer.learn.reward import (
+from crowdsteer.world.reward import (
     TERMS,
     RewardConfig,
     collision_term,
@@ -33,8 +35,6 @@ from crowdsteer.learn.reward import (
     oscillation_term,
     safedist_term,
 )
-from crowdsteer.systems.controllers import go_to_goal
-from crowdsteer.world.builder import advance_one_step, build_world
 from crowdsteer.world.robots import RobotLimits, get_profile
 from crowdsteer.world.scenario import Scenario, load_scenario
 

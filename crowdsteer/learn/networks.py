@@ -3,7 +3,7 @@ the depth-only ablation. Each is an actor-critic: a Gaussian policy over (v, w) 
 ``v = v_max * sigmoid(.)`` and ``w = w_max * tanh(.)`` (the paper's output layer), a learned
 state-independent log-std, and a value head on the fused features.
 
-Inputs are the normalized observations of ``crowdsteer.learn.observation`` with a batch dimension:
+Inputs are the normalized observations of ``crowdsteer.world.observation`` with a batch dimension:
 ``lidar`` (B, 3, 512), ``depth`` (B, 3, 120, 150), ``goal`` (B, 2), ``velocity`` (B, 2).
 """
 

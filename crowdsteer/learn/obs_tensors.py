@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from crowdsteer.learn.observation import DEPTH_LEVELS
+from crowdsteer.world.observation import DEPTH_LEVELS
 
 
 def obs_to_float(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-    """Depth is stored as uint8 levels (see crowdsteer.learn.observation); the networks take floats.
+    """Depth is stored as uint8 levels (see crowdsteer.world.observation); the networks take floats.
 
     Batches of images come out channels-last (NHWC in memory; same shape and values): oneDNN's
     convolutions run about 12% faster that way in the PPO update on the 2-core CPU.

@@ -2,7 +2,7 @@
 tells, for the value function only (the actor keeps the paper's observation).
 
 Per robot, float32 (``PRIVILEGED_DIM``): the goal and the velocity normalized as in the actor's
-observation (``crowdsteer.learn.observation``); the normalized lidar min-pooled to ``BEAMS``
+observation (``crowdsteer.world.observation``); the normalized lidar min-pooled to ``BEAMS``
 sectors; and the ``AGENTS`` nearest other agents (walkers and robots) within ``RANGE_M``:
 position in the robot frame B (/5 m), velocity in B (/1.5 m/s) and a presence flag, nearest
 first, zeros where there are fewer. An MLP over these costs a fraction of the sensor CNNs,
@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from crowdsteer.learn.observation import (
+from crowdsteer.world.observation import (
     goal_in_robot_frame,
     normalize_goal,
     normalize_lidar,

@@ -27,8 +27,8 @@ from crowdsteer.learn.networks import make_network, traced_mean, turn_modes_of
 from crowdsteer.learn.obs_tensors import obs_to_float
 from crowdsteer.learn.ppo import gae, gaussian_log_prob
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
-from crowdsteer.learn.reward import TERMS
 from crowdsteer.learn.samples import WorkerTask, _compact, _pack, stack_obs, task_seed
+from crowdsteer.world.reward import TERMS
 
 VALUE_BATCH = 512  # critic minibatch when a trajectory is flushed
 

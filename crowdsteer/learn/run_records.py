@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from crowdsteer.errors import InputError
-from crowdsteer.learn.reward import TERMS
+from crowdsteer.world.reward import TERMS
 
 OUTCOMES = ("goal", "collision", "timeout")
 

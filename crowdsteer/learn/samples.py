@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 import torch
 
-from crowdsteer.learn.observation import DEPTH_LEVELS
 from crowdsteer.learn.ppo import Batch
+from crowdsteer.world.observation import DEPTH_LEVELS
 
 if TYPE_CHECKING:
     from crowdsteer.learn.teacher import TeacherConfig

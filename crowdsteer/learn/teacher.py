@@ -233,7 +233,7 @@ class DiagramCore:
 
     @property
     def done(self) -> np.ndarray:
-        from crowdsteer.evaluation.events import Outcome
+        from crowdsteer.world.events import Outcome
 
         return self._outcome.Eval(self.ctx).astype(int) != Outcome.RUNNING
 

@@ -15,7 +15,7 @@ import yaml
 from crowdsteer.learn.cloning import BC_SPACES
 from crowdsteer.learn.networks import METHODS
 from crowdsteer.learn.ppo import PPOConfig
-from crowdsteer.learn.reward import RewardConfig
+from crowdsteer.world.reward import RewardConfig
 from crowdsteer.world.scenario import ScenarioError, _Loader, expand_scenarios, resolve_scenario
 
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"

@@ -162,7 +162,8 @@ def advance_one_step(simulator: Simulator, dt: float) -> None:
     simulator.AdvanceTo((round(t / dt) + 1) * dt)
 
 
-def _static_frame_poses(plant: MultibodyPlant) -> dict:
+def static_frame_poses(plant: MultibodyPlant) -> dict:
+    """X_WF of every body frame welded to the world (the SDF world's links)."""
     ctx = plant.CreateDefaultContext()
     out = {}
     for body in plant.GetBodiesWeldedTo(plant.world_body()):
@@ -204,7 +205,7 @@ def _add_plant(scenario: Scenario) -> _Build:
         _, body, _ = add_robot_model(plant, get_profile(rs.profile), f"robot{i}")
         robot_bodies.append(body)
     plant.Finalize()
-    static_poses = _static_frame_poses(plant)
+    static_poses = static_frame_poses(plant)
     robot_frames = [plant.GetBodyFrameIdOrThrow(b.index()) for b in robot_bodies]
     static_scene = build_planar_scene(
         scene_graph.model_inspector(), robot_frames, static_poses, Role.kProximity

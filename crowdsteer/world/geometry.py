@@ -184,3 +184,13 @@ def transform_local_shapes(
 def wrap_angle(a: np.ndarray | float) -> np.ndarray | float:
     """Wrap angles to [-pi, pi)."""
     return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def add_range_noise(
+    ranges: np.ndarray, std: float, rng: np.random.Generator, max_range: float
+) -> np.ndarray:
+    """Gaussian range noise, kept inside [0, max_range]; max-range (no-hit) beams stay max."""
+    if std <= 0.0:
+        return ranges
+    noisy = ranges + rng.normal(0.0, std, ranges.shape)
+    return np.where(ranges >= max_range, max_range, np.clip(noisy, 0.0, max_range))
