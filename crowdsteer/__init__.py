@@ -20,6 +20,10 @@ def _register_env() -> None:
         return
     if "CrowdSteer-v0" not in gymnasium.registry:
         gymnasium.register("CrowdSteer-v0", entry_point="crowdsteer.learn.env:CrowdSteerEnv")
+    if "CrowdSteerVec-v0" not in gymnasium.registry:
+        gymnasium.register(
+            "CrowdSteerVec-v0", vector_entry_point="crowdsteer.batched.env:CrowdSteerVecEnv"
+        )
 
 
 _register_env()

@@ -297,12 +297,20 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             raise ScenarioError(str(args.onnx), "--onnx", "no such ONNX file")
         _print(bench_policy(args.method, args.calls, args.threads, args.onnx), args.json)
         return 0
+    if args.what == "parity":
+        return _cmd_bench_parity(args)
     if args.what == "sim":
-        from crowdsteer.bench.sim import bench_sim
+        from crowdsteer.bench.sim import bench_sim, bench_sim_batched
 
-        if (args.steps is not None and args.steps < 1) or args.repeats < 1:
-            raise ScenarioError("bench", "steps", "--steps and --repeats must be >= 1")
-        out = bench_sim(args.scenario, args.steps or 300, args.repeats, args.seed)
+        if (args.steps is not None and args.steps < 1) or args.repeats < 1 or args.batch < 1:
+            raise InputError("--steps, --repeats and --batch must be >= 1")
+        if args.compare is not None and args.world != "batched":
+            raise InputError("--compare drake needs --world batched")
+        if args.world == "batched":
+            out = bench_sim_batched(args.scenario, args.batch, args.steps or 100, args.repeats,
+                                    args.seed, compare=args.compare == "drake")  # fmt: skip
+        else:
+            out = bench_sim(args.scenario, args.steps or 300, args.repeats, args.seed)
         if args.json:
             print(json.dumps(out))
         else:
@@ -310,6 +318,32 @@ def _cmd_bench(args: argparse.Namespace) -> int:
                 print(f"{k:>24}: {v}")
         return 0
     raise SystemExit(f"unknown benchmark {args.what}")
+
+
+def _cmd_bench_parity(args: argparse.Namespace) -> int:
+    from crowdsteer.bench.parity import event_parity, save_worst, state_parity, summarize
+
+    names = expand_scenarios(_parse_list(args.scenarios or "dense-ped", "scenarios"))
+    if args.states < 1 or args.episodes < 0:
+        raise InputError("--states must be >= 1 and --episodes >= 0")
+    drivers = _parse_list(args.drivers, "drivers")
+    for d in drivers:
+        if d not in ("script", "dwa"):
+            raise InputError(f"--drivers: unknown driver '{d}' (script, dwa)")
+    rows, events, worst = [], [], None
+    for name in names:
+        res = state_parity(name, args.states, args.seed)
+        rows += res["rows"]
+        if worst is None or res["worst"][0] < worst[0]:
+            worst = res["worst"]
+        for d in drivers:
+            if args.episodes:
+                events.append(event_parity(name, range(args.seed, args.seed + args.episodes), d))
+    out = summarize(rows, events) | {"scenarios": names, "seed": args.seed}
+    out["events"] = [{k: e[k] for k in ("scenario", "driver", "episodes", "equal")} for e in events]
+    out["worst_image"] = str(save_worst(worst, Path(args.out) / "parity-worst-state.png"))
+    _print(out, args.json)
+    return 0
 
 
 def _add_method_arguments(s: argparse.ArgumentParser) -> None:
@@ -393,7 +427,15 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_diagram)
 
     s = sub.add_parser("bench", help="speed benchmarks (JSON with --json)")
-    s.add_argument("what", choices=["sim", "train", "policy", "soak"])
+    s.add_argument("what", choices=["sim", "train", "policy", "soak", "parity"])
+    s.add_argument("--world", choices=["drake", "batched"], default="drake", help="(sim)")
+    s.add_argument("--compare", choices=["drake"], help="sim --world batched: A/B in one run")
+    s.add_argument("--batch", type=int, default=64, help="batched episodes (sim)")
+    s.add_argument("--scenarios", help="parity: comma-separated scenarios (default dense-ped)")
+    s.add_argument("--states", type=int, default=10, help="parity: states per scenario")
+    s.add_argument("--episodes", type=int, default=20, help="parity: episodes per driver")
+    s.add_argument("--drivers", default="script,dwa", help="parity: episode drivers")
+    s.add_argument("--out", default="parity-output", help="parity: where the worst image goes")
     s.add_argument("--resets", type=int, default=2000, help="episode resets (soak)")
     s.add_argument("--method", default="crowdsteer-cpu", help="network (train, policy)")
     s.add_argument("--iterations", type=int, default=3, help="measured iterations (train)")

@@ -2,31 +2,11 @@
 
 from __future__ import annotations
 
-import numpy as np
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
 from crowdsteer.world.events import Outcome
-from crowdsteer.world.geometry import wrap_angle
+from crowdsteer.world.kinematics import go_to_goal  # noqa: F401 (re-exported)
 from crowdsteer.world.robots import RobotLimits
-
-
-def go_to_goal(
-    state: np.ndarray,
-    target: np.ndarray,
-    limits: RobotLimits,
-    k_heading: float = 1.5,
-    slow_radius_m: float = 1.0,
-) -> np.ndarray:
-    """(v, w) that turns toward ``target`` and drives at it, slowing inside ``slow_radius_m``.
-
-    ``state`` is (x, y, yaw, v, w) in W. Ignores every obstacle: the floor the others must beat.
-    """
-    d = np.asarray(target, float) - state[:2]
-    dist = float(np.hypot(*d))
-    err = float(wrap_angle(np.arctan2(d[1], d[0]) - state[2]))
-    w = float(np.clip(k_heading * err, -limits.w_max, limits.w_max))
-    v = limits.v_max * max(np.cos(err), 0.0) ** 2 * min(1.0, dist / slow_radius_m)
-    return np.array([float(np.clip(v, limits.v_min, limits.v_max)), w])
 
 
 class GoToGoal(LeafSystem):

@@ -229,9 +229,10 @@ def step(model: Model, state: State, actions: np.ndarray) -> State:
     return state
 
 
-def _sensor_poses(state: State, mount: np.ndarray) -> np.ndarray:
-    """(B, R, 3) world x, y, yaw of a sensor at ``mount`` (R, 3) in each robot's body frame."""
-    x, y, yaw = state.robots[..., 0], state.robots[..., 1], state.robots[..., 2]
+def _sensor_poses(state: State, mount: np.ndarray, slots: np.ndarray) -> np.ndarray:
+    """(S, R, 3) world x, y, yaw of a sensor at ``mount`` (R, 3) in each robot's body frame."""
+    robots = state.robots[slots]
+    x, y, yaw = robots[..., 0], robots[..., 1], robots[..., 2]
     c, s = np.cos(yaw), np.sin(yaw)
     mx, my = mount[:, 0], mount[:, 1]
     return np.stack([x + c * mx - s * my, y + s * mx + c * my, yaw], axis=-1)
@@ -268,13 +269,18 @@ def _moving_lidar_shapes(model: Model, state: State):
     return rects, rect_owner, circles, circle_owner
 
 
-def lidar(model: Model, state: State) -> np.ndarray:
-    """Ranges (B, R, num_beams), metres, as each robot's ``Lidar2D`` reads them now (no noise;
-    ``sense`` adds the scenario's)."""
-    b, r = state.batch, model.num_robots
-    origins = _sensor_poses(state, model.lidar_mount).reshape(-1, 3)
+def _slots(state: State, slots) -> np.ndarray:
+    return np.arange(state.batch) if slots is None else np.atleast_1d(np.asarray(slots, int))
+
+
+def lidar(model: Model, state: State, slots=None) -> np.ndarray:
+    """Ranges (S, R, num_beams), metres, as each robot's ``Lidar2D`` reads them now, for
+    ``slots`` (default all); no noise (``sense`` adds the scenario's)."""
+    sl, r = _slots(state, slots), model.num_robots
+    b = len(sl)
+    origins = _sensor_poses(state, model.lidar_mount, sl).reshape(-1, 3)
     rects, rect_owner, circles, circle_owner = _moving_lidar_shapes(model, state)
-    slot = np.repeat(np.arange(b), r)
+    slot = np.repeat(sl, r)
     s = model.sensors
     out = kernels.lidar_scans(
         origins, slot, state.scene[slot], np.tile(np.arange(r), b), model.lidar_rects,
@@ -284,14 +290,15 @@ def lidar(model: Model, state: State) -> np.ndarray:
     return out.reshape(b, r, s.num_beams)
 
 
-def depth_raw(model: Model, state: State) -> np.ndarray:
-    """Depth (B, R, H, W) float32 along each camera's optical axis, inf where nothing is seen
-    (before the range constants and noise of ``DepthPostprocess``)."""
-    b, r = state.batch, model.num_robots
-    poses = _sensor_poses(state, model.camera_mount).reshape(-1, 3)
+def depth_raw(model: Model, state: State, slots=None) -> np.ndarray:
+    """Depth (S, R, H, W) float32 along each camera's optical axis for ``slots`` (default all),
+    inf where nothing is seen (before the range constants and noise of ``DepthPostprocess``)."""
+    sl, r = _slots(state, slots), model.num_robots
+    b = len(sl)
+    poses = _sensor_poses(state, model.camera_mount, sl).reshape(-1, 3)
     cams = np.concatenate([poses, np.tile(model.camera_mount[:, 2], b)[:, None]], axis=1)
     walker_pose = np.ascontiguousarray(state.walkers[..., [0, 1, 4]])
-    slot = np.repeat(np.arange(b), r)
+    slot = np.repeat(sl, r)
     s = model.sensors
     out = kernels.depth_images(
         cams, slot, state.scene[slot], np.tile(np.arange(r), b), model.depth_edges,
@@ -313,11 +320,12 @@ def _normal_quantiles() -> np.ndarray:
 _QUANTILES = _normal_quantiles()
 
 
-def noise_keys(state: State, robots: int, stream: int) -> np.ndarray:
-    """(B * R,) uint64 keys of one noise stream per image: episode seed, robot, tick, stream."""
-    seed = np.repeat(state.seed.astype(np.uint64), robots)
-    tick = np.repeat(state.ticks.astype(np.uint64), robots)
-    robot = np.tile(np.arange(robots, dtype=np.uint64), state.batch)
+def noise_keys(state: State, robots: int, stream: int, slots=None) -> np.ndarray:
+    """(S * R,) uint64 keys of one noise stream per image: episode seed, robot, tick, stream."""
+    sl = _slots(state, slots)
+    seed = np.repeat(state.seed[sl].astype(np.uint64), robots)
+    tick = np.repeat(state.ticks[sl].astype(np.uint64), robots)
+    robot = np.tile(np.arange(robots, dtype=np.uint64), len(sl))
     with np.errstate(over="ignore"):
         return (
             (seed * np.uint64(0x9E3779B97F4A7C15))
@@ -327,8 +335,9 @@ def noise_keys(state: State, robots: int, stream: int) -> np.ndarray:
         )
 
 
-def sense(model: Model, state: State, noise: bool = True) -> tuple[np.ndarray, ...]:
-    """Each robot's readings now: lidar ranges (B, R, beams) m, depth (B, R, H, W) float32 m in
+def sense(model: Model, state: State, noise: bool = True, slots=None) -> tuple[np.ndarray, ...]:
+    """Each robot's readings now, for ``slots`` (default all, S of them): lidar ranges
+    (S, R, beams) m, depth (S, R, H, W) float32 m in
     [min, max] as ``DepthPostprocess`` outputs it, and the depth's uint8 observation levels.
 
     With ``noise`` the scenario's noise is added: depth N(0, std) per pixel from a counter-based
@@ -337,15 +346,15 @@ def sense(model: Model, state: State, noise: bool = True) -> tuple[np.ndarray, .
     per beam, as ``add_range_noise``.
     """
     s = model.sensors
-    ranges = lidar(model, state)
+    ranges = lidar(model, state, slots)
     if noise and s.lidar_noise_m > 0.0:
         from crowdsteer.world.geometry import add_range_noise
 
         rng = np.random.default_rng([int(state.seed.sum()), int(state.ticks.sum()), 7])
         ranges = add_range_noise(ranges, s.lidar_noise_m, rng, s.lidar_max_m)
-    raw = depth_raw(model, state)
+    raw = depth_raw(model, state, slots)
     b, r = raw.shape[:2]
-    keys = noise_keys(state, r, 11)
+    keys = noise_keys(state, r, 11, slots)
     std = s.depth_noise_m if noise else 0.0
     metres, levels = kernels.postprocess_depth(
         raw.reshape(b * r, s.height, s.width), keys, _QUANTILES, s.depth_min_m, s.depth_max_m, std

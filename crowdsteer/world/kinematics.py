@@ -68,3 +68,24 @@ def diff_drive_step(
         state, command, limits.v_min, limits.v_max, limits.w_max, max_accel, max_alpha, dt,
         substeps,
     )  # fmt: skip
+
+
+def go_to_goal(
+    state: np.ndarray,
+    target: np.ndarray,
+    limits: RobotLimits,
+    k_heading: float = 1.5,
+    slow_radius_m: float = 1.0,
+) -> np.ndarray:
+    """(v, w) that turns toward ``target`` and drives at it, slowing inside ``slow_radius_m``.
+
+    ``state`` is (..., 5) = (x, y, yaw, v, w) in W, ``target`` (..., 2). Ignores every obstacle:
+    the floor the others must beat.
+    """
+    s = np.asarray(state, float)
+    d = np.asarray(target, float) - s[..., :2]
+    dist = np.hypot(d[..., 0], d[..., 1])
+    err = (np.arctan2(d[..., 1], d[..., 0]) - s[..., 2] + np.pi) % (2.0 * np.pi) - np.pi
+    w = np.clip(k_heading * err, -limits.w_max, limits.w_max)
+    v = limits.v_max * np.maximum(np.cos(err), 0.0) ** 2 * np.minimum(1.0, dist / slow_radius_m)
+    return np.stack([np.clip(v, limits.v_min, limits.v_max), w], axis=-1)
