@@ -54,8 +54,10 @@ def make_sb3_vec_env(scenario: str = "empty", num_envs: int = 8, depth: bool = T
             obs, rew, term, trunc, info = self.core.step(acts)
             rew, term, trunc = rew[:, 0], term[:, 0], trunc[:, 0]
             done = term | trunc
-            infos = [{"outcome": int(info["outcome"][i, 0]),
-                      **{k: float(info[k][i, 0]) for k in TERMS}} for i in range(num_envs)]  # fmt: skip
+            infos = [
+                {"outcome": int(info["outcome"][i, 0]), **{k: float(info[k][i, 0]) for k in TERMS}}
+                for i in range(num_envs)
+            ]
             ended = np.flatnonzero(done)
             if len(ended):
                 final = self._obs(obs, ended)

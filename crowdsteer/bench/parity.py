@@ -188,14 +188,13 @@ def event_parity(name: str, seeds, driver: str = "script", max_ticks: int | None
     scenario = noiseless(load_scenario(name))
     seeds = list(seeds)
     dia, bat = DiagramSide(scenario, depth=False), BatchedSide(scenario, len(seeds))
-    lim = _limits(scenario)
     limit = int(np.ceil(scenario.time_limit_s / scenario.dt_s))
     ticks = limit if max_ticks is None else min(limit, max_ticks)
     r = dia.world.num_robots
     drivers = _drivers(scenario, dia.world.static_map, driver, r)
     # Diagram side, one episode after another.
     ref = []
-    for j, seed in enumerate(seeds):
+    for seed in seeds:
         episode = dia.reset(seed)
         drive = drivers(episode, np.random.default_rng([seed, 17]), ticks)
         first = np.full(r, -1)
@@ -267,10 +266,11 @@ def summarize(state_rows: list[dict], events: list[dict]) -> dict:
     """The fractions ``bench parity`` prints."""
     lb = sum(r["lidar_beams"] for r in state_rows)
     dp = sum(r.get("depth_pixels", 0) for r in state_rows)
+    dw = sum(r.get("depth_within", 0) for r in state_rows)
     ev = sum(e["episodes"] for e in events)
     return {
         "lidar_within_1cm": round(sum(r["lidar_within"] for r in state_rows) / max(lb, 1), 5),
-        "depth_within_3cm": round(sum(r.get("depth_within", 0) for r in state_rows) / max(dp, 1), 5),
+        "depth_within_3cm": round(dw / max(dp, 1), 5),
         "depth_worst_state": round(min((r["depth_within"] / r["depth_pixels"] for r in state_rows
                                         if r.get("depth_pixels")), default=1.0), 5),
         "events_equal": round(sum(e["equal"] for e in events) / max(ev, 1), 5),
