@@ -184,7 +184,7 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
     summary = evaluate(
         methods, scenarios, args.episodes, args.seed, out, args.workers, checkpoints,
         str(args.trajectories) if args.trajectories else None, args.resume, not args.no_replays,
-        ablation=args.ablation, mcap_dir=args.mcap,
+        ablation=args.ablation, mcap_dir=args.mcap, world=args.world,
     )  # fmt: skip
     for m in methods:
         for s in names:
@@ -279,10 +279,22 @@ def _cmd_diagram(args: argparse.Namespace) -> int:
 
 def _cmd_bench(args: argparse.Namespace) -> int:
     if args.what == "train":
-        from crowdsteer.bench.learn import bench_train
+        from crowdsteer.bench.learn import bench_train, bench_train_compare
 
-        out = bench_train(args.method, args.iterations, args.steps or 2048, args.workers,
-                          critic=args.critic)  # fmt: skip
+        if args.iterations < 1 or args.workers < 0 or args.batch < 1:
+            raise InputError("--iterations and --batch must be >= 1, --workers >= 0")
+        steps = args.steps or 2048
+        if args.compare is not None:
+            if args.world != "batched":
+                raise InputError("--compare drake needs --world batched")
+            out = bench_train_compare(
+                args.method, args.iterations, steps, args.workers, args.critic, args.config,
+                args.batch, args.repeats,
+            )  # fmt: skip
+        else:
+            out = bench_train(args.method, args.iterations, steps, args.workers,
+                              critic=args.critic, world=args.world, config=args.config,
+                              batch=args.batch)  # fmt: skip
         _print(out, args.json)
         return 0
     if args.what == "soak":
@@ -416,6 +428,12 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--resume", action="store_true", help="run only the missing episodes")
     s.add_argument("--no-replays", action="store_true", help="skip the Meshcat HTML replays")
     s.add_argument("--mcap", type=Path, help="also write every episode as MCAP into this folder")
+    s.add_argument(
+        "--world",
+        choices=["drake", "batched"],
+        default="drake",
+        help="drake: the Diagram (tables, validation); batched: the training world",
+    )
     s.set_defaults(func=_cmd_evaluate)
 
     add_deploy_commands(sub, _add_method_arguments)
@@ -441,6 +459,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--iterations", type=int, default=3, help="measured iterations (train)")
     s.add_argument("--workers", type=int, default=2, help="rollout workers (train)")
     s.add_argument("--critic", choices=["sensors", "privileged"], help="critic (train)")
+    s.add_argument("--config", help="train: take the PPO settings of this config")
     s.add_argument("--calls", type=int, default=300, help="inference calls (policy)")
     s.add_argument("--threads", type=int, default=2, help="torch/onnx threads (policy)")
     s.add_argument("--onnx", type=Path, help="time this ONNX file with onnxruntime (policy)")

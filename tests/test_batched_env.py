@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from crowdsteer.systems.depth_camera import DepthCameraConfig, postprocess_depth
 
 from crowdsteer.batched import kernels
 from crowdsteer.batched import world as bw
@@ -18,7 +19,6 @@ from crowdsteer.batched.shapes import convex_hull, polygon_edges, read_obj_parts
 from crowdsteer.cli import main
 from crowdsteer.learn.env import CrowdCore, EnvConfig
 from crowdsteer.paths import sdf_dir
-from crowdsteer.systems.depth_camera import DepthCameraConfig, postprocess_depth
 from crowdsteer.world.observation import normalize_depth
 from crowdsteer.world.scenario import load_scenario
 

@@ -43,11 +43,15 @@ def bench_train(
     scenario: str | None = None,
     backend: str = "local",
     critic: str | None = None,
+    world: str = "drake",
+    config: str | None = None,
+    batch: int = 64,
 ) -> dict:
     """Median throughput over ``iterations`` PPO iterations after one warm-up iteration, with the
     PPO settings of the method's shipped recipe (``BENCH_CONFIG``, else
-    ``crowdsteer/configs/<method>.yaml``); ``critic`` overrides its critic (``sensors`` or
-    ``privileged``)."""
+    ``crowdsteer/configs/<method>.yaml``, or ``config``); ``critic`` overrides its critic
+    (``sensors`` or ``privileged``). ``world``: where the rollouts run (``drake``: ``workers``
+    processes; ``batched``: ``batch`` episodes in this process)."""
     from dataclasses import replace
 
     from crowdsteer.learn.train import Trainer
@@ -61,14 +65,18 @@ def bench_train(
 
     scen = scenario or BENCH_SCENARIO.get(method, "train-obstacles")
     try:  # the method's own recipe sets the update's cost (epochs, minibatch)
-        ppo = load_train_config(BENCH_CONFIG.get(method, method)).ppo
+        ppo = load_train_config(config or BENCH_CONFIG.get(method, method)).ppo
     except ConfigError:
+        if config is not None:
+            raise
         ppo = PPOConfig()
     if critic is not None:
         ppo = replace(ppo, critic=critic)
     cfg = TrainConfig(
         method=method,
-        stages=(StageConfig("bench", (scen,), iterations + 1, steps_per_iteration),),
+        stages=(
+            StageConfig("bench", (scen,), iterations + 1, steps_per_iteration, None, world, batch),
+        ),  # fmt: skip
         workers=workers,
         backend=backend,
         checkpoint_every=10**6,
@@ -92,8 +100,11 @@ def bench_train(
         needed = round(1.0 / (1.0 / target - 1.0 / ceiling), 1)
     return {
         "method": method,
+        "world": world,
+        "config": config or BENCH_CONFIG.get(method, method),
         "scenario": scen,
-        "workers": workers,
+        "workers": workers if world == "drake" else 1,
+        "batch": batch if world == "batched" else None,
         "backend": backend,
         "steps_per_iteration": steps_per_iteration,
         "ppo": {
@@ -113,6 +124,31 @@ def bench_train(
         "torch_threads": torch.get_num_threads(),
         "machine": platform.machine(),
     }
+
+
+def bench_train_compare(method: str, iterations: int = 3, steps_per_iteration: int = 2048,
+                        workers: int = 2, critic: str | None = None, config: str | None = None,
+                        batch: int = 64, repeats: int = 1) -> dict:  # fmt: skip
+    """``bench_train`` in the batched world and in the Diagram with the same recipe, interleaved
+    ``repeats`` times in this process; ``speedup`` is the median ratio of end-to-end env
+    steps/s."""
+    runs = []
+    for _ in range(repeats):
+        b = bench_train(method, iterations, steps_per_iteration, workers, critic=critic,
+                        world="batched", config=config, batch=batch)  # fmt: skip
+        d = bench_train(method, iterations, steps_per_iteration, workers, critic=critic,
+                        world="drake", config=config)  # fmt: skip
+        runs.append((b, d))
+    ratio = [b["env_steps_per_s"] / d["env_steps_per_s"] for b, d in runs]
+    rollout = [b["rollout_steps_per_s"] / d["rollout_steps_per_s"] for b, d in runs]
+    out = dict(runs[-1][0])
+    keys = ("workers", "rollout_steps_per_s", "env_steps_per_s", "update_s", "rollout_s")
+    out["drake"] = {k: runs[-1][1][k] for k in keys}
+    out["speedup"] = round(float(np.median(ratio)), 2)
+    out["rollout_speedup"] = round(float(np.median(rollout)), 2)
+    out["speedup_runs"] = [round(x, 2) for x in ratio]
+    out["target_speedup"] = 5
+    return out
 
 
 def _latencies(fn, calls: int) -> np.ndarray:

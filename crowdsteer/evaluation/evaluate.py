@@ -15,11 +15,13 @@ import json
 import math
 import multiprocessing as mp
 import os
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from crowdsteer.errors import InputError
+from crowdsteer.evaluation.jobs import Job, shortest_path_m
+from crowdsteer.evaluation.jobs import load_job_scenario as _load
 from crowdsteer.evaluation.metrics import aggregate, episode_metrics
 from crowdsteer.procs import exit_with_parent
 
@@ -43,43 +45,6 @@ PAPER_TABLE1 = {  # Table 1 of the paper: metric -> method -> scenario
 }  # fmt: skip
 PAPER_SCENARIOS = ["narrow-static", "narrow-ped", "occluded-ped", "dense-ped"]
 PAPER_TABLE2 = {"empty": (9.8, 2.0), "static-obstacle": (9.0, 2.0)}  # oscillations w/o, with
-
-
-@dataclass(frozen=True)
-class Job:
-    method: str
-    scenario: str
-    seeds: tuple[int, ...]
-    indices: tuple[int, ...]
-    checkpoint: str | None
-    trajectories: str | None
-    replay_dir: str | None  # write the Meshcat replay of episode index 0 here
-    mcap_dir: str | None = None  # write every episode as MCAP here
-
-
-def _load(scenario: str, trajectories: str | None):
-    from crowdsteer.world.scenario import load_scenario, replace_recorded_file
-
-    sc = load_scenario(scenario)
-    return replace_recorded_file(sc, trajectories) if trajectories else sc
-
-
-_GRIDS: dict = {}
-
-
-def shortest_path_m(world, robot: int, start: np.ndarray, targets: np.ndarray) -> float:
-    """Geometric shortest collision-free path (m) for SPL: A* without inflation cost."""
-    from crowdsteer.evaluation.dwa import occupancy_grid, path_length_astar
-    from crowdsteer.systems.dwa import _bounds, robot_extent
-    from crowdsteer.world.robots import get_profile
-
-    rects, circles = world.static_map
-    r = get_profile(world.scenario.robots[robot].profile).footprint_radius_m
-    key = (world.scenario.source, r)
-    if key not in _GRIDS:  # one grid per scene and robot size in this process
-        bounds = _bounds(rects, circles, points=robot_extent(world.scenario))
-        _GRIDS[key] = occupancy_grid(rects, circles, bounds, r, 0.05, 0.0)
-    return path_length_astar(_GRIDS[key], start, targets)
 
 
 def run_job(job: Job) -> list[dict]:
@@ -180,8 +145,19 @@ def evaluate(
     progress: bool = True,
     ablation: str | None = None,
     mcap_dir: str | Path | None = None,
+    world: str = "drake",
 ) -> dict:
-    """Run (or resume) the evaluation and write every output file; returns the summary."""
+    """Run (or resume) the evaluation and write every output file; returns the summary.
+
+    ``world``: ``drake`` (the Diagram: Table 1, validation and every shipped figure) or
+    ``batched`` (crowdsteer/batched/: the training world, for measuring the sim-to-sim gap; no
+    replays or MCAP there)."""
+    if world not in ("drake", "batched"):
+        raise InputError(f"--world: unknown world '{world}' (drake, batched)")
+    if world == "batched":
+        if mcap_dir is not None:
+            raise InputError("--mcap needs --world drake (the batched world has no ROS sensors)")
+        replays = False
     from tqdm import tqdm
 
     checkpoints = checkpoints or {}
@@ -211,7 +187,12 @@ def evaluate(
             _write_atomic(_episode_file(out, m, s, k), json.dumps(rs))
         bar.update(len(by_ep))
 
-    if workers <= 1 or len(jobs) <= 1:
+    if world == "batched":  # one job a (method, scene) pair: its episodes step together
+        from crowdsteer.evaluation.batched_eval import merge_jobs, run_job_batched
+
+        for j in merge_jobs(jobs):
+            save(run_job_batched(j))
+    elif workers <= 1 or len(jobs) <= 1:
         for j in jobs:
             save(run_job(j))
     else:

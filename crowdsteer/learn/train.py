@@ -258,7 +258,7 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
                     for s in [*stage.scenarios, *self._generated_scenes(k, stage)]
                 ]
                 self._check_source("new workers")
-                pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
+                pool = self._pool(stage, env_cfgs)
                 self._restarts_before = self.worker_restarts
                 try:
                     while self.counters["stage_iteration"] < stage.iterations:
@@ -295,6 +295,14 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
             if self.history:
                 self._write_tables()
         return self.history[-1] if self.history else {}
+
+    def _pool(self, stage, env_cfgs: list[EnvConfig]):
+        """The stage's rollout pool: Diagram workers, or the batched world in this process."""
+        if stage.world == "batched":
+            from crowdsteer.learn.batched_rollout import BatchedPool
+
+            return BatchedPool(env_cfgs, self.cfg.method, stage.batch)
+        return make_pool(self.cfg.backend, env_cfgs, self.cfg.method, self.cfg.workers)
 
     # -- generated scenes and validation -------------------------------------------------------
     def _block(self, stage) -> int:

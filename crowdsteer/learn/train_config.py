@@ -60,6 +60,11 @@ class StageConfig:
     iterations: int
     steps_per_iteration: int = 2048  # samples (robot-steps) per iteration, over all workers
     generated: GeneratedScenes | None = None  # drawn alongside ``scenarios``
+    # Where the stage's rollouts run: "drake" (the Diagram, in ``workers`` processes) or
+    # "batched" (crowdsteer/batched/: ``batch`` episodes stepped together in this process).
+    # Validation and every evaluation stay in the Diagram either way.
+    world: str = "drake"
+    batch: int = 64
 
 
 @dataclass(frozen=True)
@@ -221,7 +226,9 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     for i, s in enumerate(raw["stages"]):
         f = f"stages[{i}]"
         s = ld.mapping(
-            s, f, {"name", "scenarios", "iterations", "steps_per_iteration", "generated"},
+            s, f,
+            {"name", "scenarios", "iterations", "steps_per_iteration", "generated", "world",
+             "batch"},
             {"name", "iterations"},
         )  # fmt: skip
         scen = s.get("scenarios", [])
@@ -243,6 +250,8 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
                     s.get("steps_per_iteration", 2048), f"{f}.steps_per_iteration", 1, 10**7
                 ),
                 gen,
+                ld.string(s.get("world", "drake"), f"{f}.world", ("drake", "batched")),
+                ld.integer(s.get("batch", 64), f"{f}.batch", 1, 4096),
             )
         )
     ppo = _flat(ld, PPOConfig, raw.get("ppo", {}), "ppo")
@@ -367,6 +376,8 @@ def config_from_dict(d: dict) -> TrainConfig:
                 s["iterations"],
                 s["steps_per_iteration"],
                 GeneratedScenes(**s["generated"]) if s.get("generated") else None,
+                s.get("world", "drake"),
+                s.get("batch", 64),
             )
             for s in d["stages"]
         ),
