@@ -26,7 +26,7 @@ from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.networks import make_network, turn_modes_of
 from crowdsteer.learn.obs_tensors import obs_to_float
 from crowdsteer.learn.ppo import gae, gaussian_log_prob
-from crowdsteer.learn.privileged import PRIVILEGED_DIM, privileged_vectors
+from crowdsteer.learn.privileged import PRIVILEGED_DIM, privileged_batch
 from crowdsteer.learn.samples import WorkerTask, task_seed
 from crowdsteer.world.events import Outcome
 from crowdsteer.world.scenario import load_scenario
@@ -120,15 +120,22 @@ class BatchedPool:
         return out
 
     def _privileged(self, core: BatchedCore, mask: np.ndarray) -> np.ndarray:
-        st, lim, rows = core.state, core.limits, []
-        agents = st.agents()
-        for b in np.flatnonzero(mask.any(axis=1)):
-            walkers = agents[b][agents[b][:, 4] > 0.5, :4]
-            vec = privileged_vectors(st.robots[b], st.current_target[b], list(core.ranges[b]),
-                                     walkers, lim.v_max, lim.w_max,
-                                     core.model.sensors.lidar_max_m)  # fmt: skip
-            rows += [vec[r] for r in np.flatnonzero(mask[b])]
-        return np.array(rows, np.float32).reshape(-1, PRIVILEGED_DIM)
+        """The privileged vectors (n, PRIVILEGED_DIM) of the robots in ``mask`` (B, R): their
+        others are the slot's present walkers and its other robots (at v along the heading)."""
+        st, lim, r = core.state, core.limits, core.num_robots
+        agents = st.agents()  # (B, N, 5)
+        yaw, v = st.robots[..., 2], st.robots[..., 3]
+        robots = np.concatenate(
+            [st.robots[..., :2], (v * np.cos(yaw))[..., None], (v * np.sin(yaw))[..., None]], -1
+        )  # (B, R, 4)
+        b_idx, r_idx = np.nonzero(mask)
+        others = np.concatenate([agents[b_idx, :, :4], robots[b_idx]], axis=1)
+        present = np.concatenate(
+            [agents[b_idx, :, 4] > 0.5, np.arange(r)[None, :] != r_idx[:, None]], axis=1
+        )
+        return privileged_batch(st.robots[b_idx, r_idx], st.current_target[b_idx, r_idx],
+                                core.ranges[b_idx, r_idx], others, present, lim.v_max,
+                                lim.w_max, core.model.sensors.lidar_max_m)  # fmt: skip
 
     def collect(self, task: WorkerTask) -> dict:
         if task.kind != "ppo":

@@ -39,23 +39,43 @@ def privileged_features(
 ) -> np.ndarray:  # fmt: skip
     """``state`` (x, y, yaw, v, w) in W; ``target`` (2,) in W; ``ranges`` (num_beams,) m;
     ``others`` (N, 4): x, y, vx, vy in W of the other agents present."""
-    x, y, yaw = (float(s) for s in state[:3])
-    c, s = np.cos(yaw), np.sin(yaw)
-    rot = np.array([[c, s], [-s, c]])  # W -> B
-    goal = normalize_goal(goal_in_robot_frame(state, target))
-    vel = normalize_velocity(state, RobotLimits(v_max=v_max, w_max=w_max))
-    lidar = np.minimum.reduceat(normalize_lidar(ranges, max_range_m), _sector_starts(len(ranges)))
-    agents = np.zeros((AGENTS, 5))
-    if len(others):
-        o = np.asarray(others, float)
-        rel = (o[:, :2] - [x, y]) @ rot.T
-        d = np.linalg.norm(rel, axis=1)
-        near = np.argsort(d)[:AGENTS]
-        near = near[d[near] <= RANGE_M]
-        agents[: len(near), :2] = rel[near] / 5.0
-        agents[: len(near), 2:4] = o[near, 2:4] @ rot.T / 1.5
-        agents[: len(near), 4] = 1.0
-    out = np.concatenate([goal, vel, lidar, agents.ravel()])
+    o = np.asarray(others, float).reshape(-1, 4)
+    return privileged_batch(
+        np.asarray(state, float)[None], np.asarray(target, float)[None],
+        np.asarray(ranges, float)[None], o[None], np.ones((1, len(o)), bool), v_max, w_max,
+        max_range_m,
+    )[0]  # fmt: skip
+
+
+def privileged_batch(
+    states: np.ndarray, targets: np.ndarray, ranges: np.ndarray, others: np.ndarray,
+    present: np.ndarray, v_max: float, w_max: float, max_range_m: float,
+) -> np.ndarray:  # fmt: skip
+    """``privileged_features`` of M robots at once: ``states`` (M, 5), ``targets`` (M, 2),
+    ``ranges`` (M, beams), ``others`` (M, K, 4) with ``present`` (M, K) marking real rows."""
+    s = np.asarray(states, float)
+    goal = normalize_goal(goal_in_robot_frame(s, targets))
+    vel = normalize_velocity(s, RobotLimits(v_max=v_max, w_max=w_max))
+    lidar = np.minimum.reduceat(
+        normalize_lidar(ranges, max_range_m), _sector_starts(ranges.shape[-1]), axis=-1
+    )
+    m = s.shape[0]
+    agents = np.zeros((m, AGENTS, 5))
+    if others.shape[1]:
+        c, sn = np.cos(s[:, 2])[:, None], np.sin(s[:, 2])[:, None]
+        rx, ry = others[..., 0] - s[:, 0:1], others[..., 1] - s[:, 1:2]
+        rel = np.stack([c * rx + sn * ry, -sn * rx + c * ry], axis=-1)  # W -> B
+        vx, vy = others[..., 2], others[..., 3]
+        rv = np.stack([c * vx + sn * vy, -sn * vx + c * vy], axis=-1)
+        d = np.where(present, np.linalg.norm(rel, axis=-1), np.inf)
+        order = np.argsort(d, axis=1)[:, :AGENTS]
+        k = order.shape[1]
+        ok = (np.take_along_axis(d, order, axis=1) <= RANGE_M)[..., None]
+        pick = order[..., None].repeat(2, axis=-1)
+        agents[:, :k, :2] = np.where(ok, np.take_along_axis(rel, pick, axis=1) / 5.0, 0.0)
+        agents[:, :k, 2:4] = np.where(ok, np.take_along_axis(rv, pick, axis=1) / 1.5, 0.0)
+        agents[:, :k, 4] = ok[..., 0]
+    out = np.concatenate([goal, vel, lidar, agents.reshape(m, -1)], axis=-1)
     return np.clip(np.nan_to_num(out), -10.0, 10.0).astype(np.float32)
 
 

@@ -4,7 +4,7 @@
 # shipped default's weights (DWA cloning and DAgger). Validation and model selection run in the
 # Drake Diagram on the val-* suite.
 #
-# Update cost: 2 epochs over 16,384 samples in minibatches of 1,024 (bench train --config
+# Update cost: one epoch over 16,384 samples in minibatches of 1,024 (bench train --config
 # crowdsteer-cpu-batched measures it); the reward is the paper's with the campaign's collision
 # distances (0.24 m to walkers and robots, 0.2 m to walls and boxes).
 method: crowdsteer-cpu
@@ -16,7 +16,7 @@ init_checkpoint: models/crowdsteer-cpu.pt
 ppo:
   objective: clip
   clip: 0.2
-  epochs: 2
+  epochs: 1
   minibatch: 1024
   lr: 0.0003
   entropy_coef: 0.0
