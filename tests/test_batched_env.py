@@ -20,17 +20,22 @@ from crowdsteer.cli import main
 from crowdsteer.learn.env import CrowdCore, EnvConfig
 from crowdsteer.paths import sdf_dir
 from crowdsteer.world.observation import normalize_depth
+from crowdsteer.world.reward import RewardConfig
 from crowdsteer.world.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
-@pytest.mark.parametrize("name", ["dense-ped", "train-static"])
-def test_rewards_and_terminations_equal_crowdcore(name):
+@pytest.mark.parametrize(
+    ("name", "reward"),
+    [("dense-ped", RewardConfig()), ("train-static", RewardConfig()),
+     ("val-pinch-1", RewardConfig(collision_dist_m=0.24, collision_dist_static_m=0.2))],
+)  # fmt: skip
+def test_rewards_and_terminations_equal_crowdcore(name, reward):
     # Same seeds, same actions: every reward term, termination and outcome as the Diagram env
     # pays them (noise off for the lidar, which r_safedist reads; depth is not observed here).
-    ref = CrowdCore(EnvConfig(scenario=name, depth=False))
-    core = BatchedCore(BatchedEnvConfig((name,), batch=2, depth=False, noise=False))
+    ref = CrowdCore(EnvConfig(scenario=name, depth=False, reward=reward))
+    core = BatchedCore(BatchedEnvConfig((name,), 2, depth=False, reward=reward, noise=False))
     rng = np.random.default_rng(0)
     for slot, seed in enumerate((11, 12)):  # the other slot runs beside it, untouched
         ref.reset(seed)
