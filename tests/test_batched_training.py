@@ -1,0 +1,77 @@
+"""Training stages in the batched world: an iteration is a pure function of weights, seed and
+iteration (as the Diagram workers' are), its samples are the PPO update's format, and a stage
+with ``world: batched`` trains and resumes from a config file."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from crowdsteer.learn.batched_rollout import BatchedPool
+from crowdsteer.learn.env import EnvConfig
+from crowdsteer.learn.samples import WorkerTask, merge_results
+from crowdsteer.learn.train import Trainer
+from crowdsteer.learn.train_config import ConfigError, load_train_config
+
+
+def _pool(method: str, privileged: bool) -> BatchedPool:
+    cfgs = [EnvConfig("train-static", privileged=privileged),
+            EnvConfig("dense-ped", privileged=privileged)]  # fmt: skip
+    return BatchedPool(cfgs, method, batch=4)
+
+
+def test_an_iteration_is_a_pure_function_of_weights_seed_and_iteration():
+    pool = _pool("crowdsteer-cpu", privileged=True)
+    assert len(pool.cores) == 2  # two robots and one: two models
+    weights = pool.model.state_dict()
+    task = WorkerTask(3, 0, 300, 11, 0.99, 0.95)
+    a, b = pool.run(weights, [task])[0], pool.run(weights, [task])[0]
+    for k in ("actions", "log_probs", "advantages", "returns"):
+        assert np.array_equal(a[k], b[k]), k
+    for k in a["obs"]:
+        assert np.array_equal(a["obs"][k], b["obs"][k]), k
+    other = pool.run(weights, [WorkerTask(4, 0, 300, 11, 0.99, 0.95)])[0]
+    assert not np.array_equal(a["actions"], other["actions"])
+    batch = merge_results([a])
+    assert len(batch) >= 300 and batch.obs["depth"].dtype.is_floating_point is False
+    assert set(batch.obs) == {"lidar", "depth", "goal", "velocity", "privileged"}
+    assert np.isfinite(a["advantages"]).all() and a["episodes"]
+
+
+def test_labels_and_demonstrations_stay_in_the_drake_world():
+    from crowdsteer.errors import InputError
+
+    pool = _pool("lidar", privileged=False)
+    with pytest.raises(InputError, match="world: drake"):
+        pool.collect(WorkerTask(0, 0, 10, 0, 0.99, 0.95, label_every=3))
+    with pytest.raises(InputError, match="PPO samples only"):
+        pool.collect(WorkerTask(0, 0, 10, 0, 0.99, 0.95, kind="demo"))
+
+
+def test_a_batched_stage_trains_and_resumes(tmp_path):
+    cfg_file = tmp_path / "batched.yaml"
+    cfg_file.write_text(
+        "method: lidar\nseed: 3\ncheckpoint_every: 1\n"
+        "ppo: {objective: clip, epochs: 1, minibatch: 128}\n"
+        "stages:\n  - {name: s, scenarios: [empty, train-static], iterations: 3,"
+        " steps_per_iteration: 256, world: batched, batch: 8}\n"
+    )
+    cfg = load_train_config(cfg_file)
+    assert cfg.stages[0].world == "batched" and cfg.stages[0].batch == 8
+    full = Trainer(cfg, tmp_path / "full", quiet=True)
+    full.run()
+    part = Trainer(cfg, tmp_path / "part", quiet=True)
+    part.run(stop_after=1)
+    resumed = Trainer(cfg, tmp_path / "part", resume=True, quiet=True)
+    resumed.run()
+    assert resumed.counters["iteration"] == full.counters["iteration"] == 3
+    for k, v in full.model.state_dict().items():
+        assert np.array_equal(v.numpy(), resumed.model.state_dict()[k].numpy()), k
+
+
+def test_an_unknown_world_is_refused(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("method: lidar\nstages:\n  - {name: s, scenarios: [empty], iterations: 1,"
+                   " world: gazebo}\n")  # fmt: skip
+    with pytest.raises(ConfigError, match=r"stages\[0\]\.world"):
+        load_train_config(bad)
