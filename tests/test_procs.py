@@ -19,7 +19,7 @@ if __name__ == "__main__":
     pool = ProcessPool([EnvConfig("empty", depth=False)], "lidar", num_workers=1)
     print("ready", flush=True)
     # the real evaluation, with its own pool of two workers: DWA episodes of ~50 s of
-    # simulated time each (well over the 5 s the test gives the workers to exit)
+    # simulated time each (well over the 15 s the test gives the workers to exit)
     evaluate(["dwa"], ["occluded-ped"], 4, 1000, sys.argv[1], workers=2, replays=False,
              progress=False)
 """
@@ -70,7 +70,9 @@ def test_workers_exit_when_their_parent_is_killed(tmp_path):
         proc.send_signal(signal.SIGKILL)
         proc.wait()
         # exit_with_parent polls every 0.5 s; without it a worker would finish its episode first
-        deadline = time.monotonic() + 5
+        # 15 s: under an evaluation worker's remaining episodes (>= 15 s of DWA each) but room
+        # for a loaded machine to schedule the 0.5 s parent checks (5 s failed beside a CPU hog).
+        deadline = time.monotonic() + 15
         while any(_alive(p) for p in children) and time.monotonic() < deadline:
             time.sleep(0.1)
         left = [(p, Path(f"/proc/{p}/stat").read_text()[:80]) for p in children if _alive(p)]
