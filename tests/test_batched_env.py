@@ -62,16 +62,16 @@ def test_postprocess_matches_depth_postprocess_and_noise_is_gaussian():
     raw[0, :4] = np.inf
     raw[1, 10:12] = np.nan
     keys = np.arange(3, dtype=np.uint64)
-    metres, levels = kernels.postprocess_depth(raw, keys, bw._QUANTILES, 1.4, 5.0, 0.0)
+    metres, levels = kernels.postprocess_depth(raw, keys, bw.NORMAL_QUANTILES, 1.4, 5.0, 0.0)
     for m in range(3):
         ref = postprocess_depth(raw[m], DepthCameraConfig(), None)
         assert np.array_equal(metres[m], ref)
         assert np.array_equal(levels[m], np.round(normalize_depth(ref, 1.4, 5.0) * 255))
-    noisy, _ = kernels.postprocess_depth(raw, keys, bw._QUANTILES, 1.4, 5.0, 0.2)
+    noisy, _ = kernels.postprocess_depth(raw, keys, bw.NORMAL_QUANTILES, 1.4, 5.0, 0.2)
     inside = (raw > 2.5) & (raw < 3.9)
     n = (noisy - metres)[inside]
     assert abs(n.std() - 0.2) < 0.005 and abs(n.mean()) < 0.005
-    again, _ = kernels.postprocess_depth(raw, keys, bw._QUANTILES, 1.4, 5.0, 0.2)
+    again, _ = kernels.postprocess_depth(raw, keys, bw.NORMAL_QUANTILES, 1.4, 5.0, 0.2)
     assert np.array_equal(again, noisy)  # the same keys give the same noise
 
 

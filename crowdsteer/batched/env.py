@@ -27,6 +27,7 @@ from crowdsteer.world.observation import (
     normalize_velocity,
 )
 from crowdsteer.world.reward import (
+    TERMS,
     RewardConfig,
     collision_term,
     goal_term_from_events,
@@ -35,8 +36,6 @@ from crowdsteer.world.reward import (
 )
 from crowdsteer.world.robots import RobotLimits
 from crowdsteer.world.scenario import Scenario, load_scenario
-
-TERMS = ("r_g", "r_c", "r_osc", "r_safedist")
 
 
 @dataclass(frozen=True)

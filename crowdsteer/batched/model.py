@@ -16,7 +16,6 @@ import numpy as np
 
 from crowdsteer.batched.shapes import (
     FAR_XY,
-    MAX_EDGES,
     bounding_discs,
     pad_vertices,
     polygon_edges,
@@ -314,5 +313,3 @@ def _check_compatible(sc: Scenario, first: Scenario) -> None:
             f"{src}: one batched model holds scenes with the same robots, sensors, limits and "
             f"time step as its first ({first.source}); build a model per kind of scene"
         )
-    if MAX_EDGES < 4:  # pragma: no cover - a rectangle needs four edges
-        raise AssertionError("MAX_EDGES")

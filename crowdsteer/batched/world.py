@@ -171,20 +171,21 @@ def reset(model: Model, state: State, slots, seeds, scenes=None) -> list[Episode
         state.waypoint[b] = 0
         state.outcome[b] = int(Outcome.RUNNING)
         state.outcome_time[b] = np.nan
-    _monitor(model, state, slots)
+    monitor(model, state, slots)
     return out
 
 
-def _walls(model: Model, scene: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def scene_walls(model: Model, scene: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The collision map (rects (S, W, 5), circles (S, Wc, 3)) of each slot's scene."""
     return model.walls_rects[scene], model.walls_circles[scene]
 
 
-def _monitor(model: Model, state: State, slots: np.ndarray) -> None:
+def monitor(model: Model, state: State, slots: np.ndarray) -> None:
     """The EpisodeMonitor's reading for ``slots``: clearances, waypoint, outcome at time t."""
     k = state.scene[slots]
     xy = state.robots[slots, :, :2]
     static, moving = clearance_parts(
-        xy, model.radius, *_walls(model, k), state.agents()[slots], model.ped_contact_radius_m
+        xy, model.radius, *scene_walls(model, k), state.agents()[slots], model.ped_contact_radius_m
     )
     state.static_clearance[slots], state.moving_clearance[slots] = static, moving
     state.waypoint[slots] = advance_waypoints_padded(
@@ -219,13 +220,13 @@ def step(model: Model, state: State, actions: np.ndarray) -> State:
     )  # fmt: skip
     if state.walkers.shape[1]:
         state.walkers = pedestrian_step(
-            state.walkers, state.plan, state.t, _walls(model, state.scene), old_xy, model.dt,
+            state.walkers, state.plan, state.t, scene_walls(model, state.scene), old_xy, model.dt,
             model.crowd,
         )  # fmt: skip
     state.ticks += 1
     # Time on the Diagram's tick grid (k * dt), not a running sum.
     state.t = state.ticks * model.dt
-    _monitor(model, state, np.arange(state.batch))
+    monitor(model, state, np.arange(state.batch))
     return state
 
 
@@ -317,7 +318,7 @@ def _normal_quantiles() -> np.ndarray:
     return ndtri((np.arange(1 << 16) + 0.5) / (1 << 16))
 
 
-_QUANTILES = _normal_quantiles()
+NORMAL_QUANTILES = _normal_quantiles()
 
 
 def noise_keys(state: State, robots: int, stream: int, slots=None) -> np.ndarray:
@@ -357,7 +358,12 @@ def sense(model: Model, state: State, noise: bool = True, slots=None) -> tuple[n
     keys = noise_keys(state, r, 11, slots)
     std = s.depth_noise_m if noise else 0.0
     metres, levels = kernels.postprocess_depth(
-        raw.reshape(b * r, s.height, s.width), keys, _QUANTILES, s.depth_min_m, s.depth_max_m, std
+        raw.reshape(b * r, s.height, s.width),
+        keys,
+        NORMAL_QUANTILES,
+        s.depth_min_m,
+        s.depth_max_m,
+        std,
     )
     shape = (b, r, s.height, s.width)
     return ranges, metres.reshape(shape), levels.reshape(shape)

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from crowdsteer.batched import init_state, put_model, reset, sense, step
+from crowdsteer.batched.world import lidar
 from crowdsteer.world.builder import advance_one_step, build_world
 from crowdsteer.world.events import Outcome
 from crowdsteer.world.kinematics import go_to_goal
@@ -108,8 +109,6 @@ class BatchedSide:
             ranges, depth, _ = sense(self.model, st, noise=False)
             depth = depth[slot]
         else:
-            from crowdsteer.batched.world import lidar
-
             ranges, depth = lidar(self.model, st), None
         n = int(st.present[slot].sum())
         return Reading(st.robots[slot].copy(), st.walkers[slot, :n, :4].copy(),
@@ -217,8 +216,6 @@ def event_parity(name: str, seeds, driver: str = "script", max_ticks: int | None
         first[newly] = t
         if np.all(st.outcome != Outcome.RUNNING) or t == ticks:
             break
-        from crowdsteer.batched.world import lidar
-
         ranges = lidar(bat.model, st)
         cmds = np.stack([
             drives[j](t, Reading(st.robots[j], st.walkers[j], st.outcome[j],

@@ -132,19 +132,19 @@ def _run_batched(scenario_name: str, batch: int, steps: int, seed: int) -> dict:
                                   m.max_alpha, m.dt)  # fmt: skip
         t1 = time.perf_counter()
         if st.walkers.shape[1]:
-            st.walkers = pedestrian_step(st.walkers, st.plan, st.t, bw._walls(m, st.scene),
+            st.walkers = pedestrian_step(st.walkers, st.plan, st.t, bw.scene_walls(m, st.scene),
                                          old_xy, m.dt, m.crowd)  # fmt: skip
         t2 = time.perf_counter()
         st.ticks += 1
         st.t = st.ticks * m.dt
-        bw._monitor(m, st, np.arange(batch))
+        bw.monitor(m, st, np.arange(batch))
         t3 = time.perf_counter()
         ranges = bw.lidar(m, st)
         t4 = time.perf_counter()
         raw = bw.depth_raw(m, st)
         keys = bw.noise_keys(st, m.num_robots, 11)
         _, levels = kernels.postprocess_depth(
-            raw.reshape(-1, s.height, s.width), keys, bw._QUANTILES, s.depth_min_m,
+            raw.reshape(-1, s.height, s.width), keys, bw.NORMAL_QUANTILES, s.depth_min_m,
             s.depth_max_m, s.depth_noise_m,
         )  # fmt: skip
         t5 = time.perf_counter()
