@@ -90,17 +90,20 @@ class BatchedCore:
                 self.depth_stack[:, :, :-1] = self.depth_stack[:, :, 1:]
                 self.depth_stack[:, :, -1] = levels
 
-    def observation(self) -> dict[str, np.ndarray]:
+    def observation(self, copy: bool = True) -> dict[str, np.ndarray]:
         """Every robot's observation (B, R, ...): ``lidar`` float32 in [0, 1], ``depth`` uint8
-        levels (x / 255 is the policy's [0, 1] input), ``goal``, ``velocity`` float32."""
+        levels (x / 255 is the policy's [0, 1] input), ``goal``, ``velocity`` float32.
+
+        ``copy=False`` returns the frame stacks themselves (no 3.5 MB copy per 64 robots), valid
+        until the next step or reset."""
         st = self.state
         obs = {
-            "lidar": self.lidar_stack.copy(),
+            "lidar": self.lidar_stack.copy() if copy else self.lidar_stack,
             "goal": normalize_goal(goal_in_robot_frame(st.robots, st.current_target)),
             "velocity": normalize_velocity(st.robots, self.limits),
         }
         if self.cfg.depth:
-            obs["depth"] = self.depth_stack.copy()
+            obs["depth"] = self.depth_stack.copy() if copy else self.depth_stack
         return obs
 
     def reset(self, slots, seeds, scenes=None) -> dict[str, np.ndarray]:
@@ -119,10 +122,11 @@ class BatchedCore:
         return np.stack([np.clip(a[..., 0], lim.v_min, lim.v_max),
                          np.clip(a[..., 1], -lim.w_max, lim.w_max)], axis=-1)  # fmt: skip
 
-    def step(self, actions: np.ndarray):
+    def step(self, actions: np.ndarray, observe: bool = True):
         """Apply ``actions`` (B, R, 2) to the robots still running and advance one tick.
 
-        Returns ``(obs, rewards, terminated, truncated, info)``; ``info`` holds arrays (B, R):
+        Returns ``(obs, rewards, terminated, truncated, info)`` (``obs`` None with
+        ``observe=False``: a caller that reads the stacks itself); ``info`` holds arrays (B, R):
         ``active`` (the robot was running before the step), ``outcome`` (Outcome codes, with
         the r_c stop counted as a collision), each reward term by name and ``clearance_m``.
         """
@@ -157,7 +161,8 @@ class BatchedCore:
         reported = np.where(near & (outcome == Outcome.RUNNING), int(Outcome.COLLISION), outcome)
         self.done = self.done | terminated | truncated
         info = {"active": active, "outcome": reported, "clearance_m": st.clearance, **terms}
-        return self.observation(), rewards, terminated, truncated, info
+        obs = self.observation() if observe else None
+        return obs, rewards, terminated, truncated, info
 
     @property
     def slots_done(self) -> np.ndarray:

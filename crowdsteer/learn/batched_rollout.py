@@ -23,12 +23,14 @@ from crowdsteer.batched.env import TERMS, BatchedCore, BatchedEnvConfig
 from crowdsteer.batched.model import put_model
 from crowdsteer.errors import InputError
 from crowdsteer.learn.env import EnvConfig
+from crowdsteer.learn.image_kernels import gather_channels_last
 from crowdsteer.learn.networks import make_network, turn_modes_of
 from crowdsteer.learn.obs_tensors import obs_to_float
 from crowdsteer.learn.ppo import gae, gaussian_log_prob
 from crowdsteer.learn.privileged import PRIVILEGED_DIM, privileged_batch
 from crowdsteer.learn.samples import WorkerTask, task_seed
 from crowdsteer.world.events import Outcome
+from crowdsteer.world.observation import FRAMES
 from crowdsteer.world.scenario import load_scenario
 
 DEFAULT_BATCH = 64  # episodes stepped together (split over the groups of scenes)
@@ -42,6 +44,27 @@ class _Segment:
     scenario: str
     samples: list = field(default_factory=list)
     terms: dict = field(default_factory=lambda: dict.fromkeys(TERMS, 0.0))
+
+
+@dataclass
+class _Buffer:
+    """An iteration's samples, row by row in the order they are collected; depth is stored
+    (n, H, W, frames) so that the update's channels-last batches need no copy."""
+
+    obs: dict[str, np.ndarray]
+    actions: np.ndarray
+    log_probs: np.ndarray
+    means: np.ndarray
+    rewards: np.ndarray
+    used: int = 0
+
+    def array(self, key: str, rows: slice) -> np.ndarray:
+        """Rows of one observation as (n, frames, H, W) for depth (a strided view)."""
+        a = self.obs[key][rows]
+        return a.transpose(0, 3, 1, 2) if a.ndim == 4 else a
+
+    def tensor(self, key: str, rows: slice) -> torch.Tensor:
+        return torch.from_numpy(self.array(key, rows))
 
 
 def _groups(env_cfgs: list[EnvConfig]) -> list[list]:
@@ -113,11 +136,21 @@ class BatchedPool:
         seeds = rng.integers(2**31 - 1, size=len(slots))
         core.reset(slots, seeds, scenes)
 
-    def _stored(self, core: BatchedCore, obs: dict, mask: np.ndarray) -> dict[str, np.ndarray]:
-        out = {k: obs[k][mask] for k in self.keys if k != "privileged"}
-        if "privileged" in self.keys:
-            out["privileged"] = self._privileged(core, mask)
-        return out
+    def _store(self, core: BatchedCore, buf: _Buffer, mask: np.ndarray) -> slice:
+        """Write the observations of the robots in ``mask`` (B, R) to the next rows of ``buf``;
+        returns those rows."""
+        n = int(mask.sum())
+        rows = slice(buf.used, buf.used + n)
+        obs = core.observation(copy=False)
+        for k in self.keys:
+            if k == "privileged":
+                buf.obs[k][rows] = self._privileged(core, mask)
+            elif k == "depth":  # stored channels-last: the update's layout (obs_tensors.py)
+                gather_channels_last(obs[k], mask, buf.obs[k][rows])
+            else:
+                buf.obs[k][rows] = obs[k][mask]
+        buf.used += n
+        return rows
 
     def _privileged(self, core: BatchedCore, mask: np.ndarray) -> np.ndarray:
         """The privileged vectors (n, PRIVILEGED_DIM) of the robots in ``mask`` (B, R): their
@@ -137,6 +170,27 @@ class BatchedPool:
                                 core.ranges[b_idx, r_idx], others, present, lim.v_max,
                                 lim.w_max, core.model.sensors.lidar_max_m)  # fmt: skip
 
+    def _buffer(self, rows: int) -> _Buffer:
+        core, keys = self.cores[0], self.keys
+        s = core.model.sensors
+        shapes = {"lidar": (FRAMES, s.num_beams), "depth": (s.height, s.width, FRAMES),
+                  "goal": (2,), "velocity": (2,), "privileged": (PRIVILEGED_DIM,)}  # fmt: skip
+        obs = {k: np.empty((rows, *shapes[k]), np.uint8 if k == "depth" else np.float32)
+               for k in keys}  # fmt: skip
+        return _Buffer(obs, np.empty((rows, 2), np.float32), np.empty(rows, np.float32),
+                       np.empty((rows, 2), np.float32), np.empty(rows))  # fmt: skip
+
+    def _boot(self, core: BatchedCore, b: int, r: int) -> dict[str, np.ndarray]:
+        """The observation robot ``r`` of slot ``b`` stands at now (a cut or truncated
+        trajectory's bootstrap state)."""
+        obs = core.observation(copy=False)
+        boot = {k: obs[k][b, r].copy() for k in self.keys if k != "privileged"}
+        if "privileged" in self.keys:
+            one = np.zeros_like(core.done)
+            one[b, r] = True
+            boot["privileged"] = self._privileged(core, one)[0]
+        return boot
+
     def collect(self, task: WorkerTask) -> dict:
         if task.kind != "ppo":
             raise InputError("the batched world collects PPO samples only (pretraining uses the "
@@ -149,53 +203,42 @@ class BatchedPool:
         gen, rng = torch.Generator().manual_seed(seed), np.random.default_rng(seed)
         for core in self.cores:
             self._start(core, np.arange(core.batch), rng)
-        store: dict[str, list] = {k: [] for k in ("obs", "actions", "log_probs", "means",
-                                                  "rewards")}  # fmt: skip
+        rows = task.steps + sum(c.batch * c.num_robots for c in self.cores)
+        buf = self._buffer(rows)
         segments = [{(b, r): _Segment(core.model.scenarios[core.state.scene[b]].name)
                      for b in range(core.batch) for r in range(core.num_robots)}
                     for core in self.cores]  # fmt: skip
         closed: list[tuple[_Segment, bool, dict | None]] = []
         episodes: list[dict] = []
-        collected, sim_steps = 0, 0
+        sim_steps = 0
         std = self.model.std()
-        while collected < task.steps:
+        while buf.used < task.steps:
             for k, core in enumerate(self.cores):
-                obs = core.observation()
                 active = ~core.done
                 if not active.any():
                     continue
-                stored = self._stored(core, obs, active)
-                x = obs_to_float({key: torch.from_numpy(v) for key, v in stored.items()
-                                  if key in self.model.input_keys})  # fmt: skip
+                rows = self._store(core, buf, active)
+                x = obs_to_float({key: buf.tensor(key, rows) for key in self.model.input_keys})
                 with torch.no_grad():
                     mean = self.model.mean(x)
                     act = mean + std * torch.randn(mean.shape, generator=gen)
                     logp = gaussian_log_prob(mean, std, act)
                 actions = np.zeros((core.batch, core.num_robots, 2))
                 actions[active] = act.numpy()
-                next_obs, rew, term, trunc, info = core.step(actions)
+                _, rew, term, trunc, info = core.step(actions, observe=False)
                 sim_steps += 1
-                base = len(store["actions"])
-                store["obs"].append(stored)
-                store["actions"].append(act.numpy())
-                store["log_probs"].append(logp.numpy())
-                store["means"].append(mean.numpy())
-                store["rewards"].append(rew[active])
+                buf.actions[rows], buf.log_probs[rows] = act.numpy(), logp.numpy()
+                buf.means[rows], buf.rewards[rows] = mean.numpy(), rew[active]
                 cells = list(zip(*np.nonzero(active), strict=True))
                 for j, (b, r) in enumerate(cells):
                     seg = segments[k][(b, r)]
-                    seg.samples.append((base, j))
+                    seg.samples.append(rows.start + j)
                     for t in TERMS:
                         seg.terms[t] += float(info[t][b, r])
                     if term[b, r] or trunc[b, r]:
-                        boot = None if term[b, r] else {key: v[b, r] for key, v in next_obs.items()}
-                        if boot is not None and "privileged" in self.keys:
-                            one = np.zeros_like(active)
-                            one[b, r] = True
-                            boot["privileged"] = self._privileged(core, one)[0]
+                        boot = None if term[b, r] else self._boot(core, b, r)
                         closed.append((seg, bool(term[b, r]), boot))
-                        episodes.append(self._episode(seg, store, info["outcome"][b, r]))
-                collected += len(cells)
+                        episodes.append(self._episode(seg, buf, info["outcome"][b, r]))
                 finished = np.flatnonzero(core.slots_done)
                 if len(finished):
                     self._start(core, finished, rng)
@@ -203,61 +246,49 @@ class BatchedPool:
                         name = core.model.scenarios[core.state.scene[b]].name
                         for r in range(core.num_robots):
                             segments[k][(b, r)] = _Segment(name)
-                if collected >= task.steps:
+                if buf.used >= task.steps:
                     break
         # The budget is spent: open segments are cut and bootstrapped from where they stand.
         for k, core in enumerate(self.cores):
-            obs = core.observation()
             for (b, r), seg in segments[k].items():
                 if seg.samples and not core.done[b, r]:
-                    boot = {key: v[b, r] for key, v in obs.items()}
-                    if "privileged" in self.keys:
-                        one = np.zeros_like(core.done)
-                        one[b, r] = True
-                        boot["privileged"] = self._privileged(core, one)[0]
-                    closed.append((seg, False, boot))
-        return self._pack(store, closed) | {"episodes": episodes, "sim_steps": sim_steps}
+                    closed.append((seg, False, self._boot(core, b, r)))
+        return self._pack(buf, closed) | {"episodes": episodes, "sim_steps": sim_steps}
 
     @staticmethod
-    def _episode(seg: _Segment, store: dict, outcome: int) -> dict:
-        ret = float(sum(store["rewards"][i][j] for i, j in seg.samples))
+    def _episode(seg: _Segment, buf: _Buffer, outcome: int) -> dict:
+        ret = float(buf.rewards[seg.samples].sum())
         terms = {k: float(v) for k, v in seg.terms.items()}
         label = Outcome(int(outcome)).label
         return {"scenario": seg.scenario, "outcome": label, "return": ret,
                 "length": len(seg.samples), **terms}  # fmt: skip
 
-    def _pack(self, store: dict, closed: list) -> dict:
-        """Flat arrays in segment order, with GAE advantages and returns."""
-        order = [ij for seg, _, _ in closed for ij in seg.samples]
-        n = len(order)
-        obs = {k: np.stack([store["obs"][i][k][j] for i, j in order]) if n else np.zeros(0)
-               for k in self.keys}  # fmt: skip
+    def _pack(self, buf: _Buffer, closed: list) -> dict:
+        """The samples in the order they were collected (no copy of the observations), with
+        GAE advantages and returns computed per trajectory segment."""
+        n = buf.used
+        obs = {k: buf.array(k, slice(0, n)) for k in self.keys}
         boots = [b for _, _, b in closed if b is not None]
         boot_obs = {k: np.stack([b[k] for b in boots]) for k in self.keys} if boots else None
         values = self._values(obs, n)
         boot_values = self._values(boot_obs, len(boots)) if boots else np.zeros(0)
         adv, ret = np.zeros(n), np.zeros(n)
-        at, nb = 0, 0
+        nb = 0
         for seg, terminated, boot in closed:
-            m = len(seg.samples)
-            rewards = np.array([store["rewards"][i][j] for i, j in seg.samples], float)
+            idx = np.asarray(seg.samples)
             last = 0.0
             if boot is not None:
                 last, nb = float(boot_values[nb]), nb + 1
-            done = np.zeros(m, bool)
+            done = np.zeros(len(idx), bool)
             done[-1] = terminated
-            a, r = gae(rewards, values[at : at + m], done, last, self._gamma, self._lambda)
-            adv[at : at + m], ret[at : at + m] = a, r
-            at += m
-
-        def pick(name, shape):
-            return np.array([store[name][i][j] for i, j in order], np.float32).reshape(shape)
-
+            adv[idx], ret[idx] = gae(
+                buf.rewards[idx], values[idx], done, last, self._gamma, self._lambda
+            )
         return {
             "obs": obs,
-            "actions": pick("actions", (n, 2)),
-            "log_probs": pick("log_probs", (n,)),
-            "means": pick("means", (n, 2)),
+            "actions": buf.actions[:n],
+            "log_probs": buf.log_probs[:n],
+            "means": buf.means[:n],
             "advantages": adv.astype(np.float32),
             "returns": ret.astype(np.float32),
             "expert": np.full((n, 2), np.nan, np.float32),

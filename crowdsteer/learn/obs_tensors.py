@@ -3,9 +3,9 @@ storage and row gathering, tuned for the PPO update on a 2-core CPU (see docs/sp
 
 from __future__ import annotations
 
-import numpy as np
 import torch
 
+from crowdsteer.learn.image_kernels import levels_to_float
 from crowdsteer.world.observation import DEPTH_LEVELS
 
 
@@ -19,10 +19,10 @@ def obs_to_float(obs: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
     if "depth" in out and out["depth"].dtype == torch.uint8:
         d = out["depth"]
         if d.dim() == 4 and d.device.type == "cpu":
-            # numpy's cast-and-divide is one vectorized pass, ~2.4x faster here than torch's
-            # .float().div_() (two passes); IEEE division makes the values identical.
+            # One compiled cast-and-divide pass (numpy's is ~3x slower, torch's .float().div_()
+            # ~8x); IEEE division makes the values identical.
             nhwc = d.contiguous(memory_format=torch.channels_last).permute(0, 2, 3, 1)
-            levels = np.divide(nhwc.numpy(), np.float32(DEPTH_LEVELS), dtype=np.float32)
+            levels = levels_to_float(nhwc.numpy(), DEPTH_LEVELS)
             out["depth"] = torch.from_numpy(levels).permute(0, 3, 1, 2)
         else:
             out["depth"] = d.float().div_(DEPTH_LEVELS)

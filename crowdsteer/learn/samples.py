@@ -74,10 +74,14 @@ def merge_results(results: list[dict]) -> Batch:
     parts = [r for r in results if len(r["actions"])]
     keys = parts[0]["obs"].keys()
 
-    def cat(name):
-        return torch.from_numpy(np.concatenate([r[name] for r in parts]))
+    def join(arrays: list[np.ndarray]) -> torch.Tensor:
+        # One part (the batched world's single pool) needs no copy of its ~0.9 GB of images.
+        return torch.from_numpy(arrays[0] if len(arrays) == 1 else np.concatenate(arrays))
 
-    obs = {k: torch.from_numpy(np.concatenate([r["obs"][k] for r in parts])) for k in keys}
+    def cat(name):
+        return join([r[name] for r in parts])
+
+    obs = {k: join([r["obs"][k] for r in parts]) for k in keys}
     expert = cat("expert") if all("expert" in r for r in parts) else None
     return Batch(
         obs, cat("actions"), cat("log_probs"), cat("means"), cat("advantages"), cat("returns"),
