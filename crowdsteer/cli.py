@@ -118,6 +118,12 @@ def _cmd_train(args: argparse.Namespace) -> int:
         import os
 
         os.environ["RAY_ADDRESS"] = args.ray_address
+    packed = out / "checkpoints" / "packed.pt"
+    if args.resume and not latest.exists() and packed.exists():
+        from crowdsteer.learn.pack import unpack_run
+
+        unpack_run(out)
+        print(f"{latest}: unpacked from {packed.name} (Adam's first moments restart at zero)")
     trainer = Trainer(cfg, out, resume=args.resume)
     last = trainer.run(stop_after=args.stop_after)
     print(
@@ -128,6 +134,16 @@ def _cmd_train(args: argparse.Namespace) -> int:
     )
     print(f"  checkpoint {latest}\n  reward curve {out / 'reward_curve.png'}")
     print(f"  tensorboard --logdir {out / 'tensorboard'} --host localhost")
+    return 0
+
+
+def _cmd_pack(args: argparse.Namespace) -> int:
+    from crowdsteer.learn.pack import size_mb, write_pack
+
+    path = write_pack(args.out, args.to)
+    src = args.out / "checkpoints" / "latest.pt"
+    print(f"packed {src} -> {path} ({size_mb(path)} MB); resume with: "
+          f"crowdsteer train --config C --out {path.parent.parent} --resume")  # fmt: skip
     return 0
 
 
@@ -405,6 +421,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--stop-after", type=int, help="stop (checkpointed) after N iterations; --resume later"
     )
     s.set_defaults(func=_cmd_train)
+
+    s = sub.add_parser("pack", help="a run's resumable state in under 3 MB, for committing")
+    s.add_argument("--out", required=True, type=Path, help="the run folder (has checkpoints/)")
+    s.add_argument("--to", type=Path, help="folder for the pack and the tables (default --out)")
+    s.set_defaults(func=_cmd_pack)
 
     s = sub.add_parser("demo", help="watch the shipped policy cross a dense crowd")
     s.add_argument("--scenario", default="dense-ped")
