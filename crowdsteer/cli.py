@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+from crowdsteer.cli_args import COUNT, SEED, Parser, int_at_least, path_with_suffix
 from crowdsteer.deploy.commands import add_deploy_commands
 from crowdsteer.errors import InputError
 from crowdsteer.world.scenario import ScenarioError, expand_scenarios
@@ -148,9 +149,11 @@ def _cmd_pack(args: argparse.Namespace) -> int:
 
 
 def _parse_list(text: str, what: str) -> list[str]:
-    items = [t.strip() for t in text.split(",") if t.strip()]
-    if not items:
+    items = [t.strip() for t in text.split(",")]
+    if not any(items):
         raise InputError(f"--{what} needs at least one name")
+    if not all(items):
+        raise InputError(f"--{what} has an empty name in {text!r} (names are comma-separated)")
     return items
 
 
@@ -178,14 +181,15 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
             args.scenarios or "narrow-static,narrow-ped,occluded-ped,dense-ped", "scenarios"
         )
     scenarios = expand_scenarios(scenarios)
-    if args.episodes < 1:
-        raise InputError("--episodes must be >= 1")
     checkpoints = {}
     for item in args.checkpoint or []:
         if "=" not in item:
             raise InputError(f"--checkpoint takes METHOD=PATH, got '{item}'")
         m, path = item.split("=", 1)
         checkpoints[m] = path
+    for m in checkpoints:
+        if m not in methods:
+            raise InputError(f"--checkpoint names '{m}', which is not one of --methods")
     # Validate everything before any episode runs or any file is written.
     names = scenario_names(scenarios)  # loads each; results are keyed by name (no two alike)
     for m in methods:
@@ -381,7 +385,7 @@ def _add_method_arguments(s: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="crowdsteer", description=__doc__)
+    p = Parser(prog="crowdsteer", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
 
     s = sub.add_parser("scenarios", help="list the shipped scenarios")
@@ -390,7 +394,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("simulate", help="run one episode headless")
     s.add_argument("scenario", help="shipped scenario name or path to a scenario YAML file")
-    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--seed", type=SEED, default=0)
     s.add_argument(
         "--controller",
         default="goal",
@@ -413,12 +417,13 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--config", required=True, help="config file or shipped config name")
     s.add_argument("--out", required=True, help="run folder (checkpoints, tensorboard, curve)")
     s.add_argument("--resume", action="store_true", help="continue the run in --out")
-    s.add_argument("--workers", type=int, help="rollout worker processes (overrides config)")
+    s.add_argument("--workers", type=int_at_least(0),
+                   help="rollout processes, 0: in this process (overrides config)")  # fmt: skip
     s.add_argument("--backend", choices=["local", "serial", "ray"], help="where workers run")
     s.add_argument("--ray-address", help="Ray cluster address (default: start a local one)")
-    s.add_argument("--seed", type=int)
+    s.add_argument("--seed", type=SEED, help="overrides the config's seed")
     s.add_argument(
-        "--stop-after", type=int, help="stop (checkpointed) after N iterations; --resume later"
+        "--stop-after", type=COUNT, help="stop (checkpointed) after N iterations; --resume later"
     )
     s.set_defaults(func=_cmd_train)
 
@@ -430,8 +435,8 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("demo", help="watch the shipped policy cross a dense crowd")
     s.add_argument("--scenario", default="dense-ped")
     _add_method_arguments(s)
-    s.add_argument("--episodes", type=int, default=3)
-    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--episodes", type=COUNT, default=3)
+    s.add_argument("--seed", type=SEED, default=0)
     s.add_argument("--out", default="demo-output")
     s.add_argument("--meshcat", action="store_true", help="serve the live view on localhost")
     s.set_defaults(func=_cmd_demo)
@@ -439,10 +444,10 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("evaluate", help="methods x scenarios, same seeds; tables and plots")
     s.add_argument("--methods", help="comma-separated (default dwa,lidar,depth-cpu,crowdsteer-cpu)")
     s.add_argument("--scenarios", help="comma-separated (default the paper's four)")
-    s.add_argument("--episodes", type=int, default=30)
-    s.add_argument("--seed", type=int, default=1000)
+    s.add_argument("--episodes", type=COUNT, default=30, help="episodes per method and scenario")
+    s.add_argument("--seed", type=SEED, default=1000, help="episode k uses seed S + k")
     s.add_argument("--out", required=True, type=Path)
-    s.add_argument("--workers", type=int, default=2, help="parallel processes")
+    s.add_argument("--workers", type=COUNT, default=2, help="parallel processes")
     s.add_argument("--checkpoint", action="append", help="METHOD=PATH (repeatable)")
     s.add_argument("--ablation", choices=["oscillation"], help="Table 2 defaults")
     s.add_argument("--trajectories", type=Path, help="ETH/UCY file for the replay scenario")
@@ -461,7 +466,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("diagram", help="draw a scenario's Drake Diagram (SVG, PNG or .dot)")
     s.add_argument("scenario", help="shipped scenario name or path to a scenario YAML file")
-    s.add_argument("--out", required=True, type=Path, help="FILE.svg, FILE.png or FILE.dot")
+    s.add_argument("--out", required=True, type=path_with_suffix(".svg", ".png", ".dot"),
+                   help="FILE.svg, FILE.png or FILE.dot")  # fmt: skip
     _add_method_arguments(s)
     s.set_defaults(func=_cmd_diagram)
 
@@ -469,27 +475,29 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("what", choices=["sim", "train", "policy", "soak", "parity"])
     s.add_argument("--world", choices=["drake", "batched"], default="drake", help="(sim)")
     s.add_argument("--compare", choices=["drake"], help="sim --world batched: A/B in one run")
-    s.add_argument("--batch", type=int, default=64, help="batched episodes (sim)")
+    s.add_argument("--batch", type=COUNT, default=64, help="batched episodes (sim)")
     s.add_argument("--scenarios", help="parity: comma-separated scenarios (default dense-ped)")
-    s.add_argument("--states", type=int, default=10, help="parity: states per scenario")
-    s.add_argument("--episodes", type=int, default=20, help="parity: episodes per driver")
+    s.add_argument("--states", type=COUNT, default=10, help="parity: states per scenario")
+    s.add_argument(
+        "--episodes", type=int_at_least(0), default=20, help="parity: episodes per driver"
+    )
     s.add_argument("--drivers", default="script,dwa", help="parity: episode drivers")
     s.add_argument("--out", default="parity-output", help="parity: where the worst image goes")
-    s.add_argument("--resets", type=int, default=2000, help="episode resets (soak)")
+    s.add_argument("--resets", type=COUNT, default=2000, help="episode resets (soak)")
     s.add_argument("--method", default="crowdsteer-cpu", help="network (train, policy)")
-    s.add_argument("--iterations", type=int, default=3, help="measured iterations (train)")
-    s.add_argument("--workers", type=int, default=2, help="rollout workers (train)")
+    s.add_argument("--iterations", type=COUNT, default=3, help="measured iterations (train)")
+    s.add_argument("--workers", type=int_at_least(0), default=2, help="rollout workers (train)")
     s.add_argument("--critic", choices=["sensors", "privileged"], help="critic (train)")
     s.add_argument("--config", help="train: take the PPO settings of this config")
-    s.add_argument("--calls", type=int, default=300, help="inference calls (policy)")
-    s.add_argument("--threads", type=int, default=2, help="torch/onnx threads (policy)")
+    s.add_argument("--calls", type=COUNT, default=300, help="inference calls (policy)")
+    s.add_argument("--threads", type=COUNT, default=2, help="torch/onnx threads (policy)")
     s.add_argument("--onnx", type=Path, help="time this ONNX file with onnxruntime (policy)")
     s.add_argument("--scenario", default="dense-ped")
     s.add_argument(
-        "--steps", type=int, default=None, help="sim: steps (300); train: per iteration (2048)"
+        "--steps", type=COUNT, default=None, help="sim: steps (300); train: per iteration (2048)"
     )
-    s.add_argument("--repeats", type=int, default=3)
-    s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--repeats", type=COUNT, default=3)
+    s.add_argument("--seed", type=SEED, default=0)
     s.add_argument("--json", action="store_true")
     s.set_defaults(func=_cmd_bench)
     return p

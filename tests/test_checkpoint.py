@@ -49,7 +49,7 @@ def test_truncated_file(tmp_path):
     _save(tmp_path / "a.pt")
     data = (tmp_path / "a.pt").read_bytes()
     (tmp_path / "b.pt").write_bytes(data[: len(data) // 2])
-    with pytest.raises(CheckpointError, match="truncated or corrupt"):
+    with pytest.raises(CheckpointError, match="truncated or damaged"):
         load_checkpoint(tmp_path / "b.pt")
 
 

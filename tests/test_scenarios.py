@@ -104,7 +104,7 @@ robots:
 @pytest.mark.parametrize(
     "edit, field, reason",
     [
-        ("name: t\n  bad: [", "<top>", "not valid YAML"),
+        ("name: t\n  bad: [", "", "not valid YAML"),
         (GOOD + "colour: red\n", "colour", "unknown field"),
         (GOOD.replace("worlds/open.sdf", "worlds/nope.sdf"), "world", "file not found"),
         (GOOD.replace("worlds/open.sdf", "../../../etc/passwd"), "world", "escapes"),

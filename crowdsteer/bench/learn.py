@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from crowdsteer.errors import InputError
 from crowdsteer.learn.networks import (
     count_macs,
     count_parameters,
@@ -205,7 +206,11 @@ def bench_policy(
 
         opts = ort.SessionOptions()
         opts.intra_op_num_threads = threads
-        sess = ort.InferenceSession(str(onnx), opts, providers=["CPUExecutionProvider"])
+        try:
+            sess = ort.InferenceSession(str(onnx), opts, providers=["CPUExecutionProvider"])
+        except Exception as exc:  # onnxruntime raises its own types for unreadable models
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+            raise InputError(f"{onnx}: not a readable ONNX model ({first[:160]})") from None
         feeds = {i.name: obs[i.name].numpy() for i in sess.get_inputs()}
         ms = _latencies(lambda: sess.run(None, feeds), calls)
         result["runtime"] = f"onnxruntime {ort.__version__}"

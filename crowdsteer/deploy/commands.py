@@ -9,6 +9,7 @@ import argparse
 from collections.abc import Callable
 from pathlib import Path
 
+from crowdsteer.cli_args import float_above
 from crowdsteer.errors import InputError
 
 
@@ -99,7 +100,7 @@ def add_deploy_commands(
     _add_robot_arguments(s, add_method_arguments)
     s.add_argument("--goal-topic", default="/goal",
                    help="MarkerArray topic holding the goal, used without --goal")  # fmt: skip
-    s.add_argument("--dt", type=float, default=0.1, help="control period (s)")
+    s.add_argument("--dt", type=float_above(0.0), default=0.1, help="control period (s)")
     s.add_argument("--out", required=True, type=Path)
     s.set_defaults(func=_cmd_drive_log)
 
@@ -108,5 +109,5 @@ def add_deploy_commands(
     _add_robot_arguments(s, add_method_arguments)
     s.add_argument("--cmd-vel", default="/cmd_vel", help="geometry_msgs/Twist topic to publish")
     s.add_argument("--dry-run", action="store_true", help="compute and log, publish nothing")
-    s.add_argument("--duration", type=float, help="stop after this many seconds")
+    s.add_argument("--duration", type=float_above(0.0), help="stop after this many seconds")
     s.set_defaults(func=_cmd_ros_bridge)

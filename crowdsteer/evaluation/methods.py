@@ -12,6 +12,7 @@ walker's future, so tables report it as a reference, never as a competitor.
 
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -64,10 +65,14 @@ def parse_method(text: str, checkpoint: str | Path | None = None) -> MethodChoic
 
     if text.startswith("policy:"):
         path = Path(text.split(":", 1)[1])
+        if checkpoint:
+            raise InputError(f"'{text}' names its checkpoint already; drop --checkpoint")
         if not path.is_file():
             raise CheckpointError(path, "no such checkpoint file")
         return MethodChoice(text, "policy", path, None)
     if text in CLASSIC or text in PRIVILEGED:
+        if checkpoint:
+            raise InputError(f"'{text}' takes no checkpoint (only learned methods do)")
         return MethodChoice(text, text)
     if text in LEARNED:
         path = Path(checkpoint) if checkpoint else default_checkpoint(text)
@@ -80,8 +85,10 @@ def parse_method(text: str, checkpoint: str | Path | None = None) -> MethodChoic
                 f"or pass --checkpoint {text}=PATH)",
             )
         return MethodChoice(text, "policy", path, ARCHITECTURE[text])
+    close = difflib.get_close_matches(text, METHOD_NAMES, n=1)
+    hint = f"did you mean '{close[0]}'? " if close else ""
     raise InputError(
-        f"unknown method '{text}'; available: {', '.join(METHOD_NAMES)}, policy:CHECKPOINT"
+        f"unknown method '{text}'; {hint}available: {', '.join(METHOD_NAMES)}, policy:CHECKPOINT"
     )
 
 

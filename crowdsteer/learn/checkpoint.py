@@ -98,16 +98,22 @@ def load_tensors(path: str | Path) -> Any:
     path = Path(path)
     if not path.is_file():
         raise CheckpointError(path, "no such checkpoint file")
+    if path.suffix.lower() == ".onnx":
+        raise CheckpointError(path, "an ONNX file is for deployment; pass the .pt checkpoint")
+    with open(path, "rb") as f:
+        head = f.read(4)
+    # torch.save writes a zip archive (or, before torch 1.6, a pickle stream starting 0x80)
+    if head[:4] != b"PK\x03\x04" and head[:1] != b"\x80":
+        raise CheckpointError(path, "not a torch checkpoint (neither a zip archive nor a pickle)")
     try:
         data = torch.load(path, map_location="cpu", weights_only=True)
     except pickle.UnpicklingError as exc:
         raise CheckpointError(
-            path, f"refused: holds objects other than tensors and plain data ({_short(exc)})"
+            path, "refused: it holds Python objects other than tensors and plain data"
         ) from exc
     except Exception as exc:  # torch raises many types for damaged files (KeyError, EOFError...)
-        raise CheckpointError(
-            path, f"not a readable checkpoint (truncated or corrupt?): {_short(exc)}"
-        ) from exc
+        why = "its zip archive is truncated or damaged" if "zip" in str(exc) else _short(exc)
+        raise CheckpointError(path, f"not a readable checkpoint: {why}") from exc
     return data
 
 

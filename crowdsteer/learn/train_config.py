@@ -10,8 +10,7 @@ from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from crowdsteer.errors import read_yaml
 from crowdsteer.learn.cloning import BC_SPACES
 from crowdsteer.learn.networks import METHODS
 from crowdsteer.learn.ppo import PPOConfig
@@ -208,10 +207,7 @@ def _scenario_names(ld: _Loader, src: str, names: Any, f: str) -> None:
 def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -> TrainConfig:
     path = resolve_config(name_or_path)
     src = str(path)
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as exc:
-        raise ConfigError(src, "", f"cannot read: {exc}") from None
+    raw = read_yaml(path, ConfigError)
     if not isinstance(raw, dict):
         raise ConfigError(src, "", "the file must hold a mapping of fields")
     raw.update(overrides or {})

@@ -7,13 +7,13 @@ reason. Numbers that the scenario randomizes per episode are written either as a
 
 from __future__ import annotations
 
+import difflib
 import math
 from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from crowdsteer.errors import read_yaml
 from crowdsteer.paths import data_dir, scenarios_dir, sdf_dir
 from crowdsteer.world.robots import PROFILES
 from crowdsteer.world.scenario_types import (
@@ -30,6 +30,7 @@ from crowdsteer.world.scenario_types import (
     ScenarioError,
     SensorsSpec,
 )
+from crowdsteer.world.sdf_check import check_world_sdf
 
 # ---------------------------------------------------------------------------------------------
 # Loading
@@ -74,8 +75,14 @@ def resolve_scenario(name_or_path: str) -> Path:
         return p
     shipped = scenario_dir() / f"{name_or_path}.yaml"
     if not shipped.is_file():
-        known = ", ".join(sorted(q.stem for q in scenario_dir().glob("*.yaml")))
-        raise ScenarioError(name_or_path, "", f"unknown scenario; shipped ones are: {known}")
+        known = sorted(q.stem for q in scenario_dir().glob("*.yaml"))
+        close = difflib.get_close_matches(name_or_path, known, n=3)
+        hint = f"did you mean {' or '.join(repr(c) for c in close)}? " if close else ""
+        raise ScenarioError(
+            name_or_path,
+            "",
+            f"unknown scenario; {hint}`crowdsteer scenarios` lists the shipped ones",
+        )
     return shipped
 
 
@@ -83,12 +90,7 @@ def load_scenario(name_or_path: str | Path, overrides: dict[str, Any] | None = N
     """Load and validate a scenario; ``overrides`` replace top-level fields before validation."""
     path = resolve_scenario(str(name_or_path))
     src = str(path)
-    try:
-        raw = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
-        raise ScenarioError(src, "", f"not valid YAML: {exc}".replace("\n", " ")) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(src, "", f"cannot read: {exc}") from None
+    raw = read_yaml(path, ScenarioError)
     if not isinstance(raw, dict):
         raise ScenarioError(src, "", "the file must hold a mapping of fields")
     raw = dict(raw)
@@ -194,6 +196,12 @@ class _Loader:
         if ".." in p.parts:
             raise self.err(f, f"path escapes the scenario's folder: {s}")
         raise self.err(f, f"file not found: {s} (looked in {', '.join(map(str, candidates))})")
+
+    def world(self, v: Any) -> Path:
+        """The world SDF, checked before Drake reads it (``world/sdf_check.py``)."""
+        p = self.path(v, "world", "sdf")
+        check_world_sdf(p)
+        return p
 
     def simple(self, cls, v: Any, f: str):
         """A flat dataclass of numbers/bools/ints with defaults."""
@@ -338,7 +346,7 @@ class _Loader:
         scenario = Scenario(
             name=self.string(raw["name"], "name"),
             description=self.string(raw["description"], "description"),
-            world=self.path(raw["world"], "world", "sdf"),
+            world=self.world(raw["world"]),
             robots=tuple(self.robot(r, f"robots[{i}]") for i, r in enumerate(robots)),
             source=self.src,
             time_limit_s=self.number(

@@ -12,11 +12,14 @@ from crowdsteer.errors import InputError
 
 
 class ScenarioError(InputError):
-    """A scenario that cannot be used. ``str()`` is '<file>: <field>: <reason>'."""
+    """A scenario that cannot be used. ``str()`` is '<file>: <field>: <reason>' (without the
+    field where the whole file is at fault)."""
 
     def __init__(self, source: str, field_path: str, reason: str):
         self.source, self.field_path, self.reason = source, field_path, reason
-        super().__init__(f"{source}: {field_path or '<top>'}: {reason}")
+        super().__init__(
+            f"{source}: {field_path}: {reason}" if field_path else f"{source}: {reason}"
+        )
 
     def __reduce__(self):
         # Raised in an evaluation worker, it must unpickle in the parent: the default
