@@ -214,8 +214,34 @@ def _cmd_evaluate(args: argparse.Namespace) -> int:
                 f"collision {c['collision_rate']['mean']:.2f} "
                 f"time {c['time_s']['mean']:.1f} s  path {c['path_length_m']['mean']:.2f} m"
             )
-    print(f"wrote {out / 'summary.json'}, {out / 'results.csv'}, {out / 'table1.md'}")
+    if len(names) > 1:
+        from crowdsteer.evaluation.evaluate import OVERALL
+
+        by_cat = json.loads((out / "categories.json").read_text())
+        for m in methods:
+            c = by_cat[m][OVERALL]["success_rate"]
+            lo, hi = c["ci95"]
+            print(f"{m:>18} overall          success {c['mean']:.2f} [{lo:.2f}, {hi:.2f}] "
+                  f"over {c['n']} episodes")  # fmt: skip
+    print(f"wrote into {out}/:")
+    for name, what in EVALUATE_OUTPUTS:
+        if (out / name).exists():
+            print(f"  {name:<16} {what}")
+    if args.mcap:
+        print(f"  and MCAP episodes into {args.mcap}/")
     return 0
+
+
+EVALUATE_OUTPUTS = (
+    ("summary.json", "method -> scenario -> metric: mean, 95% interval, n"),
+    ("results.csv", "one row per robot-episode"),
+    ("table1.md", "the paper's Table 1 metrics"),
+    ("table2.md", "oscillations (the paper's Table 2)"),
+    ("categories.md", "success per scene category and overall (also categories.json)"),
+    ("plots/", "one trajectory plot per scenario (episode 0)"),
+    ("replays/", "Meshcat HTML replays (episode 0 of each method x scenario)"),
+    ("episodes/", "per-episode JSON records (what --resume reuses)"),
+)
 
 
 def _cmd_demo(args: argparse.Namespace) -> int:

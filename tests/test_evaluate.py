@@ -192,3 +192,30 @@ def test_outputs_are_keyed_by_scenario_name_and_stay_inside_the_folder(tmp_path,
     assert main(dup) == 2
     assert "also named 'my-room'" in capsys.readouterr().err
     assert not (tmp_path / "dup").exists()
+
+
+def test_scene_categories_and_their_pooled_summary():
+    from crowdsteer.evaluation.evaluate import (
+        OVERALL,
+        categories_table,
+        category_summary,
+        scene_category,
+    )
+
+    assert scene_category("val-narrow-2") == "val-narrow"
+    assert scene_category("narrow-ped") == "narrow-ped" and scene_category("circle") == "circle"
+    assert scene_category("tight-0003") == "tight"
+
+    def row(scene, outcome):
+        return {"method": "dwa", "scenario": scene, "success": float(outcome == "goal"),
+                "collision": float(outcome == "collision"), "timeout": 0.0}  # fmt: skip
+
+    rows = [row("val-a-0", "goal"), row("val-a-1", "collision"), row("val-a-1", "goal"),
+            row("empty", "goal")]  # fmt: skip
+    by = category_summary(rows, ["dwa"], ["val-a-0", "val-a-1", "empty"])
+    assert by["dwa"]["val-a"]["success_rate"]["mean"] == pytest.approx(2 / 3, abs=1e-4)
+    assert by["dwa"]["val-a"]["success_rate"]["n"] == 3
+    assert by["dwa"][OVERALL]["success_rate"]["mean"] == 0.75
+    assert by["dwa"][OVERALL]["success_rate"]["n"] == 4
+    table = categories_table(by, ["dwa"])
+    assert "| dwa | 1.00" in table and "0.75 [" in table and "(4) |" in table

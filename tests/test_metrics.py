@@ -99,3 +99,19 @@ def test_wilson_and_aggregate():
     assert agg["time_s"]["mean"] == 3.0
     lo, hi = agg["time_s"]["ci95"]
     assert lo < 3.0 < hi
+
+
+def test_intervals_stay_inside_each_metrics_range():
+    # Two far-apart episodes: the t-interval of the mean reaches below zero (and above 1 for a
+    # fraction); the reported interval is cut to what the metric can take.
+    rows = [{"path_length_m": 1.0, "spl": 0.05, "path_irregularity_rad": 3.0},
+            {"path_length_m": 20.0, "spl": 0.95, "path_irregularity_rad": 0.1}]  # fmt: skip
+    agg = aggregate(rows)
+    lo, hi = agg["path_length_m"]["ci95"]
+    assert lo == 0.0 and hi > 20.0
+    assert agg["spl"]["ci95"] == [0.0, 1.0]
+    lo, hi = agg["path_irregularity_rad"]["ci95"]
+    assert lo == 0.0 and hi == pytest.approx(np.pi, abs=1e-4)
+    # inside its range an interval is the plain t-interval
+    t = aggregate([{"time_s": 10.0}, {"time_s": 11.0}, {"time_s": 12.0}])["time_s"]["ci95"]
+    assert t[0] == pytest.approx(11.0 - 4.303 * 1.0 / np.sqrt(3), abs=1e-2)

@@ -1,6 +1,7 @@
 """``crowdsteer evaluate``: every method on every scenario with the same episode seeds, in parallel
 processes, resumable; writes results.csv, summary.json, table1.md (table2.md for the oscillation
-ablation), trajectory plots and one Meshcat HTML replay per method x scenario.
+ablation; categories.md and categories.json, success per scene category and overall, for more than
+one scene), trajectory plots and one Meshcat HTML replay per method x scenario.
 
 Episode k of every (method, scenario) pair uses seed ``seed + k``. Each finished episode is saved
 atomically as ``DIR/episodes/<method>__<scenario>__<k>.json``; ``--resume`` reuses those and runs
@@ -252,10 +253,52 @@ def write_outputs(
             w.writerow({k: r[k] for k in cols})
     os.replace(out / "results.csv.tmp", out / "results.csv")
     _write_atomic(out / "table1.md", table1(summary, methods, scenarios))
+    if len(scenarios) > 1:
+        by_cat = category_summary(rows, methods, scenarios)
+        _write_atomic(out / "categories.json", json.dumps(by_cat, indent=1, sort_keys=True))
+        _write_atomic(out / "categories.md", categories_table(by_cat, methods))
     if ablation == "oscillation" or "crowdsteer-no-osc" in methods:
         _write_atomic(out / "table2.md", table2(summary, methods, scenarios))
     plot_all(out, rows, methods, scenarios, trajectories, sources)
     return summary
+
+
+def scene_category(name: str) -> str:
+    """A scene's category: its name without a trailing ``-<number>`` (``val-narrow-2`` ->
+    ``val-narrow``); other names are their own category."""
+    head, _, tail = name.rpartition("-")
+    return head if head and tail.isdigit() else name
+
+
+RATES = ("success", "collision", "timeout")
+OVERALL = "overall"
+
+
+def category_summary(rows: list[dict], methods, scenarios) -> dict:
+    """method -> category -> rate metric -> {"mean", "ci95", "n"} over the pooled episodes of
+    the category's scenes (Wilson intervals), plus ``overall`` over every scene."""
+    out: dict = {}
+    cats = {s: scene_category(s) for s in scenarios}
+    for m in methods:
+        mine = [r for r in rows if r["method"] == m and r["scenario"] in cats]
+        groups: dict[str, list[dict]] = {}
+        for r in mine:
+            groups.setdefault(cats[r["scenario"]], []).append({k: r[k] for k in RATES})
+        out[m] = {c: aggregate(g) for c, g in sorted(groups.items())}
+        out[m][OVERALL] = aggregate([{k: r[k] for k in RATES} for r in mine])
+    return out
+
+
+def categories_table(by_cat: dict, methods) -> str:
+    """Success per scene category and overall, mean [95% CI] (n episodes)."""
+    cats = [c for c in next(iter(by_cat.values())) if c != OVERALL] + [OVERALL]
+    lines = ["# Success by scene category, mean [95% CI] (episodes)", "",
+             "| Method | " + " | ".join(cats) + " |", "|---|" + "---|" * len(cats)]  # fmt: skip
+    for m in methods:
+        rates = [by_cat[m][c]["success_rate"] for c in cats]
+        cells = [f"{format_cell(r)} ({r['n']})" for r in rates]
+        lines.append(f"| {method_label(m)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
 
 
 def format_cell(cell: dict | None) -> str:

@@ -18,6 +18,11 @@ every control step of period ``dt``):
   near-optimal path can score 1.0).
 - Cumulative heading change: sum |wrap(yaw_{t+1} - yaw_t)|. Path irregularity: mean over steps
   of |wrap(yaw - bearing to the goal)|. Jerk: mean |third finite difference of position| / dt^3.
+
+Intervals (``aggregate``): Wilson 95% intervals for the rates; Student-t 95% intervals of the
+mean for the other metrics, clamped to the metric's range (``RANGES``: fractions and SPL in
+[0, 1], path irregularity in [0, pi], every other metric >= 0), so that two episodes never give
+a path length of [-65, 83] m.
 """
 
 from __future__ import annotations
@@ -187,6 +192,20 @@ def mean_interval(x: np.ndarray) -> tuple[float, float]:
     return (m - half, m + half)
 
 
+# Metric -> (lowest, highest) value it can take; metrics not named here are >= 0.
+RANGES = {"intimate_frac": (0.0, 1.0), "personal_frac": (0.0, 1.0), "spl": (0.0, 1.0),
+          "path_irregularity_rad": (0.0, math.pi)}  # fmt: skip
+
+
+def clamped(interval: tuple[float, float], key: str) -> tuple[float, float]:
+    """``interval`` cut to the range metric ``key`` can take (``RANGES``)."""
+    lo, hi = RANGES.get(key, (0.0, math.inf))
+    a, b = interval
+    if not (math.isfinite(a) and math.isfinite(b)):
+        return interval
+    return (min(max(a, lo), hi), min(max(b, lo), hi))
+
+
 def aggregate(rows: list[dict[str, float]]) -> dict[str, dict]:
     """metric -> {"mean", "ci95": [lo, hi], "n"}; NaN entries (e.g. no pedestrians) are skipped."""
     out: dict[str, dict] = {}
@@ -199,7 +218,7 @@ def aggregate(rows: list[dict[str, float]]) -> dict[str, dict]:
         if key in RATE_KEYS:
             lo, hi = wilson_interval(float(vals.sum()), len(vals))
         else:
-            lo, hi = mean_interval(vals)
+            lo, hi = clamped(mean_interval(vals), key)
         mean = float(np.mean(vals)) if len(vals) else math.nan
         out[name] = {"mean": _r(mean), "ci95": [_r(lo), _r(hi)], "n": int(len(vals))}
     return out

@@ -169,12 +169,23 @@ def decorate_replay(world, result, robot: int = 0, every: int = 2) -> None:
 
 
 def make_meshcat():
-    """A Meshcat server bound to localhost only (never all interfaces)."""
+    """A Meshcat server bound to localhost only (never all interfaces).
+
+    Drake's "Meshcat listening for connections" INFO line is held back (it broke progress
+    bars; a caller that serves a live view prints ``web_url()`` itself)."""
+    import logging
+
     from pydrake.geometry import Meshcat, MeshcatParams
 
     params = MeshcatParams()
     params.host = "localhost"
-    return Meshcat(params)
+    log = logging.getLogger("drake")
+    level = log.level
+    log.setLevel(max(level, logging.WARNING))
+    try:
+        return Meshcat(params)
+    finally:
+        log.setLevel(level)
 
 
 def write_meshcat_html(meshcat, path: str | Path) -> Path:

@@ -43,7 +43,7 @@ class ValidationMixin:
 
     def validate(self, writer=None) -> dict:
         """Evaluate the current weights on the validation scenes; keeps ``best.pt``."""
-        from crowdsteer.evaluation.evaluate import evaluate
+        from crowdsteer.evaluation.evaluate import evaluate, scene_category
 
         v, it = self.cfg.validation, self.counters["iteration"]
         self._check_source("validation's workers")
@@ -62,7 +62,7 @@ class ValidationMixin:
         per = {s: summary[f"policy:{snap}"][s]["success_rate"]["mean"] for s in v.scenarios}
         cats: dict[str, list[float]] = {}
         for s, x in per.items():
-            cats.setdefault(s.rsplit("-", 1)[0] if s.startswith("val-") else s, []).append(x)
+            cats.setdefault(scene_category(s), []).append(x)
         row = {
             "iteration": it,
             "env_steps": self.counters["env_steps"],
