@@ -250,14 +250,12 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from crowdsteer.evaluation.viz import (
         decorate_replay,
         make_meshcat,
-        plot_trajectories,
+        plot_episode_panels,
         write_meshcat_html,
     )
     from crowdsteer.world.builder import build_world
     from crowdsteer.world.scenario import load_scenario
 
-    if args.episodes < 1:
-        raise InputError("--episodes must be >= 1")
     scenario = load_scenario(args.scenario)
     controllers = make_controllers(args.method, scenario, args.checkpoint)
     lidar, depth = sensors_for(controllers)
@@ -276,15 +274,16 @@ def _cmd_demo(args: argparse.Namespace) -> int:
         if args.method.startswith("policy:")
         else args.method
     )
-    results = []
+    results, replays = [], []
     t_all = time.perf_counter()
     for k in range(args.episodes):
         seed = args.seed + k
         t0 = time.perf_counter()
-        res = run_episode(world, seed, k == 0, commander)
-        if k == 0:
-            decorate_replay(world, res)
-            html = write_meshcat_html(meshcat, out / f"{scenario.name}-{tag}.html")
+        res = run_episode(world, seed, True, commander)
+        decorate_replay(world, res)
+        replays.append(write_meshcat_html(meshcat, out / f"{scenario.name}-{tag}-seed{seed}.html"))
+        if k + 1 < args.episodes:  # the next episode's replay starts empty
+            world.visualizer.DeleteRecording()
         results.append(res)
         mpd = res.min_pedestrian_distance_m()
         print(
@@ -293,17 +292,20 @@ def _cmd_demo(args: argparse.Namespace) -> int:
             f"min distance to pedestrians {mpd:.2f} m  ({time.perf_counter() - t0:.1f} s wall)",
             flush=True,
         )
-    png = plot_trajectories(
+    png = plot_episode_panels(
         world.static_map,
         results,
         out / f"{scenario.name}-{tag}.png",
         f"{args.method} on {scenario.name}",
-        labels=[f"seed {r.seed}: {r.outcome}" for r in results],
+        labels=[f"episode {k + 1}, seed {r.seed}: {r.outcome}" for k, r in enumerate(results)],
     )
     wins = sum(r.outcome == "goal" for r in results)
     print(f"{wins}/{len(results)} reached the goal ({time.perf_counter() - t_all:.0f} s)")
-    print(f"  Meshcat replay (open in a browser): {html}\n  trajectories: {png}")
-    _wait_for_meshcat(args.meshcat, "the first episode")
+    print("  Meshcat replays, one per episode (open in a browser):")
+    for r, html in zip(results, replays, strict=True):
+        print(f"    seed {r.seed} ({r.outcome}): {html}")
+    print(f"  trajectories, one panel per episode: {png}")
+    _wait_for_meshcat(args.meshcat, "the last episode")
     return 0
 
 

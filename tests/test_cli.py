@@ -75,12 +75,18 @@ def test_soak_dense_ped_no_failure_no_leak(capsys):
 
 
 def test_demo_runs_the_shipped_default_policy(tmp_path, capsys):
+    from matplotlib.image import imread
+
     out = tmp_path / "demo"
-    assert main(["demo", "--episodes", "1", "--out", str(out)]) == 0
+    assert main(["demo", "--episodes", "2", "--seed", "4", "--out", str(out)]) == 0
     text = capsys.readouterr().out
-    assert "episode 1/1 (seed 0):" in text and "min distance to pedestrians" in text
-    assert (out / "dense-ped-crowdsteer-cpu.html").stat().st_size > 10_000
-    assert (out / "dense-ped-crowdsteer-cpu.png").is_file()
+    assert "episode 2/2 (seed 5):" in text and "min distance to pedestrians" in text
+    for seed in (4, 5):  # one replay per episode, each named in the closing lines
+        html = out / f"dense-ped-crowdsteer-cpu-seed{seed}.html"
+        assert html.stat().st_size > 10_000 and str(html) in text
+    png = out / "dense-ped-crowdsteer-cpu.png"
+    assert str(png) in text
+    assert imread(png).shape[1] == 2 * 6 * 100  # one 6-inch panel per episode at 100 dpi
 
 
 def test_bad_input_exits_2_but_a_bug_keeps_its_traceback(monkeypatch, capsys):

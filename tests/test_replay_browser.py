@@ -31,7 +31,7 @@ def test_browser_shows_the_scene_the_goal_and_the_robot_path(tmp_path):
 
     out = tmp_path / "demo"
     assert main(["demo", "--episodes", "1", "--out", str(out)]) == 0
-    html = out / "dense-ped-crowdsteer-cpu.html"
+    html = out / "dense-ped-crowdsteer-cpu-seed0.html"
     shot = tmp_path / "shot.png"
     subprocess.run(
         [CHROMIUM, "--headless=new", "--no-sandbox", "--use-angle=swiftshader",

@@ -53,12 +53,25 @@ def plot_trajectories(
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(8, 6), dpi=110)
+    draw_trajectories(fig, ax, static_map, episodes, title, labels)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return path
+
+
+def draw_trajectories(fig, ax, static_map, episodes: list, title: str = "",
+                      labels: list[str] | None = None) -> None:  # fmt: skip
+    """What :func:`plot_trajectories` draws, on the axes ``ax`` of ``fig``."""
     from matplotlib.collections import LineCollection
     from matplotlib.patches import Circle
 
     from crowdsteer.world.crowd import CONTACT_RADIUS_M
 
-    fig, ax = plt.subplots(figsize=(8, 6), dpi=110)
     draw_static_map(ax, static_map)
     xs, ys = [], []
     by_time = len(episodes) == 1 and episodes[0].robot_states.shape[1] == 1 and not labels
@@ -107,6 +120,9 @@ def plot_trajectories(
             )
             xs += list(traj[:, 0]) + [ep.goals[r][0]]
             ys += list(traj[:, 1]) + [ep.goals[r][1]]
+    if any(ep.agents.shape[1] for ep in episodes):
+        ax.plot([], [], color="#cc4444", lw=1.4, marker="o", ms=6,
+                label=f"walkers: last {RECENT_S:g} s, disc where they stood")  # fmt: skip
     if xs:
         pad = 1.5
         ax.set_xlim(min(xs) - pad, max(xs) + pad)
@@ -117,6 +133,27 @@ def plot_trajectories(
     ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
+
+
+def plot_episode_panels(
+    static_map: tuple[np.ndarray, np.ndarray],
+    episodes: list,
+    path: str | Path,
+    title: str,
+    labels: list[str],
+) -> Path:
+    """One panel per episode (side by side), each with that episode's walkers, robot path,
+    outcome and a legend: :func:`plot_trajectories` of one episode per panel."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    n = len(episodes)
+    fig, axes = plt.subplots(1, n, figsize=(6 * n, 5.5), dpi=100, squeeze=False)
+    for ax, ep, label in zip(axes[0], episodes, labels, strict=True):
+        draw_trajectories(fig, ax, static_map, [ep], label)
+    fig.suptitle(title)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
