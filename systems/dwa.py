@@ -1,6 +1,6 @@
 """The DWA baseline as the paper ran it: a global A* plan on the scenario's static map, and the
 Dynamic Window Approach choosing (v, w) against the current lidar scan (maths in
-crowdsteer/evaluation/dwa.py).
+crowdsteer/world/dwa.py).
 
 Inputs ``state`` (x, y, yaw, v, w in W), ``target`` (current waypoint or goal, W) and ``ranges``
 (lidar, m); output ``command``. The plan through the episode's waypoints to the goal is made at
@@ -13,7 +13,13 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, Context, LeafSystem
 
-from crowdsteer.evaluation.dwa import DwaParams, dwa_control, occupancy_grid, plan_route
+from crowdsteer.world.dwa import (
+    DwaParams,
+    dwa_control,
+    occupancy_grid,
+    plan_route,
+    planning_bounds,
+)
 from crowdsteer.world.robots import get_profile
 
 PLAN_INFLATION_M = 0.03  # beyond the robot radius: narrow-static leaves 0.65 m gaps
@@ -31,24 +37,6 @@ def robot_extent(scenario) -> np.ndarray:
     return np.array(pts, float).reshape(-1, 2)
 
 
-def _bounds(rects: np.ndarray, circles: np.ndarray, pad: float = 1.0, points=None):
-    """Planning-grid bounds (x0, x1, y0, y1): the shapes, ``points`` (K, 2) and the origin,
-    padded by ``pad``. An open floor (no walls) is bounded by the points alone."""
-    pts = [np.zeros((1, 2))]
-    if points is not None and len(points):
-        pts.append(np.asarray(points, float).reshape(-1, 2))
-    if rects.shape[0]:
-        r = np.hypot(rects[:, 3], rects[:, 4])
-        pts += [rects[:, :2] - r[:, None], rects[:, :2] + r[:, None]]
-    if circles.shape[0]:
-        pts += [circles[:, :2] - circles[:, 2:3], circles[:, :2] + circles[:, 2:3]]
-    p = np.vstack(pts)
-    lo, hi = p.min(axis=0) - pad, p.max(axis=0) + pad
-    # Open floors have far-away walls only: cap the grid to keep planning cheap.
-    lo, hi = np.maximum(lo, -40.0), np.minimum(hi, 40.0)
-    return (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))
-
-
 def dwa_params(scenario, robot: int, static_map) -> DwaParams:
     """DWA settings for robot ``robot`` of ``scenario`` over its static map (rects, circles)."""
     prof = get_profile(scenario.robots[robot].profile)
@@ -56,7 +44,7 @@ def dwa_params(scenario, robot: int, static_map) -> DwaParams:
     grid = occupancy_grid(
         rects,
         circles,
-        _bounds(rects, circles, points=robot_extent(scenario)),
+        planning_bounds(rects, circles, points=robot_extent(scenario)),
         prof.footprint_radius_m + PLAN_INFLATION_M,
         PLAN_RESOLUTION_M,
     )
@@ -79,9 +67,9 @@ class DwaController(LeafSystem):
         self.DeclareVectorOutputPort("command", 2, self.CalcCommand)
 
     @classmethod
-    def for_scenario(cls, scenario, robot: int, static_map=None) -> DwaController:
-        if static_map is None:
-            static_map = _static_map(scenario)
+    def for_scenario(cls, scenario, robot: int, static_map) -> DwaController:
+        """Robot ``robot``'s DWA over the scene's static map (rects, circles):
+        ``world.builder.static_map_of(scenario)`` builds it."""
         return cls(dwa_params(scenario, robot, static_map), scenario.sensors.lidar.num_beams)
 
     def reset(self, context: Context, episode) -> None:
@@ -101,10 +89,3 @@ class DwaController(LeafSystem):
                 self.params,
             )
         )
-
-
-def _static_map(scenario) -> tuple[np.ndarray, np.ndarray]:
-    """The scenario world's static footprint, from a sensorless build of its diagram."""
-    from crowdsteer.world.builder import build_world
-
-    return build_world(scenario, lidar=False, depth=False).static_map

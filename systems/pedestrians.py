@@ -48,7 +48,7 @@ class Pedestrians(LeafSystem):
         super().__init__()
         self._n = count
         self._walls = walls
-        self._params = params
+        self.params = params  # the social-force parameters (calibration sets them)
         self._dt = dt
         self.update_seconds = 0.0  # diagnostics for benchmarks only; never read by the model
         self._source_id = scene_graph.RegisterSource("pedestrians")
@@ -90,6 +90,11 @@ class Pedestrians(LeafSystem):
     def states(self, context: Context) -> np.ndarray:
         return context.get_discrete_state(self._state_index).value().reshape(self._n, PED_STATE)
 
+    @property
+    def walls(self) -> tuple[np.ndarray, np.ndarray]:
+        """The static shapes (rects, circles) the walkers avoid."""
+        return self._walls
+
     def Update(self, context: Context, discrete_state: DiscreteValues) -> None:
         if self._n == 0:
             return
@@ -103,7 +108,7 @@ class Pedestrians(LeafSystem):
             self._walls,
             robots,
             self._dt,
-            self._params,
+            self.params,
         )
         discrete_state.set_value(self._state_index, new.ravel())
         self.update_seconds += time.perf_counter() - t0

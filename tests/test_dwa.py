@@ -4,17 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from crowdsteer.systems.dwa import _static_map, dwa_params
+from crowdsteer.systems.dwa import dwa_params
 
-from crowdsteer.evaluation.dwa import (
+from crowdsteer.evaluation.episode import simulate
+from crowdsteer.world.builder import build_world, static_map_of
+from crowdsteer.world.dwa import (
     astar,
     occupancy_grid,
     path_is_free,
     path_length_astar,
     plan_route,
 )
-from crowdsteer.evaluation.episode import simulate
-from crowdsteer.world.builder import build_world
 from crowdsteer.world.scenario import load_scenario
 
 
@@ -32,7 +32,7 @@ def test_astar_goes_around_a_wall():
 )
 def test_plans_never_pass_through_walls(name):
     sc = load_scenario(name)
-    sm = _static_map(sc)
+    sm = static_map_of(sc)
     p = dwa_params(sc, 0, sm)
     world = build_world(sc, lidar=False, depth=False)
     for seed in range(3):

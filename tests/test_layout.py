@@ -65,3 +65,58 @@ def test_no_import_cycles():
 @pytest.mark.parametrize("name", sorted(_modules()))
 def test_every_module_imports(name):
     importlib.import_module(name)
+
+
+# Layers, lowest first: a module imports only from its own layer or lower ones. The Diagram's
+# assembly (world/builder.py and what draws it) sits above the systems it wires; learn and
+# evaluation are one layer (validation evaluates, evaluation loads checkpoints); deploy and
+# bench sit on top, the CLI above all.
+LAYERS = {
+    "errors": 0, "paths": 0, "procs": 0, "cli_args": 0,
+    "world": 1,
+    "systems": 2,
+    "world.builder": 3, "world.diagram_plot": 3, "batched": 3,
+    "learn": 4, "evaluation": 4,
+    "deploy": 5, "bench": 5,
+    "cli": 6, "__main__": 6,
+}  # fmt: skip
+# The batched world reads a scene through the Diagram once (put_model): only model.py may.
+BATCHED_BUILD = {"crowdsteer.batched.model"}
+
+
+def _layer(module: str) -> tuple[str, int]:
+    parts = module.split(".")
+    if parts[:2] == ["crowdsteer", "systems"]:
+        return "systems", LAYERS["systems"]
+    for key in (".".join(parts[1:3]), parts[1] if len(parts) > 1 else ""):
+        if key in LAYERS:
+            return key, LAYERS[key]
+    raise AssertionError(f"{module}: no layer (add its folder to LAYERS)")
+
+
+def test_imports_run_from_higher_layers_to_lower_ones():
+    mods = _modules()
+    wrong = []
+    for m, path in mods.items():
+        if m == "crowdsteer":
+            continue
+        name, rank = _layer(m)
+        for d in _imports(m, path, set(mods)) - {"crowdsteer"}:
+            dname, drank = _layer(d)
+            if drank > rank:
+                wrong.append(f"{m} ({name}) -> {d} ({dname})")
+            if name == "batched" and dname in ("systems", "world.builder", "learn", "evaluation"):
+                if m not in BATCHED_BUILD or dname in ("learn", "evaluation"):
+                    wrong.append(f"{m} -> {d}: the batched world outside its build step")
+    assert not wrong, wrong
+
+
+def test_no_private_name_is_imported_from_another_module():
+    mods = _modules()
+    found = []
+    for m, path in mods.items():
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("crowdsteer"):
+                found += [f"{m}: {node.module}.{a.name}" for a in node.names
+                          if a.name.startswith("_") and a.name != "__version__"]  # fmt: skip
+    assert not found, found

@@ -46,8 +46,8 @@ def _read(path: Path) -> dict[str, list]:
 
 
 def test_simulated_episode_as_mcap_reads_back_with_rosbags(tmp_path):
-    from crowdsteer.deploy.mcap_log import TOPICS, McapRecorder
     from crowdsteer.evaluation.episode import make_controllers, run_episode
+    from crowdsteer.evaluation.mcap_log import TOPICS, McapRecorder
     from crowdsteer.world.builder import build_world
     from crowdsteer.world.scenario import load_scenario
 

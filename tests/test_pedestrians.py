@@ -109,7 +109,7 @@ def test_robot_aware_walkers_pass_a_robot_about_as_close_as_people_pass_each_oth
     10th percentile of their closest approaches is near the recorded people's (0.70-0.80 m in
     the ETH/UCY files; measured 0.82 m for seeds 0-3) and few of them touch the robot. With the
     former robot interaction it was 0.54 m with a mode at contact."""
-    from crowdsteer.world.calibration import simulated_passing_distances
+    from crowdsteer.evaluation.calibration import simulated_passing_distances
 
     d = simulated_passing_distances("dense-ped", range(4))
     assert len(d) >= 40

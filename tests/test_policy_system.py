@@ -10,7 +10,7 @@ from crowdsteer.systems.policy import PolicyController
 from crowdsteer.evaluation.methods import sensors_for
 from crowdsteer.learn.env import observation_spec
 from crowdsteer.learn.networks import make_network
-from crowdsteer.world.builder import advance_one_step, build_world
+from crowdsteer.world.builder import advance_one_step, build_world, static_map_of
 from crowdsteer.world.observation import ObservationBuilder
 from crowdsteer.world.robots import RobotLimits
 from crowdsteer.world.scenario import load_scenario
@@ -85,7 +85,7 @@ def test_dwa_survives_faulty_scan():
     from crowdsteer.systems.dwa import DwaController
 
     sc = load_scenario("narrow-static")
-    ctrl = DwaController.for_scenario(sc, 0)
+    ctrl = DwaController.for_scenario(sc, 0, static_map_of(sc))
     ctx = ctrl.CreateDefaultContext()
     ctrl.GetInputPort("state").FixValue(ctx, [0, 0, 0, np.nan, 0])
     ctrl.GetInputPort("target").FixValue(ctx, [6.5, 0])

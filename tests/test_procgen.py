@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from crowdsteer.evaluation.lps import least_passage_space
 from crowdsteer.world.builder import build_world
 from crowdsteer.world.geometry import min_distance
+from crowdsteer.world.lps import least_passage_space
 from crowdsteer.world.procgen import PRESETS, GenConfig, generate, passage_m, wall_boxes
 from crowdsteer.world.scenario import load_scenario
 

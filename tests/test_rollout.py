@@ -8,11 +8,12 @@ import pytest
 import torch
 from test_ppo import reference_gae
 
-from crowdsteer.deploy.export import OnnxActor
 from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.networks import make_network, traced_mean
 from crowdsteer.learn.obs_tensors import channels_last_obs, obs_to_float, take_obs
-from crowdsteer.learn.rollout import RolloutWorker, WorkerTask, _compact, _Stream, stack_obs
+from crowdsteer.learn.onnx_actor import OnnxActor
+from crowdsteer.learn.rollout import RolloutWorker, WorkerTask, _Stream, stack_obs
+from crowdsteer.learn.samples import compact_obs
 
 
 def _random_obs(model, batch: int, gen: torch.Generator) -> dict[str, torch.Tensor]:
@@ -93,7 +94,7 @@ def test_flush_uses_per_state_critic_values_and_bootstrap(terminated):
     obs = core.reset(5)
     s = _Stream()
     for _ in range(7):
-        s.obs.append(_compact(obs[0]))
+        s.obs.append(compact_obs(obs[0]))
         s.actions.append(np.zeros(2, np.float32))
         s.logp.append(0.0)
         s.means.append(np.zeros(2, np.float32))
@@ -109,7 +110,7 @@ def test_flush_uses_per_state_critic_values_and_bootstrap(terminated):
             return float(worker.model.value(obs_to_float(stack_obs([o], worker.keys)))[0])
 
     values = [value(o) for o in s.obs]
-    last = 0.0 if terminated else value(_compact(obs[0]))
+    last = 0.0 if terminated else value(compact_obs(obs[0]))
     adv = reference_gae(s.rewards, values, terminated, last, 0.97, 0.9)
     np.testing.assert_allclose(out["advantages"], adv, rtol=1e-5, atol=1e-5)
     np.testing.assert_allclose(out["returns"], adv + np.array(values), rtol=1e-5, atol=1e-5)

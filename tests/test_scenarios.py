@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from crowdsteer.evaluation.lps import least_passage_space
 from crowdsteer.world.builder import build_world
+from crowdsteer.world.lps import least_passage_space
 from crowdsteer.world.scenario import ScenarioError, list_scenarios, load_scenario
 
 SHIPPED = [

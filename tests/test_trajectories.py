@@ -163,7 +163,7 @@ def test_the_robot_never_starts_on_a_recorded_person():
 def test_recorded_passing_distance_of_two_crossing_people_and_not_of_a_pair(tmp_path):
     """Two people walking towards each other 0.8 m apart sideways pass at 0.8 m; two walking
     side by side (a group) are not a passing."""
-    from crowdsteer.world.calibration import recorded_passing_distances
+    from crowdsteer.evaluation.calibration import recorded_passing_distances
 
     rows = []
     for frame in range(0, 100, 4):  # 0.4 s frames (ETH/UCY), 1 m/s

@@ -243,8 +243,8 @@ def _drivers(scenario: Scenario, static_map, driver: str, robots: int):
 
         return make
     if driver == "dwa":
-        from crowdsteer.evaluation.dwa import dwa_control, plan_route
         from crowdsteer.systems.dwa import dwa_params
+        from crowdsteer.world.dwa import dwa_control, plan_route
 
         params = [dwa_params(scenario, i, static_map) for i in range(robots)]
 

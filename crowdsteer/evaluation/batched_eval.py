@@ -45,8 +45,8 @@ def _driver(job: Job, core: BatchedCore, scenario):
     if choice.kind == "goal":
         return lambda obs, st: go_to_goal(st.robots, st.current_target, lim)
     if choice.kind == "dwa":
-        from crowdsteer.evaluation.dwa import dwa_control, plan_route
         from crowdsteer.systems.dwa import dwa_params
+        from crowdsteer.world.dwa import dwa_control, plan_route
 
         static_map = core.model.static_maps[0]
         r = core.num_robots

@@ -176,7 +176,7 @@ def simulate(
     mcap: str | Path | None = None,
 ) -> tuple[World, EpisodeResult]:
     """Build ``scenario`` with ``controller`` in the loop and run episode ``seed``; ``mcap``:
-    also write the episode there as MCAP (both sensors on; see crowdsteer/deploy/mcap_log.py)."""
+    also write the episode there as MCAP (both sensors on; see evaluation/mcap_log.py)."""
     from crowdsteer.evaluation.methods import sensors_for
 
     controllers = make_controllers(controller, scenario, checkpoint)
@@ -191,7 +191,7 @@ def simulate(
     commander = make_commander(controller, world)
     recorder = None
     if mcap is not None:
-        from crowdsteer.deploy.mcap_log import McapRecorder
+        from crowdsteer.evaluation.mcap_log import McapRecorder
 
         recorder = McapRecorder(mcap, world)
     try:

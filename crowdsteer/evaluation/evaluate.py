@@ -73,7 +73,7 @@ def run_job(job: Job) -> list[dict]:
         w = build(make_meshcat()) if replay else world
         recorder = None
         if job.mcap_dir is not None:
-            from crowdsteer.deploy.mcap_log import McapRecorder
+            from crowdsteer.evaluation.mcap_log import McapRecorder
 
             recorder = McapRecorder(Path(job.mcap_dir) / f"{_safe(job.method)}__"
                                     f"{_safe(scenario.name)}__{idx}.mcap", w)  # fmt: skip

@@ -57,10 +57,10 @@ def reach_time(free_masks, start: tuple[int, int], goal: np.ndarray, offsets, dt
 
 def clairvoyant_reach_time(name: str, seed: int, res: float = 0.05) -> float | None:
     """The bound for episode ``seed`` of scenario ``name`` (robot 0; time in s or None)."""
-    from crowdsteer.evaluation.lps import clearance_grid
-    from crowdsteer.systems.dwa import _bounds
     from crowdsteer.world.builder import build_world
     from crowdsteer.world.crowd import CONTACT_RADIUS_M, initial_state, pedestrian_step
+    from crowdsteer.world.dwa import planning_bounds
+    from crowdsteer.world.lps import clearance_grid
     from crowdsteer.world.robots import get_profile
     from crowdsteer.world.scenario import load_scenario
 
@@ -68,7 +68,9 @@ def clairvoyant_reach_time(name: str, seed: int, res: float = 0.05) -> float | N
     world = build_world(sc, lidar=False, depth=False)
     rects, circles = world.static_map
     radius = get_profile(sc.robots[0].profile).footprint_radius_m
-    clearance, xs, ys = clearance_grid(rects, circles, _bounds(rects, circles, pad=0.0), res)
+    clearance, xs, ys = clearance_grid(
+        rects, circles, planning_bounds(rects, circles, pad=0.0), res
+    )
     static_free = clearance >= radius
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
     cells = np.column_stack([gx.ravel(), gy.ravel()])
@@ -83,7 +85,7 @@ def clairvoyant_reach_time(name: str, seed: int, res: float = 0.05) -> float | N
         for k in range(int(round(sc.time_limit_s / sc.dt_s))):
             if len(state):
                 state = pedestrian_step(
-                    state, plan, k * sc.dt_s, crowd._walls, nobody, sc.dt_s, crowd._params
+                    state, plan, k * sc.dt_s, crowd.walls, nobody, sc.dt_s, crowd.params
                 )
                 d = np.linalg.norm(cells[:, None, :] - state[None, :, :2], axis=-1).min(axis=1)
                 yield static_free & (d >= radius + CONTACT_RADIUS_M).reshape(gx.shape)

@@ -38,14 +38,14 @@ def shortest_path_m(world, robot: int, start: np.ndarray, targets: np.ndarray) -
 def scene_shortest_path_m(scenario, static_map, robot: int, start: np.ndarray,
                           targets: np.ndarray) -> float:  # fmt: skip
     """``shortest_path_m`` from a scenario and its static map (no built world needed)."""
-    from crowdsteer.evaluation.dwa import occupancy_grid, path_length_astar
-    from crowdsteer.systems.dwa import _bounds, robot_extent
+    from crowdsteer.systems.dwa import robot_extent
+    from crowdsteer.world.dwa import occupancy_grid, path_length_astar, planning_bounds
     from crowdsteer.world.robots import get_profile
 
     rects, circles = static_map
     r = get_profile(scenario.robots[robot].profile).footprint_radius_m
     key = (scenario.source, r)
     if key not in _GRIDS:  # one grid per scene and robot size in this process
-        bounds = _bounds(rects, circles, points=robot_extent(scenario))
+        bounds = planning_bounds(rects, circles, points=robot_extent(scenario))
         _GRIDS[key] = occupancy_grid(rects, circles, bounds, r, 0.05, 0.0)
     return path_length_astar(_GRIDS[key], start, targets)

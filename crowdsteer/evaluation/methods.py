@@ -104,9 +104,10 @@ def make_method_controllers(choice: MethodChoice, scenario: Scenario) -> list:
 
         return [GoToGoal(limits) for _ in range(n)]
     if choice.kind == "dwa":
-        from crowdsteer.systems.dwa import DwaController, _static_map
+        from crowdsteer.systems.dwa import DwaController
+        from crowdsteer.world.builder import static_map_of
 
-        static_map = _static_map(scenario)
+        static_map = static_map_of(scenario)
         return [DwaController.for_scenario(scenario, i, static_map) for i in range(n)]
     from crowdsteer.learn.checkpoint import load_policy
     from crowdsteer.systems.policy import PolicyController

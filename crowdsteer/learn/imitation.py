@@ -17,8 +17,8 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from crowdsteer.evaluation.dwa import dwa_control, plan_route
 from crowdsteer.systems.dwa import dwa_params
+from crowdsteer.world.dwa import dwa_control, plan_route
 
 
 def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
@@ -26,7 +26,7 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
     layout. Each robot-step executes the expert's action with probability ``task.expert_prob``,
     else ``learner``'s (a batched mean-action callable; required when expert_prob < 1), plus
     Gaussian noise of ``task.action_noise`` times the action limits."""
-    from crowdsteer.learn.samples import _compact, _pack, stack_obs, task_seed
+    from crowdsteer.learn.samples import compact_obs, pack_samples, stack_obs, task_seed
 
     if task.expert_prob < 1.0 and learner is None:
         raise ValueError("a DAgger task (expert_prob < 1) needs the learner's policy")
@@ -63,7 +63,7 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
                 for i in active:
                     expert[i] = dwa_control(states[i], targets[i], ranges[i], paths[i], p[i])
             for i in active:
-                out["obs"].append(_compact(obs[i]))
+                out["obs"].append(compact_obs(obs[i]))
                 out["actions"].append(expert[i].copy())
                 collected += 1
             scale = np.array([core.limits.v_max, core.limits.w_max])
@@ -86,7 +86,7 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
     n = len(out["actions"])
     out["log_probs"] = out["advantages"] = out["returns"] = [0.0] * n
     out["means"] = out["actions"]
-    return _pack(out, keys) | {"episodes": episodes, "sim_steps": n}
+    return pack_samples(out, keys) | {"episodes": episodes, "sim_steps": n}
 
 
 def behaviour_cloning(

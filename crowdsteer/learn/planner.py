@@ -17,7 +17,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from crowdsteer.evaluation.lps import clearance_grid
+from crowdsteer.world.lps import clearance_grid
 
 FIELD_RES_M = 0.1
 

@@ -8,7 +8,7 @@ exactly. Streams still running when the worker has its samples are cut and boots
 V(s_T); only episodes that end inside the iteration count toward success statistics.
 
 Speed: only the actor runs at every control step (its action is needed at once; it runs under
-onnxruntime, ``export.OnnxActor``, or as a TorchScript trace, ``networks.traced_mean``, where
+onnxruntime, ``onnx_actor.OnnxActor``, or as a TorchScript trace, ``networks.traced_mean``, where
 onnxruntime is missing: per-op overhead dominates these batch-1 calls). The critic's values of a
 trajectory, bootstrap state included, are computed in one batch when the trajectory is flushed,
 from the stored (compact) observations the PPO update also sees: batched, the critic costs a
@@ -27,7 +27,7 @@ from crowdsteer.learn.networks import make_network, traced_mean, turn_modes_of
 from crowdsteer.learn.obs_tensors import obs_to_float
 from crowdsteer.learn.ppo import gae, gaussian_log_prob
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
-from crowdsteer.learn.samples import WorkerTask, _compact, _pack, stack_obs, task_seed
+from crowdsteer.learn.samples import WorkerTask, compact_obs, pack_samples, stack_obs, task_seed
 from crowdsteer.world.reward import TERMS
 
 VALUE_BATCH = 512  # critic minibatch when a trajectory is flushed
@@ -38,7 +38,7 @@ def per_step_actor(model, threads: int = 1):
     ~3x faster than the trace here; call ``sync()`` after loading weights), else the TorchScript
     trace, which shares the weights."""
     try:
-        from crowdsteer.deploy.export import OnnxActor
+        from crowdsteer.learn.onnx_actor import OnnxActor
 
         return OnnxActor(model, threads)
     except Exception as err:  # noqa: BLE001 - no onnxruntime or a failed export
@@ -94,7 +94,7 @@ class RolloutWorker:
             return
         term = np.zeros(len(s.rewards), bool)
         term[-1] = s.terminated
-        states = s.obs + ([_compact(last_obs)] if last_obs is not None else [])
+        states = s.obs + ([compact_obs(last_obs)] if last_obs is not None else [])
         values = self._values(states)
         last_value = float(values[-1]) if last_obs is not None else 0.0
         rewards = np.array(s.rewards)
@@ -156,7 +156,7 @@ class RolloutWorker:
                 sim_steps += 1
                 for j, i in enumerate(active):
                     s = streams[i]
-                    s.obs.append(_compact(obs[i]))
+                    s.obs.append(compact_obs(obs[i]))
                     s.actions.append(act[j].numpy())
                     s.logp.append(float(logp[j]))
                     s.means.append(mean[j].numpy())
@@ -184,7 +184,7 @@ class RolloutWorker:
             for i, s in enumerate(streams):
                 if s.rewards:
                     self._flush(s, obs[i], task, out)
-        return _pack(out, self.keys) | {"episodes": episodes, "sim_steps": sim_steps}
+        return pack_samples(out, self.keys) | {"episodes": episodes, "sim_steps": sim_steps}
 
     @staticmethod
     def _labels(core, teacher, t_ep: int, task: WorkerTask) -> np.ndarray | None:

@@ -45,7 +45,7 @@ def stack_obs(obs_list: list[dict[str, np.ndarray]], keys) -> dict[str, torch.Te
     return {k: torch.from_numpy(np.stack([o[k] for o in obs_list])) for k in keys}
 
 
-def _compact(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+def compact_obs(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """Depth as uint8 levels (lossless: observations are quantized to 1/255 already)."""
     if "depth" not in obs:
         return obs
@@ -54,7 +54,7 @@ def _compact(obs: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     return out
 
 
-def _pack(out: dict, keys) -> dict:
+def pack_samples(out: dict, keys) -> dict:
     n = len(out["actions"])
     obs = {k: np.stack([o[k] for o in out["obs"]]) for k in keys} if n else {}
     return {

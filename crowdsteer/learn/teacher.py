@@ -67,14 +67,15 @@ class Teacher:
     """The teacher's commands for every robot of a ``CrowdCore`` (reads its privileged state)."""
 
     def __init__(self, core, cfg: TeacherConfig = TeacherConfig()):
-        from crowdsteer.systems.dwa import _bounds, robot_extent
+        from crowdsteer.systems.dwa import robot_extent
         from crowdsteer.systems.pedestrians import Pedestrians
+        from crowdsteer.world.dwa import planning_bounds
         from crowdsteer.world.robots import get_profile
 
         self.core, self.cfg = core, cfg
         sc = core.scenario
         rects, circles = core.world.static_map
-        bounds = _bounds(rects, circles, points=robot_extent(sc))
+        bounds = planning_bounds(rects, circles, points=robot_extent(sc))
         by_radius = {float(r): StaticField(rects, circles, bounds, float(r)) for r in core.radii}
         self.fields = [by_radius[float(r)] for r in core.radii]
         self.profiles = [get_profile(r.profile) for r in sc.robots]
@@ -104,7 +105,7 @@ class Teacher:
 
         def step(st: np.ndarray, k: int) -> np.ndarray:
             return pedestrian_step(
-                st, plan, t + k * core.dt, self.crowd._walls, robots, core.dt, self.crowd._params
+                st, plan, t + k * core.dt, self.crowd.walls, robots, core.dt, self.crowd.params
             )
 
         # Robot-blind walkers ignore the robots, so the last forecast is still exact one step

@@ -15,7 +15,7 @@ from crowdsteer.learn.cloning import BC_SPACES
 from crowdsteer.learn.networks import METHODS
 from crowdsteer.learn.ppo import PPOConfig
 from crowdsteer.world.reward import RewardConfig
-from crowdsteer.world.scenario import ScenarioError, _Loader, expand_scenarios, resolve_scenario
+from crowdsteer.world.scenario import FieldLoader, ScenarioError, expand_scenarios, resolve_scenario
 
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
 
@@ -174,7 +174,7 @@ _ZERO_OK = {
 }
 
 
-def _flat(ld: _Loader, cls, v: Any, f: str):
+def _flat(ld: FieldLoader, cls, v: Any, f: str):
     """A frozen dataclass of numbers, ints, bools and strings from a mapping (unknown keys fail)."""
     defaults = cls()
     v = ld.mapping(v, f, {x.name for x in fields(cls)})
@@ -192,7 +192,7 @@ def _flat(ld: _Loader, cls, v: Any, f: str):
     return cls(**kw)
 
 
-def _scenario_names(ld: _Loader, src: str, names: Any, f: str) -> None:
+def _scenario_names(ld: FieldLoader, src: str, names: Any, f: str) -> None:
     """Every entry of ``names`` (a list) names a shipped scenario or a scenario file."""
     if not isinstance(names, list):
         raise ConfigError(src, f, "expected a list of scenario names")
@@ -211,7 +211,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     if not isinstance(raw, dict):
         raise ConfigError(src, "", "the file must hold a mapping of fields")
     raw.update(overrides or {})
-    ld = _Loader(src, path.parent)
+    ld = FieldLoader(src, path.parent)
     ld.err = lambda f, reason: ConfigError(src, f, reason)  # type: ignore[method-assign]
     allowed = {x.name for x in fields(TrainConfig)} - {"source"}
     raw = ld.mapping(raw, "", allowed, {"method", "stages"})
@@ -344,7 +344,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     )
 
 
-def _generated(ld: _Loader, src: str, v: Any, f: str) -> GeneratedScenes:
+def _generated(ld: FieldLoader, src: str, v: Any, f: str) -> GeneratedScenes:
     from crowdsteer.world.procgen import PRESETS, VALIDATION_SEED
 
     g = _flat(ld, GeneratedScenes, v, f)

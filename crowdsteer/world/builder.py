@@ -439,3 +439,9 @@ def check_positions_free(scenario: Scenario, static_map) -> None:
                     f"robots[{i}].waypoints[{k}]",
                     f"waypoint {wp} is inside a wall",
                 )
+
+
+def static_map_of(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
+    """The scenario world's static footprint (rects, circles), from a sensorless build of its
+    Diagram."""
+    return build_world(scenario, lidar=False, depth=False).static_map

@@ -308,7 +308,7 @@ def _rects(b: np.ndarray) -> np.ndarray:
 
 def passage_m(boxes: list[tuple], goal: np.ndarray) -> float:
     """Least passage space (m) between the start (origin) and ``goal`` among ``boxes``."""
-    from crowdsteer.evaluation.lps import least_passage_space
+    from crowdsteer.world.lps import least_passage_space
 
     b = np.array(boxes, float)
     rects = _rects(b)

@@ -95,10 +95,10 @@ def load_scenario(name_or_path: str | Path, overrides: dict[str, Any] | None = N
         raise ScenarioError(src, "", "the file must hold a mapping of fields")
     raw = dict(raw)
     raw.update(overrides or {})
-    return _Loader(src, path.parent).scenario(raw)
+    return FieldLoader(src, path.parent).scenario(raw)
 
 
-class _Loader:
+class FieldLoader:
     def __init__(self, source: str, base: Path):
         self.src = source
         self.base = base

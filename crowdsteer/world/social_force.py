@@ -31,7 +31,8 @@ class SocialForceParams:
     # Robot-aware walkers only: repulsion from a robot and a sidestep when it is ahead, set so
     # that their closest approaches to a robot driving straight at them match how close people
     # pass each other in the ETH/UCY recordings (10th percentile ~0.8 m; docs/experiments.md,
-    # python -m crowdsteer.world.calibration). They were 3.0 / 0.4 / no sidestep: a mode at contact.
+    # python -m crowdsteer.evaluation.calibration). They were 3.0 / 0.4 / no sidestep: a mode at
+    # contact.
     robot_strength: float = 5.0
     robot_range_m: float = 0.6
     robot_radius_m: float = 0.25

@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from crowdsteer.deploy import ros_msgs as m
 from crowdsteer.errors import InputError
+from crowdsteer.evaluation import ros_msgs as m
 
 # REP 103 optical frame (z forward, x right, y down) from a body frame (x forward, z up)
 OPTICAL_Q = {"x": -0.5, "y": 0.5, "z": -0.5, "w": 0.5}

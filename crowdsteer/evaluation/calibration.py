@@ -10,7 +10,7 @@ distance is centre to centre (m) at the closest approach, sampled every ``dt`` s
 Simulated passings: robot-aware walkers of a scene meet a robot driving straight at 0.5 m/s
 (no steering); the distance from the robot's centre to each walker's at its closest approach.
 
-    python -m crowdsteer.world.calibration --out docs/passing-distances.png
+    python -m crowdsteer.evaluation.calibration --out docs/passing-distances.png
 """
 
 from __future__ import annotations
@@ -71,7 +71,7 @@ def simulated_passing_distances(
     core = CrowdCore(EnvConfig(scenario, lidar=True, depth=False, terminate_on_r_c=False,
                                overrides=overrides))  # fmt: skip
     if params is not None:  # another social-force parameter set for the walkers
-        core.world.crowd._params = params
+        core.world.crowd.params = params
     agents_port = core.world.diagram.GetOutputPort("agents")
     out = []
     for seed in seeds:
@@ -102,7 +102,9 @@ def main(argv: list[str] | None = None) -> int:
 
     from crowdsteer.paths import data_dir
 
-    p = argparse.ArgumentParser(prog="python -m crowdsteer.world.calibration", description=__doc__)
+    p = argparse.ArgumentParser(
+        prog="python -m crowdsteer.evaluation.calibration", description=__doc__
+    )
     p.add_argument("--recordings", nargs="+", default=[str(data_dir() / "eth_ucy" /
                                                             "biwi_eth.txt")])  # fmt: skip
     p.add_argument("--scenario", default="dense-ped")

@@ -10,8 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from crowdsteer.evaluation.lps import clearance_grid
 from crowdsteer.world.geometry import min_distance, wrap_angle
+from crowdsteer.world.lps import clearance_grid
 
 
 @dataclass(frozen=True)
@@ -323,3 +323,21 @@ def dwa_control(
 def path_is_free(path: np.ndarray, rects: np.ndarray, circles: np.ndarray, radius: float) -> bool:
     """True when every path point keeps ``radius`` from the walls (a test helper for plans)."""
     return bool(np.all(min_distance(path, rects, circles) > radius))
+
+
+def planning_bounds(rects: np.ndarray, circles: np.ndarray, pad: float = 1.0, points=None):
+    """Planning-grid bounds (x0, x1, y0, y1): the shapes, ``points`` (K, 2) and the origin,
+    padded by ``pad``. An open floor (no walls) is bounded by the points alone."""
+    pts = [np.zeros((1, 2))]
+    if points is not None and len(points):
+        pts.append(np.asarray(points, float).reshape(-1, 2))
+    if rects.shape[0]:
+        r = np.hypot(rects[:, 3], rects[:, 4])
+        pts += [rects[:, :2] - r[:, None], rects[:, :2] + r[:, None]]
+    if circles.shape[0]:
+        pts += [circles[:, :2] - circles[:, 2:3], circles[:, :2] + circles[:, 2:3]]
+    p = np.vstack(pts)
+    lo, hi = p.min(axis=0) - pad, p.max(axis=0) + pad
+    # Open floors have far-away walls only: cap the grid to keep planning cheap.
+    lo, hi = np.maximum(lo, -40.0), np.minimum(hi, 40.0)
+    return (float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1]))
