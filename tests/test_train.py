@@ -335,3 +335,16 @@ def test_ppo_learns_to_drive_at_the_goal_faster_in_seconds(tmp_path):
     per_step = [h["ep_return"] / h["ep_length"] for h in trainer.history]
     early, late = np.mean(per_step[:2]), np.mean(per_step[-3:])
     assert late >= 1.2 * early > 0, per_step
+
+
+def test_a_one_iteration_reward_curve_shows_its_point(tmp_path):
+    from matplotlib.image import imread
+
+    from crowdsteer.learn.run_records import write_reward_curve
+
+    row = {"stage": 0, "stage_name": "s", "iteration": 0, "ep_return": -3.2, "rollout_s": 1.0,
+           "update_s": 1.0, "env_steps": 100}  # fmt: skip
+    write_reward_curve([row], tmp_path / "one.png", "one point")
+    img = imread(tmp_path / "one.png")[..., :3]
+    blue = np.abs(img - np.array([0x1F, 0x77, 0xB4]) / 255).max(axis=-1) < 0.08  # matplotlib C0
+    assert blue.sum() > 20, "the single point is not drawn"

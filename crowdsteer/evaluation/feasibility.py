@@ -12,7 +12,8 @@ grid: the set of cells the robot can occupy at step t+1 is the set at step t gro
 
 from __future__ import annotations
 
-import argparse
+import sys
+import time
 
 import numpy as np
 
@@ -97,19 +98,32 @@ def clairvoyant_reach_time(name: str, seed: int, res: float = 0.05) -> float | N
     return reach_time(masks(), start_cell, goal, offsets, sc.dt_s)
 
 
-def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("scenario")
-    p.add_argument("--seed", type=int, default=1000)
-    p.add_argument("--episodes", type=int, default=10)
-    a = p.parse_args()
-    hits = 0
-    for s in range(a.seed, a.seed + a.episodes):
-        t = clairvoyant_reach_time(a.scenario, s)
-        hits += t is not None
-        print(f"{a.scenario} seed {s}: " + (f"reachable at {t:.1f} s" if t else "not reachable"))
-    print(f"{a.scenario}: clairvoyant bound {hits / a.episodes:.2f} ({a.episodes} episodes)")
+def main(argv: list[str] | None = None) -> int:
+    from crowdsteer.cli_args import COUNT, SEED, Parser
+    from crowdsteer.errors import InputError
+
+    first = __doc__.split("\n\n")[0].replace("\n", " ")
+    p = Parser(prog="python -m crowdsteer.evaluation.feasibility", description=first)
+    p.add_argument("scenario", help="shipped scenario name or path to a scenario YAML file")
+    p.add_argument("--seed", type=SEED, default=1000, help="episode k uses seed S + k")
+    p.add_argument("--episodes", type=COUNT, default=10, help="episodes (seeds) to check")
+    a = p.parse_args(argv)
+    hits, t_all = 0, time.perf_counter()
+    try:
+        for k, s in enumerate(range(a.seed, a.seed + a.episodes)):
+            t0 = time.perf_counter()
+            t = clairvoyant_reach_time(a.scenario, s)
+            hits += t is not None
+            what = f"reachable at {t:.1f} s" if t is not None else "not reachable"
+            print(f"[{k + 1}/{a.episodes}] {a.scenario} seed {s}: {what} "
+                  f"({time.perf_counter() - t0:.0f} s)", flush=True)  # fmt: skip
+    except InputError as exc:
+        print(f"{p.prog}: error: {exc}", file=sys.stderr)
+        return 2
+    print(f"{a.scenario}: clairvoyant bound {hits / a.episodes:.2f} ({hits} of {a.episodes} "
+          f"episodes reachable; {time.perf_counter() - t_all:.0f} s in all)")  # fmt: skip
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -47,11 +47,16 @@ def write_reward_curve(
         if not rows:
             continue
         its, ret = [h["iteration"] for h in rows], np.array([h["ep_return"] for h in rows])
+        # markers while there are few points: a one-iteration run still shows its point
         (line,) = ax.plot(its, ret, lw=0.8, alpha=0.5 if len(rows) >= 10 else 1.0,
+                          marker="o" if len(rows) < 20 else None, ms=4,
                           label=f"stage {s}: {rows[0]['stage_name']}")  # fmt: skip
         if len(rows) >= 10:
             run = np.convolve(ret, np.ones(10) / 10, mode="valid")
             ax.plot(its[9:], run, color=line.get_color(), lw=2.0, label="running mean (10)")
+    if not ax.lines:
+        ax.text(0.5, 0.5, "no episode has ended yet", ha="center", va="center",
+                transform=ax.transAxes, color="0.4")  # fmt: skip
     ax.set_ylabel("mean episode return")
     ax.set_title(title)
     ax.grid(alpha=0.3)

@@ -1,5 +1,5 @@
 name: empty
-description: Open floor, no obstacles; goal 3-5 m away (Table 2 oscillation ablation, learning smoke test).
+description: Walled 16 m hall, nothing inside; goal 3-5 m away (Table 2 oscillation ablation, learning smoke test).
 world: worlds/open.sdf
 time_limit_s: 30
 robots:
