@@ -320,7 +320,7 @@ def _cmd_diagram(args: argparse.Namespace) -> int:
     controllers = make_controllers(args.method, scenario, args.checkpoint)
     lidar, depth = sensors_for(controllers)
     world = build_world(scenario, lidar=lidar, depth=depth, controllers=controllers or None)
-    path = draw_diagram(world.diagram, args.out, f"{scenario.name}: {args.method}")
+    path = draw_diagram(world.diagram, args.out, f"{scenario.name}: {args.method}", args.engine)
     print(f"wrote {path}")
     return 0
 
@@ -496,6 +496,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("scenario", help="shipped scenario name or path to a scenario YAML file")
     s.add_argument("--out", required=True, type=path_with_suffix(".svg", ".png", ".dot"),
                    help="FILE.svg, FILE.png or FILE.dot")  # fmt: skip
+    s.add_argument("--engine", choices=["layered", "dot"], default="layered",
+                   help="layered: the built-in layout; dot: Graphviz (if installed)")  # fmt: skip
     _add_method_arguments(s)
     s.set_defaults(func=_cmd_diagram)
 
