@@ -75,6 +75,7 @@ def _cfg(aux: float, critic: str = "privileged"):
     )  # fmt: skip
 
 
+@pytest.mark.slow  # the walker head: no shipped recipe uses it
 def test_a_run_turns_the_head_on_and_off_between_pieces(tmp_path):
     """On from a checkpoint saved without it: a fresh head in the optimizer's second group, and
     its loss shapes the actor. Off again: the stored second group is dropped and training goes

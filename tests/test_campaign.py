@@ -72,7 +72,7 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
     assert len(c.validation.scenarios) == 48 and c.stages[0].generated.count == 24
 
 
-@pytest.mark.parametrize("average", [0.0, 0.5])
+@pytest.mark.parametrize("average", [0.0, pytest.param(0.5, marks=pytest.mark.slow)])
 def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path, monkeypatch, average):
     """Two blocks of generated scenes (a new pool at the block change), validation after
     iteration 2 keeping best.pt, and a resumed run that ends with the same weights (and the

@@ -161,7 +161,10 @@ def _task(it=0):
     return WorkerTask(it, 0, 48, 0, 0.99, 0.95)
 
 
-@pytest.mark.parametrize("fault", ["died", "hung"])
+@pytest.mark.parametrize(
+    "fault",
+    ["died", pytest.param("hung", marks=pytest.mark.slow)],  # hung: waits its 15 s timeout
+)
 def test_faulty_worker_is_replaced_and_gives_the_same_samples(fault):
     """A killed worker (pipe closes) or a frozen one (SIGSTOP: alive, silent until the per-task
     timeout) is replaced, counted and warned about; its task is rerun with the same samples."""
@@ -184,6 +187,7 @@ def test_faulty_worker_is_replaced_and_gives_the_same_samples(fault):
     np.testing.assert_array_equal(got["obs"]["lidar"], ref["obs"]["lidar"])
 
 
+@pytest.mark.slow  # ~90 s: a Ray cluster start and a hung actor's timeout
 @pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason="Ray not installed")
 def test_ray_backend_runs_and_replaces_a_dead_and_a_hung_actor():
     import ray
@@ -291,6 +295,7 @@ def test_two_process_workers_collect_what_serial_collection_does():
     assert not np.array_equal(got[0]["actions"], got[1]["actions"])  # two different streams
 
 
+@pytest.mark.slow  # test_resume_continues_exactly and the two-worker sample test stay
 def test_two_worker_run_resumes_bit_exactly(tmp_path):
     straight = Trainer(tiny(3, backend="local", workers=2), tmp_path / "a", quiet=True)
     straight.run()
@@ -314,6 +319,7 @@ robots:
 """
 
 
+@pytest.mark.slow  # a learning check, like the other learning checks
 def test_ppo_learns_to_drive_at_the_goal_faster_in_seconds(tmp_path):
     """The fast learning check (default suite): PPO from random weights through the real env,
     reward, rollouts and update on a toy scene where the goal lies straight ahead, so the paper's

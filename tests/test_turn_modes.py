@@ -56,7 +56,7 @@ def test_the_nearest_candidate_takes_the_label_and_the_logits_learn_it():
     assert logits.grad[0, 0] < 0 < logits.grad[0, 1] and logits.grad[1, 1] < 0 < logits.grad[1, 0]
 
 
-@pytest.mark.parametrize("space", ["presquash", "action"])
+@pytest.mark.parametrize("space", ["presquash", pytest.param("action", marks=pytest.mark.slow)])
 def test_two_sided_labels_in_one_state_are_kept_not_averaged(space):
     """The same observation labelled full left half the time and full right the other half: the
     plain head's fit goes straight ahead (the average), the candidates' fit turns fully."""
@@ -112,6 +112,7 @@ def _cfg(turn_modes: int):
     )  # fmt: skip
 
 
+@pytest.mark.slow  # turn candidates: no shipped recipe uses them
 def test_a_run_switches_the_candidates_on_between_pieces(tmp_path):
     """From a checkpoint without them: the candidates start from the resumed mean head, join
     the optimizer's policy group and the weight average, train, and are resumed themselves."""
