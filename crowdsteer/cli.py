@@ -534,7 +534,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except SystemExit as exc:  # a bad argument (one line printed, 2) or --help (0)
+        return int(exc.code or 0)
     try:
         return args.func(args)
     except InputError as exc:  # bad input; anything else is a bug and keeps its traceback

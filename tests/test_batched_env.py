@@ -137,7 +137,7 @@ def test_models_of_unlike_scenes_are_refused():
 def test_bench_bad_input_is_one_line_and_exit_2(argv, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and err[0].startswith("crowdsteer: error:")
+    assert len(err) == 1 and err[0].startswith("crowdsteer") and ": error:" in err[0]
 
 
 def test_batched_package_imports_no_drake_systems_learning_or_evaluation():

@@ -140,5 +140,6 @@ def test_trajectory_plot_marks_the_outcome_and_where_the_walkers_stood(tmp_path)
     assert res.outcome == "collision" and len(discs) == present > 0
     assert len(fig.axes) == 2 and fig.axes[1].get_ylabel() == "time (s)"
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
-    assert labels == [f"collision at {res.outcome_times_s[0]:.1f} s"]
+    assert labels == [f"collision at {res.outcome_times_s[0]:.1f} s",
+                      "walkers: last 3 s, disc where they stood"]  # fmt: skip
     real_close(fig)
