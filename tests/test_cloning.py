@@ -8,7 +8,13 @@ import pytest
 import torch
 
 from crowdsteer.learn.cloning import bc_loss, presquash_targets
+from crowdsteer.learn.objectives import objectives_for
 from crowdsteer.learn.ppo import PPOConfig, ppo_update
+
+
+def _labels(cfg):
+    """The online-label term at weight 1, as the trainer builds it for a labelled batch."""
+    return objectives_for(cfg, True, True, label_weight=1.0)
 
 
 def test_presquash_targets_invert_the_output_layer_inside_the_range():
@@ -94,7 +100,7 @@ def test_online_labels_pull_the_mean_and_only_labelled_samples_count():
     before = bc_loss(model, obs_l, batch.expert[lab], "presquash").item()
     opt = torch.optim.Adam(model.parameters(), lr=3e-3)
     cfg = PPOConfig(objective="clip", epochs=10, minibatch=32, bc_space="presquash")
-    stats, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), label_weight=1.0)
+    stats, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), True, _labels(cfg))
     after = bc_loss(model, obs_l, batch.expert[lab], "presquash").item()
     assert stats["labelled_frac"] == pytest.approx(0.5)
     assert stats["label_loss"] > 0 and after < 0.5 * before
@@ -136,7 +142,7 @@ def test_ppo_update_reports_the_label_terms_turn_agreement():
     opt = torch.optim.SGD(model.parameters(), lr=0.0)
     cfg = PPOConfig(objective="clip", epochs=2, minibatch=16, bc_space="presquash",
                     label_keyframe_weight=4.0)  # fmt: skip
-    stats, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), label_weight=1.0)
+    stats, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), True, _labels(cfg))
     assert want["reversal"][1] == 16 and want["continuation"][1] == 16
     for k in ("reversal", "continuation"):
         a, t = want[k]
@@ -162,7 +168,7 @@ def test_advantage_coef_zero_leaves_the_actor_to_its_labels():
         actor0 = [p.detach().clone() for p in model.actor_parameters()]
         opt = torch.optim.Adam(model.parameters(), lr=1e-3)
         cfg = PPOConfig(epochs=2, minibatch=16, bc_space="presquash", advantage_coef=coef)
-        ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), label_weight=1.0)
+        ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), True, _labels(cfg))
         moved = any(not torch.equal(a, p) for a, p in zip(actor0, model.actor_parameters(),
                                                           strict=True))  # fmt: skip
         return [p.detach().clone() for p in model.actor_parameters()], moved

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import torch
 
+from crowdsteer.learn.objectives import Demonstrations, objectives_for
 from crowdsteer.learn.ppo import (
     adapt_beta,
     clipped_loss,
@@ -140,9 +141,8 @@ def test_bc_term_pulls_the_mean_toward_the_demonstrations():
     before = bc_loss(model, *demos).item()
     opt = torch.optim.Adam(model.parameters(), lr=3e-3)
     cfg = PPOConfig(objective="clip", epochs=20, minibatch=32, bc_coef=1.0)
-    stats, _ = ppo_update(
-        model, opt, batch, cfg, 1.0, torch.Generator(), demos=demos, bc_weight=1.0
-    )
+    terms = objectives_for(cfg, True, False, Demonstrations(*demos), bc_weight=1.0)
+    stats, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), True, terms)
     after = bc_loss(model, *demos).item()
     assert stats["bc_loss"] > 0
     assert after < 0.5 * before
@@ -164,3 +164,31 @@ def test_label_weight_holds_until_its_decay_start_then_decays_per_iteration():
         pytest.approx(2.0 * 0.99**10)
     )
     assert label_weight(PPOConfig(label_every=0, label_coef=2.0), 5) == 0.0  # no online labels
+
+
+def test_an_objective_is_any_object_with_a_name_a_weight_and_a_loss():
+    """The update's extension point: a new term adds weight x its loss and logs its statistic,
+    without a change to ppo_update (here: pulling the log-std toward -2)."""
+    from crowdsteer.learn.networks import make_network
+    from crowdsteer.learn.ppo import PPOConfig, ppo_update
+
+    class LogStdPull:
+        name, weight = "log_std_pull", 5.0
+
+        def begin(self, stats, expert):
+            stats["log_std_pull"] = 0.0
+
+        def loss(self, step):
+            loss = ((step.model.log_std + 2.0) ** 2).sum()
+            step.stats["log_std_pull"] += loss.item()
+            return loss
+
+    torch.manual_seed(0)
+    model = make_network("lidar")
+    batch = _toy_batch(model)
+    batch.advantages.zero_()
+    opt = torch.optim.Adam(model.parameters(), lr=3e-2)
+    before = float(model.log_std.mean())
+    cfg = PPOConfig(objective="clip", epochs=10, minibatch=32, entropy_coef=0.0)
+    stats, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), True, [LogStdPull()])
+    assert stats["log_std_pull"] > 0 and float(model.log_std.mean()) < before - 0.2

@@ -17,8 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from crowdsteer.learn.auxiliary import walker_state_loss
-from crowdsteer.learn.cloning import bc_loss, bc_terms, turn_agreement
+from crowdsteer.learn.objectives import Step
 from crowdsteer.learn.obs_tensors import channels_last_obs, obs_to_float, take_obs
 
 
@@ -196,19 +195,6 @@ class Batch:
         return int(self.actions.shape[0])
 
 
-def _add_extra(stats: dict, extra: dict[str, float]) -> None:
-    for k, v in extra.items():
-        stats[k] = stats.get(k, 0.0) + v
-
-
-def _add_counts(turns: dict, pred_w, actions, obs, scale) -> None:
-    """Accumulate :func:`turn_agreement`'s reversal and continuation counts into ``turns``."""
-    got = turn_agreement(pred_w, actions[:, 1] / scale[1], obs["velocity"][:, 1])
-    for k in turns:
-        turns[k][0] += got[k][0]
-        turns[k][1] += got[k][1]
-
-
 def ppo_update(
     model,
     optimizer,
@@ -217,25 +203,17 @@ def ppo_update(
     beta: float,
     generator: torch.Generator,
     train_actor: bool = True,
-    demos: tuple[dict[str, torch.Tensor], torch.Tensor] | None = None,
-    bc_weight: float = 0.0,
-    label_weight: float = 0.0,
-    label_buffer: tuple[dict[str, torch.Tensor], torch.Tensor] | None = None,
-    aux: tuple[torch.nn.Module, torch.Tensor] | None = None,
+    objectives: list | tuple = (),
 ) -> tuple[dict[str, float], float]:
-    """``cfg.epochs`` passes of minibatch SGD; returns (statistics, new beta).
+    """``cfg.epochs`` passes of minibatch SGD on the PPO loss plus ``objectives``
+    (``learn/objectives.py``: each adds weight x its loss and logs its statistics); returns
+    (statistics, new beta).
 
     ``train_actor=False`` fits only the value function (the policy terms are still reported but
     carry no gradient and beta is left as it is): a critic warm-up after behaviour cloning, so
     that the first policy steps follow advantages of a fitted baseline rather than of random
-    value weights. ``demos`` (observations, expert actions) with ``bc_weight`` > 0 add
-    ``bc_weight`` x :func:`bc_loss` on a random demonstration minibatch to every actor step;
-    ``label_weight`` > 0 adds ``label_weight`` x :func:`bc_loss` on the minibatch's samples that
-    carry an online expert label (``batch.expert``), or, with ``label_buffer`` (observations,
-    labels), on a random minibatch of the buffer. ``aux`` (head, targets (N, AUX_DIM) per
-    buffer row, NaN where unknown) with ``cfg.aux_walker_coef`` > 0 adds that weight x
-    :func:`~crowdsteer.learn.auxiliary.walker_state_loss` of the head on the actor's features of
-    the same buffer minibatch (the head's parameters must be in ``optimizer``).
+    value weights. Parameters an objective trains (the walker head's) must be in
+    ``optimizer``; actor, critic and each such module are clipped to ``cfg.max_grad_norm`` apart.
     """
     n = len(batch)
     adv = batch.advantages
@@ -244,94 +222,68 @@ def ppo_update(
     adv = cfg.advantage_coef * adv
     with torch.no_grad():
         std_old = model.std().detach()
+    # bc_loss, label_loss and labelled_frac are always logged, so that a run's tables keep
+    # their columns while terms come and go
     stats = {"policy_loss": 0.0, "value_loss": 0.0, "entropy": 0.0, "kl": 0.0, "clip_frac": 0.0,
              "bc_loss": 0.0, "label_loss": 0.0, "labelled_frac": 0.0}  # fmt: skip
-    use_aux = aux is not None and cfg.aux_walker_coef > 0.0 and label_buffer is not None
-    if use_aux:
-        stats["aux_loss"] = 0.0
-    use_bc = train_actor and demos is not None and bc_weight > 0.0
-    labelled = None
-    if train_actor and label_weight > 0.0 and batch.expert is not None:
-        labelled = torch.isfinite(batch.expert).all(dim=1)
-        stats["labelled_frac"] = float(labelled.float().mean()) if n else 0.0
+    for term in objectives:
+        term.begin(stats, batch.expert)
     all_obs = channels_last_obs(batch.obs)
-    if use_bc:
-        demos = (channels_last_obs(demos[0]), demos[1])
     count = 0
-    turns = {"reversal": [0, 0], "continuation": [0, 0]}  # label-term agreement counts
     for _ in range(cfg.epochs):
         perm = torch.randperm(n, generator=generator)
         for start in range(0, n, cfg.minibatch):
             idx = perm[start : start + cfg.minibatch]
             obs = obs_to_float(take_obs(all_obs, idx))
-            # the mean on the turn candidate each sample acted with (the plain mean without them)
-            mean, value = model.mean_near(obs, batch.means[idx]), model.value(obs)
-            std = model.std()
-            logp = gaussian_log_prob(mean, std, batch.actions[idx])
-            ratio = torch.exp(logp - batch.log_probs[idx])
-            kl = gaussian_kl(batch.means[idx], std_old, mean, std)
-            if cfg.objective == "kl":
-                pol = kl_penalty_loss(ratio, adv[idx], kl, beta, cfg.xi, cfg.kl_target)
-            else:
-                pol = clipped_loss(ratio, adv[idx], cfg.clip)
-            vloss = 0.5 * ((value - batch.returns[idx]) ** 2).mean()
-            ent = gaussian_entropy(std)
-            loss = cfg.value_coef * vloss
-            if train_actor:
-                loss = loss + pol - cfg.entropy_coef * ent
-            if use_bc:
-                d_obs, d_act = demos
-                j = torch.randint(len(d_act), (len(idx),), generator=generator)
-                bc = bc_loss(model, take_obs(d_obs, j), d_act[j], cfg.bc_space)
-                loss = loss + bc_weight * bc
-                stats["bc_loss"] += bc.item()
-            if labelled is not None and label_buffer is not None and len(label_buffer[1]):
-                b_obs, b_act = label_buffer
-                j = torch.randint(len(b_act), (len(idx),), generator=generator)
-                l_obs = take_obs(b_obs, j)
-                feats = None
-                if use_aux:  # one pass of the actor body serves both terms
-                    feats = model.actor(obs_to_float(l_obs))
-                    al = walker_state_loss(aux[0](feats), aux[1][j])
-                    loss = loss + cfg.aux_walker_coef * al
-                    stats["aux_loss"] += al.item()
-                lb, pred_w, extra = bc_terms(
-                    model, l_obs, b_act[j], cfg.bc_space, cfg.label_keyframe_weight, feats
-                )
-                loss = loss + label_weight * lb
-                stats["label_loss"] += lb.item()
-                _add_extra(stats, extra)
-                _add_counts(turns, pred_w, b_act[j], l_obs, model.action_scale)
-            elif labelled is not None:
-                lab = idx[labelled[idx]]
-                if len(lab):
-                    l_obs = take_obs(all_obs, lab)
-                    lb, pred_w, extra = bc_terms(
-                        model, l_obs, batch.expert[lab], cfg.bc_space, cfg.label_keyframe_weight
-                    )
-                    loss = loss + label_weight * lb
-                    stats["label_loss"] += lb.item()
-                    _add_extra(stats, extra)
-                    _add_counts(turns, pred_w, batch.expert[lab], l_obs, model.action_scale)
+            loss, parts = ppo_loss(model, obs, batch, idx, adv, std_old, cfg, beta, train_actor)
+            step = Step(model, idx, all_obs, batch.expert, generator, stats)
+            for term in objectives:
+                extra = term.loss(step)
+                if extra is not None:
+                    loss = loss + term.weight * extra
             optimizer.zero_grad(set_to_none=True)
             loss.backward()
             # Clipped separately: the value gradients must not shrink the policy's.
             torch.nn.utils.clip_grad_norm_(model.actor_parameters(), cfg.max_grad_norm)
             torch.nn.utils.clip_grad_norm_(model.critic_parameters(), cfg.max_grad_norm)
-            if use_aux:
-                torch.nn.utils.clip_grad_norm_(aux[0].parameters(), cfg.max_grad_norm)
+            for term in objectives:  # modules of an objective's own (the walker head)
+                if hasattr(term, "parameters"):
+                    torch.nn.utils.clip_grad_norm_(term.parameters(), cfg.max_grad_norm)
             optimizer.step()
-            stats["policy_loss"] += pol.item()
-            stats["value_loss"] += vloss.item()
-            stats["entropy"] += ent.item()
-            stats["kl"] += kl.mean().item()
-            stats["clip_frac"] += float(((ratio - 1).abs() > cfg.clip).float().mean())
+            for k, v in parts.items():
+                stats[k] += v
             count += 1
     stats = {k: v if k == "labelled_frac" else v / max(count, 1) for k, v in stats.items()}
-    if labelled is not None:
-        for k, (a, t) in turns.items():
-            stats[f"label_{k}_agree"] = a / t if t else float("nan")
+    for term in objectives:
+        if hasattr(term, "finish"):
+            term.finish(stats)
     if cfg.objective == "kl" and train_actor:
         beta = adapt_beta(beta, stats["kl"], cfg.kl_target)
     stats["beta"] = beta
     return stats, beta
+
+
+def ppo_loss(model, obs, batch: Batch, idx, adv, std_old, cfg: PPOConfig, beta: float,
+             train_actor: bool) -> tuple[torch.Tensor, dict[str, float]]:  # fmt: skip
+    """The PPO loss of one minibatch (rows ``idx``; ``obs`` their float observations): value
+    loss, and with ``train_actor`` the surrogate (clipped or adaptive-KL) and the entropy bonus;
+    with the minibatch's statistics."""
+    # the mean on the turn candidate each sample acted with (the plain mean without them)
+    mean, value = model.mean_near(obs, batch.means[idx]), model.value(obs)
+    std = model.std()
+    logp = gaussian_log_prob(mean, std, batch.actions[idx])
+    ratio = torch.exp(logp - batch.log_probs[idx])
+    kl = gaussian_kl(batch.means[idx], std_old, mean, std)
+    if cfg.objective == "kl":
+        pol = kl_penalty_loss(ratio, adv[idx], kl, beta, cfg.xi, cfg.kl_target)
+    else:
+        pol = clipped_loss(ratio, adv[idx], cfg.clip)
+    vloss = 0.5 * ((value - batch.returns[idx]) ** 2).mean()
+    ent = gaussian_entropy(std)
+    loss = cfg.value_coef * vloss
+    if train_actor:
+        loss = loss + pol - cfg.entropy_coef * ent
+    parts = {"policy_loss": pol.item(), "value_loss": vloss.item(), "entropy": ent.item(),
+             "kl": kl.mean().item(),
+             "clip_frac": float(((ratio - 1).abs() > cfg.clip).float().mean())}  # fmt: skip
+    return loss, parts

@@ -29,6 +29,12 @@ from crowdsteer.learn.checkpoint import (
 from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.imitation import LabelBuffer
 from crowdsteer.learn.networks import load_weights, make_network
+from crowdsteer.learn.objectives import (
+    Demonstrations,
+    LabelledSamples,
+    WalkerTargets,
+    objectives_for,
+)
 from crowdsteer.learn.ppo import label_weight as ppo_label_weight
 from crowdsteer.learn.ppo import ppo_update
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
@@ -171,15 +177,18 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
                 {k: batch.obs[k][lab] for k in self.model.stored_keys}, batch.expert[lab]
             )
             b_obs, b_act = self.labels.view()
-            buffer = ({k: b_obs[k] for k in self.model.input_keys}, b_act)
+            buffer = LabelledSamples({k: b_obs[k] for k in self.model.input_keys}, b_act)
             if self.aux_head is not None and "privileged" in b_obs:
-                aux = (self.aux_head, walker_state_targets(b_obs["privileged"]))
+                aux = WalkerTargets(self.aux_head, walker_state_targets(b_obs["privileged"]))
+        demos = Demonstrations(*self.demos) if self.demos is not None else None
+        terms = objectives_for(
+            cfg.ppo, not critic_only, batch.expert is not None, demos, bc_weight, label_weight,
+            buffer, aux,
+        )  # fmt: skip
         self.model.train()
         stats, self.beta = ppo_update(
-            self.model, self.optimizer, batch, cfg.ppo, self.beta, gen,
-            train_actor=not critic_only, demos=self.demos, bc_weight=bc_weight,
-            label_weight=label_weight, label_buffer=buffer, aux=aux,
-        )  # fmt: skip
+            self.model, self.optimizer, batch, cfg.ppo, self.beta, gen, not critic_only, terms
+        )
         stats["label_buffer"] = float(len(self.labels)) if self.labels is not None else 0.0
         if cfg.validation.average:
             self.average = update_average(
