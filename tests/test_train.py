@@ -354,3 +354,17 @@ def test_a_one_iteration_reward_curve_shows_its_point(tmp_path):
     img = imread(tmp_path / "one.png")[..., :3]
     blue = np.abs(img - np.array([0x1F, 0x77, 0xB4]) / 255).max(axis=-1) < 0.08  # matplotlib C0
     assert blue.sum() > 20, "the single point is not drawn"
+
+
+def test_pretrain_steps_zero_means_no_warm_start(tmp_path):
+    """``pretrain: {steps: 0}`` is the documented way to turn the warm start off: it loads (as the
+    default does) and a negative count is refused with the field named."""
+    from crowdsteer.learn.train_config import ConfigError, load_train_config
+
+    body = ("method: lidar\npretrain: {{steps: {}}}\n"
+            "stages:\n  - {{name: s, scenarios: [empty], iterations: 1}}\n")  # fmt: skip
+    (tmp_path / "zero.yaml").write_text(body.format(0))
+    assert load_train_config(tmp_path / "zero.yaml").pretrain.steps == 0
+    (tmp_path / "neg.yaml").write_text(body.format(-5))
+    with pytest.raises(ConfigError, match=r"pretrain\.steps: must be between 0"):
+        load_train_config(tmp_path / "neg.yaml")

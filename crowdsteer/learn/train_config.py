@@ -162,6 +162,7 @@ def resolve_config(name_or_path: str | Path) -> Path:
 EXPERTS = ("dwa", "teacher", "mixed")
 # integer fields for which 0 (off) is valid
 _ZERO_OK = {
+    "steps",  # pretrain.steps: 0 (the default) means no warm start
     "value_iterations",
     "dagger_rounds",
     "label_every",
@@ -259,9 +260,8 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     )
     pre_scen = pre_raw.pop("scenarios", [])
     _scenario_names(ld, src, pre_scen, "pretrain.scenarios")
-    pre = _flat(ld, PretrainConfig, {"steps": 1, **pre_raw}, "pretrain")
-    pre = PretrainConfig(**{**asdict(pre), "steps": int(pre_raw.get("steps", 0)),
-                            "scenarios": tuple(pre_scen)})  # fmt: skip
+    pre = _flat(ld, PretrainConfig, pre_raw, "pretrain")
+    pre = PretrainConfig(**{**asdict(pre), "scenarios": tuple(pre_scen)})
     if pre.expert not in EXPERTS:
         raise ConfigError(src, "pretrain.expert", f"must be one of {EXPERTS}, got {pre.expert!r}")
     for f in ("teacher_margin_m", "teacher_wall_margin_m", "teacher_wall_comfort_m"):
