@@ -56,12 +56,7 @@ def plot_trajectories(
 
     fig, ax = plt.subplots(figsize=(8, 6), dpi=110)
     draw_trajectories(fig, ax, static_map, episodes, title, labels)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def draw_trajectories(fig, ax, static_map, episodes: list, title: str = "",
@@ -154,6 +149,13 @@ def plot_episode_panels(
     for ax, ep, label in zip(axes[0], episodes, labels, strict=True):
         draw_trajectories(fig, ax, static_map, [ep], label)
     fig.suptitle(title)
+    return _save(fig, path)
+
+
+def _save(fig, path: str | Path) -> Path:
+    """Write ``fig`` to ``path`` (folders made) and close it."""
+    import matplotlib.pyplot as plt
+
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
