@@ -20,7 +20,7 @@ from crowdsteer.batched.world import lidar
 from crowdsteer.world.builder import advance_one_step, build_world
 from crowdsteer.world.events import Outcome
 from crowdsteer.world.kinematics import go_to_goal
-from crowdsteer.world.robots import RobotLimits
+from crowdsteer.world.robots import RobotLimits, scenario_limits
 from crowdsteer.world.scenario import Scenario, load_scenario
 
 LIDAR_TOL_M, DEPTH_TOL_M = 0.01, 0.03
@@ -125,11 +125,6 @@ def scripted_commands(rng: np.random.Generator, limits: RobotLimits, robots: int
     return np.repeat(np.stack([v, w], axis=-1), hold, axis=0)[:ticks]
 
 
-def _limits(scenario: Scenario) -> RobotLimits:
-    lim = scenario.limits
-    return RobotLimits(lim.v_min, lim.v_max, lim.w_max)
-
-
 def _compare(a: Reading, b: Reading) -> dict:
     lid = np.abs(a.ranges - b.ranges) <= LIDAR_TOL_M
     out = {
@@ -157,7 +152,7 @@ def state_parity(name: str, states: int, seed: int, max_ticks: int = 80) -> dict
     tick drawn in [0, max_ticks]. Returns totals, per-state rows and the worst state's images."""
     scenario = noiseless(load_scenario(name))
     dia, bat = DiagramSide(scenario, depth=True), BatchedSide(scenario)
-    lim, rng = _limits(scenario), np.random.default_rng(seed)
+    lim, rng = scenario_limits(scenario), np.random.default_rng(seed)
     rows, worst = [], None
     for k in range(states):
         dia.reset(seed + k)
@@ -234,7 +229,7 @@ def event_parity(name: str, seeds, driver: str = "script", max_ticks: int | None
 
 def _drivers(scenario: Scenario, static_map, driver: str, robots: int):
     """A factory: (episode, rng, ticks) -> drive(t, reading) -> (R, 2) commands."""
-    lim = _limits(scenario)
+    lim = scenario_limits(scenario)
     if driver == "script":
 
         def make(episode, rng, ticks):

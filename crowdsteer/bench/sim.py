@@ -10,7 +10,7 @@ import numpy as np
 from crowdsteer.systems.controllers import go_to_goal
 from crowdsteer.systems.pedestrians import Pedestrians
 from crowdsteer.world.builder import advance_one_step, build_world
-from crowdsteer.world.robots import RobotLimits
+from crowdsteer.world.robots import scenario_limits
 from crowdsteer.world.scenario import load_scenario
 
 
@@ -20,7 +20,7 @@ def _run(scenario_name: str, steps: int, lidar: bool, depth: bool, seed: int) ->
     sim = world.make_simulator()
     ctx = sim.get_mutable_context()
     d = world.diagram
-    limits = RobotLimits(scenario.limits.v_min, scenario.limits.v_max, scenario.limits.w_max)
+    limits = scenario_limits(scenario)
     cmd_port = d.GetInputPort("robot0_command")
     state_port, target_port = d.GetOutputPort("robot0_state"), d.GetOutputPort("target")
     outcome_port = d.GetOutputPort("outcome")

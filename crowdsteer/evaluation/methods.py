@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from crowdsteer.errors import InputError
-from crowdsteer.world.robots import RobotLimits
+from crowdsteer.world.robots import scenario_limits
 from crowdsteer.world.scenario import Scenario
 
 CLASSIC = ("goal", "dwa")
@@ -97,7 +97,7 @@ def make_method_controllers(choice: MethodChoice, scenario: Scenario) -> list:
     for the teacher, which drives the world's command inputs from outside (episode.py)."""
     if choice.kind == "teacher":
         return []
-    limits = RobotLimits(scenario.limits.v_min, scenario.limits.v_max, scenario.limits.w_max)
+    limits = scenario_limits(scenario)
     n = len(scenario.robots)
     if choice.kind == "goal":
         from crowdsteer.systems.controllers import GoToGoal

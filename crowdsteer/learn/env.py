@@ -35,7 +35,7 @@ from crowdsteer.world.reward import (
     oscillation_term,
     safedist_term,
 )
-from crowdsteer.world.robots import RobotLimits, get_profile
+from crowdsteer.world.robots import get_profile, scenario_limits
 from crowdsteer.world.scenario import Scenario, load_scenario
 
 __all__ = ["CrowdCore", "CrowdSteerEnv", "EnvConfig"]
@@ -53,11 +53,6 @@ class EnvConfig:
     terminate_on_r_c: bool = True
     overrides: dict | None = None
     privileged: bool = False  # also an asymmetric critic's "privileged" key (privileged.py)
-
-
-def scenario_limits(scenario: Scenario) -> RobotLimits:
-    lim = scenario.limits
-    return RobotLimits(lim.v_min, lim.v_max, lim.w_max)
 
 
 def observation_spec(scenario: Scenario) -> ObservationSpec:

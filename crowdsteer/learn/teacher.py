@@ -203,8 +203,7 @@ class DiagramCore:
     world's exported ``robot{i}_command`` ports."""
 
     def __init__(self, world):
-        from crowdsteer.learn.env import scenario_limits
-        from crowdsteer.world.robots import get_profile
+        from crowdsteer.world.robots import get_profile, scenario_limits
 
         self.world, self.scenario = world, world.scenario
         self.num_robots = world.num_robots

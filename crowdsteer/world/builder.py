@@ -41,7 +41,7 @@ from crowdsteer.systems.lidar import Lidar2D, LidarConfig
 from crowdsteer.systems.pedestrians import Pedestrians
 from crowdsteer.systems.planar_scene import PlanarScene, build_planar_scene
 from crowdsteer.systems.recorded_crowd import RecordedCrowd
-from crowdsteer.world.robots import RobotLimits, get_profile
+from crowdsteer.world.robots import get_profile, scenario_limits
 from crowdsteer.world.sampling import EpisodeSpec, sample_placed
 from crowdsteer.world.scenario import Scenario, ScenarioError
 from crowdsteer.world.trajectories import RecordedCrowdData
@@ -241,7 +241,7 @@ def _add_bases(b: _Build):
     """One DiffDriveBase per robot; their (x, y, yaw) pose the plant's robots in SceneGraph, and
     their states are gathered in one ``robot_states`` vector."""
     sc, builder, plant, num_r = b.scenario, b.builder, b.plant, b.num_robots
-    limits = RobotLimits(sc.limits.v_min, sc.limits.v_max, sc.limits.w_max)
+    limits = scenario_limits(sc)
     bases = []
     for i, rs in enumerate(sc.robots):
         base = builder.AddSystem(DiffDriveBase(get_profile(rs.profile), limits, b.dt))

@@ -61,6 +61,12 @@ class RobotLimits:
     w_max: float = 0.4
 
 
+def scenario_limits(scenario) -> RobotLimits:
+    """The command limits of a scenario (its ``limits`` block), the one place they are read."""
+    lim = scenario.limits
+    return RobotLimits(lim.v_min, lim.v_max, lim.w_max)
+
+
 def get_profile(name: str) -> RobotProfile:
     """The profile called ``name``; KeyError lists the known ones."""
     try:
