@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from crowdsteer.world.geometry import min_distance, wrap_angle
+from crowdsteer.world.kinematics import arc_displacement
 from crowdsteer.world.lps import clearance_grid
 
 
@@ -125,19 +126,9 @@ def rollout_arcs(state: np.ndarray, v: np.ndarray, w: np.ndarray, cfg: DwaConfig
     steps = int(round(cfg.horizon_s / cfg.sim_dt_s))
     t = cfg.sim_dt_s * np.arange(1, steps + 1)
     yaw = state[2] + w[:, None] * t[None, :]
-    # Exact unicycle arcs; straight lines where w is ~0.
-    small = np.abs(w) < 1e-6
-    ws = np.where(small, 1.0, w)[:, None]
-    x = np.where(
-        small[:, None],
-        state[0] + v[:, None] * t * np.cos(state[2]),
-        state[0] + v[:, None] / ws * (np.sin(yaw) - np.sin(state[2])),
-    )
-    y = np.where(
-        small[:, None],
-        state[1] + v[:, None] * t * np.sin(state[2]),
-        state[1] - v[:, None] / ws * (np.cos(yaw) - np.cos(state[2])),
-    )
+    # Exact unicycle arcs (the robot base's, world/kinematics.py); straight lines where w is ~0.
+    dx, dy = arc_displacement(state[2], yaw, v[:, None], w[:, None], t, eps=1e-6)
+    x, y = state[0] + dx, state[1] + dy
     return np.stack([x, y], axis=-1), yaw[:, -1]
 
 

@@ -45,13 +45,23 @@ def unicycle_step(
         v = v + np.minimum(np.maximum(v_cmd - v, -dv), dv)
         w = w + np.minimum(np.maximum(w_cmd - w, -dw), dw)
         th_new = th + w * h
-        straight = np.abs(w) < 1e-9
-        w_safe = np.where(straight, 1.0, w)
-        x = x + np.where(straight, v * h * np.cos(th), v / w_safe * (np.sin(th_new) - np.sin(th)))
-        y = y + np.where(straight, v * h * np.sin(th), -v / w_safe * (np.cos(th_new) - np.cos(th)))
-        th = th_new
+        dx, dy = arc_displacement(th, th_new, v, w, h)
+        x, y, th = x + dx, y + dy, th_new
     th = (th + np.pi) % (2.0 * np.pi) - np.pi
     return np.stack([x, y, th, v, w], axis=-1)
+
+
+def arc_displacement(
+    yaw: np.ndarray, yaw_end: np.ndarray, v: np.ndarray, w: np.ndarray, t, eps: float = 1e-9
+) -> tuple[np.ndarray, np.ndarray]:
+    """Displacement (dx, dy) in W (m) of the exact circular arc driven at constant (v m/s,
+    w rad/s) for ``t`` s from heading ``yaw`` to ``yaw_end`` = yaw + w t; a straight segment
+    where |w| < ``eps``. Broadcasts (the DWA's candidate arcs at many times use it too)."""
+    straight = np.abs(w) < eps
+    w_safe = np.where(straight, 1.0, w)
+    dx = np.where(straight, v * t * np.cos(yaw), v / w_safe * (np.sin(yaw_end) - np.sin(yaw)))
+    dy = np.where(straight, v * t * np.sin(yaw), -v / w_safe * (np.cos(yaw_end) - np.cos(yaw)))
+    return dx, dy
 
 
 def diff_drive_step(
