@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from crowdsteer.batched.model import Model, put_model
-from crowdsteer.batched.world import State, init_state, reset, sense, step
+from crowdsteer.batched.world import PartTimer, State, init_state, reset, sense, step
 from crowdsteer.world.events import Outcome
 from crowdsteer.world.observation import (
     FRAMES,
@@ -73,10 +73,10 @@ class BatchedCore:
     def scenario(self) -> Scenario:
         return self.model.scenarios[0]
 
-    def _read(self, slots: np.ndarray, fresh: bool) -> None:
+    def _read(self, slots: np.ndarray, fresh: bool, timer: PartTimer | None = None) -> None:
         """Sense ``slots``; a fresh slot's stacks are filled with its first frame, otherwise
         every slot's stacks shift by one frame."""
-        ranges, _, levels = sense(self.model, self.state, self.cfg.noise, slots)
+        ranges, _, levels = sense(self.model, self.state, self.cfg.noise, slots, timer)
         self.ranges[slots] = ranges
         lid = normalize_lidar(ranges, self.model.sensors.lidar_max_m)
         if fresh:
@@ -122,7 +122,7 @@ class BatchedCore:
         return np.stack([np.clip(a[..., 0], lim.v_min, lim.v_max),
                          np.clip(a[..., 1], -lim.w_max, lim.w_max)], axis=-1)  # fmt: skip
 
-    def step(self, actions: np.ndarray, observe: bool = True):
+    def step(self, actions: np.ndarray, observe: bool = True, timer: PartTimer | None = None):
         """Apply ``actions`` (B, R, 2) to the robots still running and advance one tick.
 
         Returns ``(obs, rewards, terminated, truncated, info)`` (``obs`` None with
@@ -136,8 +136,8 @@ class BatchedCore:
         cmds = np.where(active[..., None], self.clip_action(a), 0.0)
         prev_xy = st.robots[..., :2].copy()
         prev_target = st.current_target
-        step(self.model, st, cmds)
-        self._read(np.arange(self.batch), fresh=False)
+        step(self.model, st, cmds, timer)
+        self._read(np.arange(self.batch), fresh=False, timer=timer)
         outcome = st.outcome
         radius = self.model.radius
         if rc.collision_dist_static_m is None:
@@ -162,6 +162,8 @@ class BatchedCore:
         self.done = self.done | terminated | truncated
         info = {"active": active, "outcome": reported, "clearance_m": st.clearance, **terms}
         obs = self.observation() if observe else None
+        if timer:
+            timer.mark("observation")  # normalizing, stacking, the reward terms
         return obs, rewards, terminated, truncated, info
 
     @property

@@ -203,7 +203,24 @@ def monitor(model: Model, state: State, slots: np.ndarray) -> None:
     state.outcome[slots] = after
 
 
-def step(model: Model, state: State, actions: np.ndarray) -> State:
+class PartTimer:
+    """Seconds spent per named part (``bench sim`` reads them): ``mark(name)`` adds the time
+    since the previous mark to ``parts[name]``."""
+
+    def __init__(self):
+        import time
+
+        self._clock = time.perf_counter
+        self.parts: dict[str, float] = {}
+        self._t = self._clock()
+
+    def mark(self, name: str) -> None:
+        now = self._clock()
+        self.parts[name] = self.parts.get(name, 0.0) + now - self._t
+        self._t = now
+
+
+def step(model: Model, state: State, actions: np.ndarray, timer: PartTimer | None = None) -> State:
     """Advance every slot one control tick under commands ``actions`` (B, R, 2) = (v, w).
 
     Robots with an outcome get a zero command (they stop and stay, as the Diagram's gate does);
@@ -218,6 +235,8 @@ def step(model: Model, state: State, actions: np.ndarray) -> State:
         state.robots, cmd, model.v_min, model.v_max, model.w_max, model.max_accel,
         model.max_alpha, model.dt,
     )  # fmt: skip
+    if timer:
+        timer.mark("kinematics")
     if state.walkers.shape[1]:
         state.walkers = pedestrian_step(
             state.walkers, state.plan, state.t, scene_walls(model, state.scene), old_xy, model.dt,
@@ -226,7 +245,11 @@ def step(model: Model, state: State, actions: np.ndarray) -> State:
     state.ticks += 1
     # Time on the Diagram's tick grid (k * dt), not a running sum.
     state.t = state.ticks * model.dt
+    if timer:
+        timer.mark("crowd")
     monitor(model, state, np.arange(state.batch))
+    if timer:
+        timer.mark("events")
     return state
 
 
@@ -336,7 +359,9 @@ def noise_keys(state: State, robots: int, stream: int, slots=None) -> np.ndarray
         )
 
 
-def sense(model: Model, state: State, noise: bool = True, slots=None) -> tuple[np.ndarray, ...]:
+def sense(
+    model: Model, state: State, noise: bool = True, slots=None, timer: PartTimer | None = None
+) -> tuple[np.ndarray, ...]:
     """Each robot's readings now, for ``slots`` (default all, S of them): lidar ranges
     (S, R, beams) m, depth (S, R, H, W) float32 m in
     [min, max] as ``DepthPostprocess`` outputs it, and the depth's uint8 observation levels.
@@ -353,6 +378,8 @@ def sense(model: Model, state: State, noise: bool = True, slots=None) -> tuple[n
 
         rng = np.random.default_rng([int(state.seed.sum()), int(state.ticks.sum()), 7])
         ranges = add_range_noise(ranges, s.lidar_noise_m, rng, s.lidar_max_m)
+    if timer:
+        timer.mark("lidar")
     raw = depth_raw(model, state, slots)
     b, r = raw.shape[:2]
     keys = noise_keys(state, r, 11, slots)
@@ -366,4 +393,6 @@ def sense(model: Model, state: State, noise: bool = True, slots=None) -> tuple[n
         std,
     )
     shape = (b, r, s.height, s.width)
+    if timer:
+        timer.mark("depth")
     return ranges, metres.reshape(shape), levels.reshape(shape)

@@ -98,75 +98,34 @@ def bench_sim(
 
 
 def _run_batched(scenario_name: str, batch: int, steps: int, seed: int) -> dict:
-    """``steps`` ticks of ``batch`` batched dense-ped episodes driven by go-to-goal, both sensors
-    with the scenario's noise, observations as the learner sees them; finished slots restart."""
-    from crowdsteer.batched import kernels
-    from crowdsteer.batched import world as bw
+    """``steps`` ticks of ``batch`` batched episodes driven by go-to-goal through
+    ``BatchedCore.step`` (both sensors with the scenario's noise, the reward, the observation
+    stacks), each part timed by the world's own marks; finished slots restart."""
     from crowdsteer.batched.env import BatchedCore, BatchedEnvConfig
-    from crowdsteer.world.crowd import pedestrian_step
-    from crowdsteer.world.kinematics import go_to_goal as goal_cmd
-    from crowdsteer.world.kinematics import unicycle_step
-    from crowdsteer.world.observation import (
-        goal_in_robot_frame,
-        normalize_goal,
-        normalize_lidar,
-        normalize_velocity,
-    )
+    from crowdsteer.batched.world import PartTimer
+    from crowdsteer.world.kinematics import go_to_goal
 
     core = BatchedCore(BatchedEnvConfig((scenario_name,), batch))
     m, st = core.model, core.state
     next_seed = seed + batch
     core.reset(np.arange(batch), seed + np.arange(batch))
     core.step(np.zeros((batch, m.num_robots, 2)))  # compiles the kernels (cached after)
-    parts = dict.fromkeys(("kinematics", "crowd", "events", "lidar", "depth", "observation",
-                           "reset"), 0.0)  # fmt: skip
+    timer = PartTimer()
     robot_steps = 0
     t_start = time.perf_counter()
-    s = m.sensors
     for _ in range(steps):
-        t0 = time.perf_counter()
-        cmd = goal_cmd(st.robots, st.current_target, core.limits)
-        cmd = np.where((st.outcome == 0)[..., None], cmd, 0.0)
-        old_xy = st.robots[..., :2].copy()
-        st.robots = unicycle_step(st.robots, cmd, m.v_min, m.v_max, m.w_max, m.max_accel,
-                                  m.max_alpha, m.dt)  # fmt: skip
-        t1 = time.perf_counter()
-        if st.walkers.shape[1]:
-            st.walkers = pedestrian_step(st.walkers, st.plan, st.t, bw.scene_walls(m, st.scene),
-                                         old_xy, m.dt, m.crowd)  # fmt: skip
-        t2 = time.perf_counter()
-        st.ticks += 1
-        st.t = st.ticks * m.dt
-        bw.monitor(m, st, np.arange(batch))
-        t3 = time.perf_counter()
-        ranges = bw.lidar(m, st)
-        t4 = time.perf_counter()
-        raw = bw.depth_raw(m, st)
-        keys = bw.noise_keys(st, m.num_robots, 11)
-        _, levels = kernels.postprocess_depth(
-            raw.reshape(-1, s.height, s.width), keys, bw.NORMAL_QUANTILES, s.depth_min_m,
-            s.depth_max_m, s.depth_noise_m,
-        )  # fmt: skip
-        t5 = time.perf_counter()
-        core.lidar_stack[:, :, :-1] = core.lidar_stack[:, :, 1:]
-        core.lidar_stack[:, :, -1] = normalize_lidar(ranges, s.lidar_max_m)
-        core.depth_stack[:, :, :-1] = core.depth_stack[:, :, 1:]
-        core.depth_stack[:, :, -1] = levels.reshape(core.depth_stack[:, :, -1].shape)
-        normalize_goal(goal_in_robot_frame(st.robots, st.current_target))
-        normalize_velocity(st.robots, core.limits)
-        t6 = time.perf_counter()
+        timer.mark("commands")
+        cmd = go_to_goal(st.robots, st.current_target, core.limits)
+        core.step(cmd, observe=True, timer=timer)
         robot_steps += batch * m.num_robots
-        done = np.flatnonzero(np.all(st.outcome != 0, axis=1))
+        done = np.flatnonzero(core.slots_done)
         if len(done):
             core.reset(done, next_seed + np.arange(len(done)))
             next_seed += len(done)
-        t7 = time.perf_counter()
-        for key, dt in zip(parts, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5,
-                                   t7 - t6), strict=True):  # fmt: skip
-            parts[key] += dt
+        timer.mark("reset")
     wall = time.perf_counter() - t_start
     out = {"robot_steps_per_s": robot_steps / wall, "batch": batch, "ticks": steps}
-    out |= {f"{k}_ms": 1e3 * v / robot_steps for k, v in parts.items()}
+    out |= {f"{k}_ms": 1e3 * v / robot_steps for k, v in timer.parts.items()}
     return out
 
 
