@@ -128,8 +128,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
     trainer = Trainer(cfg, out, resume=args.resume)
     last = trainer.run(stop_after=args.stop_after)
     print(
-        f"trained {cfg.method}: {trainer.counters['iteration']} iterations, "
-        f"{trainer.counters['env_steps']} env steps; last mean return "
+        f"trained {cfg.method}: {trainer.counters.iteration} iterations, "
+        f"{trainer.counters.env_steps} env steps; last mean return "
         f"{last.get('ep_return', float('nan')):.2f}, "
         f"success {last.get('goal_rate', float('nan')):.2f}"
     )

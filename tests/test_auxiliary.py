@@ -97,7 +97,7 @@ def test_a_run_turns_the_head_on_and_off_between_pieces(tmp_path):
     off = Trainer(_cfg(0.0), tmp_path, resume=True, quiet=True)
     assert off.aux_head is None and len(off.optimizer.param_groups) == 1
     off.run(stop_after=1)
-    assert "aux_loss" not in off.history[-1] and off.counters["iteration"] == 3
+    assert "aux_loss" not in off.history[-1] and off.counters.iteration == 3
 
 
 def test_the_head_needs_the_privileged_vectors_of_a_label_buffer(tmp_path):

@@ -64,7 +64,7 @@ def test_a_batched_stage_trains_and_resumes(tmp_path):
     part.run(stop_after=1)
     resumed = Trainer(cfg, tmp_path / "part", resume=True, quiet=True)
     resumed.run()
-    assert resumed.counters["iteration"] == full.counters["iteration"] == 3
+    assert resumed.counters.iteration == full.counters.iteration == 3
     for k, v in full.model.state_dict().items():
         assert np.array_equal(v.numpy(), resumed.model.state_dict()[k].numpy()), k
 

@@ -45,18 +45,19 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
          "mix_share: 0.3}}\n", r"generated\.mix_preset"),
         ("validation: {average: 1.0}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"validation\.average.*\[0, 1\)"),
-        ("pretrain: {teacher_memory_s: -1}\nstages:\n  - {name: a, iterations: 1, "
-         "scenarios: [empty]}\n", r"pretrain\.teacher_memory_s.*\[0, 60\] s"),
+        # options no recipe used, removed 2026-12-20 (the teacher's own CLI keeps them)
+        ("pretrain: {teacher_memory_s: 1}\nstages:\n  - {name: a, iterations: 1, "
+         "scenarios: [empty]}\n", r"pretrain\.teacher_memory_s: unknown field"),
         ("pretrain: {teacher_pass_side_weight: -0.1}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"pretrain\.teacher_pass_side_weight.*\[0, 10\] m"),
         ("pretrain: {teacher_v_change_weight: 11}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"pretrain\.teacher_v_change_weight.*\[0, 10\] m"),
-        ("pretrain: {teacher_wall_comfort_m: 2}\nstages:\n  - {name: a, iterations: 1, "
-         "scenarios: [empty]}\n", r"pretrain\.teacher_wall_comfort_m.*\[0, 1\] m"),
+        ("pretrain: {teacher_wall_comfort_m: 0.1}\nstages:\n  - {name: a, iterations: 1, "
+         "scenarios: [empty]}\n", r"pretrain\.teacher_wall_comfort_m: unknown field"),
         ("stages:\n  - {name: g, iterations: 2, generated: {preset: tight-far}}\n",
          r"generated\.preset.*tight-near"),
-        ("ppo: {label_keyframe_weight: -1}\nstages:\n  - {name: a, iterations: 1, "
-         "scenarios: [empty]}\n", r"ppo\.label_keyframe_weight.*\[0, 100\]"),
+        ("ppo: {label_keyframe_weight: 1}\nstages:\n  - {name: a, iterations: 1, "
+         "scenarios: [empty]}\n", r"ppo\.label_keyframe_weight: unknown field"),
         ("ppo: {advantage_coef: -1}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"ppo\.advantage_coef.*\[0, 10\]"),
         ("ppo: {label_near_walker_m: -1}\nstages:\n  - {name: a, iterations: 1, "
@@ -109,7 +110,7 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path, monkey
         want = 0.5 * w1[n] + 0.5 * w2[n] if average and v.is_floating_point() else w2[n]
         assert torch.allclose(v, want, atol=1e-7), n
     assert ("model_current" in best) == bool(average)
-    assert (straight.average is not None) == bool(average)
+    assert (straight.state.average is not None) == bool(average)
     run = tmp_path / "a"
     assert sorted(p.name for p in (run / "scenes").iterdir()) == ["stage0-block0",
                                                                   "stage0-block1"]  # fmt: skip
@@ -213,10 +214,10 @@ def test_validation_checks_the_source_and_a_resumed_run_makes_up_a_missed_one(
     assert saved["counters"]["iteration"] == 1 and saved["validation"] == []
     monkeypatch.setattr(train_mod, "source_digest", lambda: "edited")
     resumed = train_mod.Trainer(cfg, run, resume=True, quiet=True)
-    assert resumed._validation_pending()
+    assert resumed.validator.pending(resumed.counters.iteration, resumed.validation)
     resumed.run()
     assert [r["iteration"] for r in resumed.validation] == [1, 2]
-    assert not resumed._validation_pending()
+    assert not resumed.validator.pending(resumed.counters.iteration, resumed.validation)
 
 
 def test_label_buffer_is_a_ring_that_survives_a_checkpoint():

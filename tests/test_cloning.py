@@ -1,5 +1,5 @@
 """The imitation loss inside PPO (crowdsteer/learn/cloning.py): targets in pre-squash space,
-keyframe weights, online teacher labels and their turn agreement, and the actor on its labels
+online teacher labels and their turn agreement, and the actor on its labels
 alone."""
 
 from __future__ import annotations
@@ -45,30 +45,6 @@ def test_presquash_loss_keeps_a_gradient_where_the_sigmoid_saturates():
         bc_loss(model, obs, labels, space).backward()
         grads[space] = abs(float(model.mean_head.bias.grad[0]))
     assert grads["presquash"] > 50 * grads["action"] > 0
-
-
-def test_keyframe_weights_count_turn_changes_and_zero_is_the_plain_loss():
-    """A label that reverses the current turn weighs 1 + k, one that keeps it 1; the weighted
-    loss is the weighted mean of the per-sample losses, and weight 0 is the unweighted loss."""
-    from crowdsteer.learn.cloning import keyframe_weights
-    from crowdsteer.learn.networks import make_network
-
-    scale = torch.tensor([1.0, 0.4])
-    labels = torch.tensor([[1.0, 0.4], [1.0, -0.4], [0.5, 0.0], [0.5, 0.2]])
-    velocity = torch.tensor([[1.0, 1.0], [1.0, 1.0], [0.5, 0.0], [0.5, -0.5]])
-    w = keyframe_weights(labels, velocity, scale, 4.0)
-    assert torch.allclose(w, torch.tensor([1.0, 5.0, 1.0, 3.0]))
-    torch.manual_seed(0)
-    model = make_network("lidar")
-    obs = {"lidar": torch.rand(4, 3, 512), "goal": torch.rand(4, 2), "velocity": velocity}
-    for space in ("action", "presquash"):
-        plain = bc_loss(model, obs, labels, space)
-        assert torch.allclose(bc_loss(model, obs, labels, space, 0.0), plain)
-        per = torch.stack([bc_loss(model, {k: v[i : i + 1] for k, v in obs.items()},
-                                   labels[i : i + 1], space) for i in range(4)])  # fmt: skip
-        weighted = bc_loss(model, obs, labels, space, 4.0)
-        assert torch.allclose(weighted, (w * per).sum() / w.sum(), atol=1e-6)
-        assert not torch.allclose(weighted, plain)
 
 
 def _toy_batch(model, n=64, labelled_every=2):
@@ -140,8 +116,7 @@ def test_ppo_update_reports_the_label_terms_turn_agreement():
         pred_w = model.mean(obs_l)[:, 1] / 0.4
     want = turn_agreement(pred_w, batch.expert[lab, 1] / 0.4, obs_l["velocity"][:, 1])
     opt = torch.optim.SGD(model.parameters(), lr=0.0)
-    cfg = PPOConfig(objective="clip", epochs=2, minibatch=16, bc_space="presquash",
-                    label_keyframe_weight=4.0)  # fmt: skip
+    cfg = PPOConfig(objective="clip", epochs=2, minibatch=16, bc_space="presquash")
     stats, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), True, _labels(cfg))
     assert want["reversal"][1] == 16 and want["continuation"][1] == 16
     for k in ("reversal", "continuation"):

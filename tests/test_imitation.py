@@ -90,7 +90,7 @@ def test_dagger_warm_start_resumes_exactly_after_a_kill(tmp_path, monkeypatch):
     info = straight.pretrain_info
     assert [info[k]["samples"] for k in ("bc", "dagger1", "dagger2")] == [48, 32, 32]
     assert [info[k]["expert_prob"] for k in ("bc", "dagger1", "dagger2")] == [1.0, 0.5, 0.25]
-    assert straight.counters["pretrain_samples"] == 112
+    assert straight.counters.pretrain_samples == 112
     assert not (tmp_path / "a" / "checkpoints" / "demos.pt").exists()  # only kept for bc_coef
     # The model card is written from the run's own records, DAgger rounds included.
     import crowdsteer.learn.modelcard as modelcard
@@ -120,8 +120,8 @@ def test_dagger_warm_start_resumes_exactly_after_a_kill(tmp_path, monkeypatch):
         Trainer(_dagger_config(), tmp_path / "b", quiet=True).run()
     monkeypatch.setattr(imitation, "behaviour_cloning", real)
     resumed = Trainer(_dagger_config(), tmp_path / "b", resume=True, quiet=True)
-    assert resumed.counters["dagger_round"] == 1 and not resumed.counters.get("pretrained")
+    assert resumed.counters.dagger_round == 1 and not resumed.counters.pretrained
     resumed.run()
-    assert resumed.counters["pretrain_samples"] == 112
+    assert resumed.counters.pretrain_samples == 112
     for k, v in straight.model.state_dict().items():
         assert torch.equal(v, resumed.model.state_dict()[k]), k

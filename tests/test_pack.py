@@ -65,7 +65,7 @@ def test_pack_then_resume_continues_the_run(tmp_path, capsys):
     trainer = Trainer(load_train_config(cfg), again, resume=True, quiet=True)
     for k, v in full["model"].items():
         assert torch.equal(v, trainer.model.state_dict()[k]), k
-    assert trainer.counters == full["counters"]
+    assert trainer.counters.to_dict() == full["counters"]
     opt = trainer.optimizer.state_dict()["state"]
     for k, st in full["optimizer"]["state"].items():
         assert torch.equal(opt[k]["step"], st["step"])

@@ -97,7 +97,7 @@ def test_resuming_with_another_critic_keeps_the_actor_and_fits_the_new_critic_fi
     before = {k: v.clone() for k, v in stored.items()}
     resumed = Trainer(cfg("privileged"), tmp_path, resume=True, quiet=True)
     assert resumed.model.privileged_dim == PRIVILEGED_DIM and len(resumed.labels) > 0
-    assert resumed.counters["critic_only_until"] == 3
+    assert resumed.counters.critic_only_until == 3
     assert resumed.config_changes == [
         {"iteration": 2, "changes": {"ppo.critic": ["sensors", "privileged"]}}
     ]
@@ -115,7 +115,7 @@ def test_resuming_with_another_critic_keeps_the_actor_and_fits_the_new_critic_fi
     for k in actor_keys:
         assert torch.equal(before[k], resumed.model.state_dict()[k]), k
     resumed.run()  # iteration 3 trains both
-    assert resumed.counters["iteration"] == 4 and resumed.history[-1]["kl"] > 0.0
+    assert resumed.counters.iteration == 4 and resumed.history[-1]["kl"] > 0.0
     assert any(not torch.equal(before[k], resumed.model.state_dict()[k]) for k in actor_keys)
 
 

@@ -63,7 +63,7 @@ def test_resume_continues_exactly(tmp_path, warm):
     straight.run()
     first = Trainer(tiny(3, **kw), tmp_path / "b", quiet=True)
     first.run(stop_after=2)
-    assert first.counters["iteration"] == 2
+    assert first.counters.iteration == 2
     # Same run, stopped after iteration 2 and resumed in a new process-like Trainer.
     resumed = Trainer(tiny(3, **kw), tmp_path / "b", resume=True, quiet=True)
     if warm:
@@ -72,10 +72,10 @@ def test_resume_continues_exactly(tmp_path, warm):
         assert rows[0]["kl"] == 0.0 and rows[0]["bc_weight"] == 0.0  # critic-only iteration
         assert rows[2]["bc_weight"] == 0.25 and rows[2]["bc_loss"] > 0
     resumed.run()
-    assert resumed.counters["iteration"] == 3
+    assert resumed.counters.iteration == 3
     for k, v in straight.model.state_dict().items():
         assert torch.equal(v, resumed.model.state_dict()[k]), k
-    assert straight.beta == resumed.beta
+    assert straight.state.beta == resumed.state.beta
 
 
 def test_sigkill_then_resume_finishes(tmp_path):

@@ -69,7 +69,7 @@ def test_two_sided_labels_in_one_state_are_kept_not_averaged(space):
         labels = torch.stack([torch.full((64,), 0.5), w], dim=1)
         opt = torch.optim.Adam(net.actor_parameters(), lr=3e-3)
         for _ in range(300):
-            loss, _, extra = bc_terms(net, obs, labels, space, 0.0)
+            loss, _, extra = bc_terms(net, obs, labels, space)
             opt.zero_grad()
             loss.backward()
             opt.step()
@@ -121,7 +121,7 @@ def test_a_run_switches_the_candidates_on_between_pieces(tmp_path):
 
     Trainer(_cfg(0), tmp_path, quiet=True).run(stop_after=1)
     on = Trainer(_cfg(2), tmp_path, resume=True, quiet=True)
-    assert on.model.turn_modes == 2 and "turn_head.weight" in on.average
+    assert on.model.turn_modes == 2 and "turn_head.weight" in on.state.average
     head = on.model.turn_head.weight.detach().clone()
     on.run(stop_after=1)
     assert not torch.equal(head, on.model.turn_head.weight)

@@ -22,8 +22,8 @@ def straight_and_resumed(make_cfg, tmp_path, stop_after: int):
     for k, v in straight.model.state_dict().items():
         assert torch.equal(v, resumed.model.state_dict()[k]), k
     assert resumed.counters == straight.counters
-    if straight.average is not None:  # validation.average's weights resume exactly too
-        for k, v in straight.average.items():
-            assert torch.equal(v, resumed.average[k]), k
+    if straight.state.average is not None:  # validation.average's weights resume exactly too
+        for k, v in straight.state.average.items():
+            assert torch.equal(v, resumed.state.average[k]), k
     assert resumed.config_changes == []  # the same config: nothing recorded as changed
     return straight

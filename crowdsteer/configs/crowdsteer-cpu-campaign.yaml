@@ -49,7 +49,6 @@ ppo:
   label_near_walker_m: 2.0
   kl_target: 0.025
   bc_space: presquash
-  label_keyframe_weight: 0.0
   advantage_coef: 1.0
   aux_walker_coef: 0.5
   turn_modes: 2

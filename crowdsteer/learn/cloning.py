@@ -26,16 +26,6 @@ def presquash_targets(actions: torch.Tensor, scale: torch.Tensor) -> torch.Tenso
     return torch.stack([torch.logit(v), torch.atanh(w)], dim=-1)
 
 
-def keyframe_weights(
-    actions: torch.Tensor, velocity: torch.Tensor, scale: torch.Tensor, weight: float
-) -> torch.Tensor:
-    """Per-sample weights (N,) ``1 + weight |w_label - w_now| / 2``: expert ``actions`` (N, 2) in
-    m/s, rad/s against the observation's ``velocity`` (N, 2) in units of the limits, so a full
-    reversal weighs ``1 + weight`` and a label that keeps the current turn 1."""
-    dw = (actions[:, 1] / scale[1] - velocity[:, 1]).abs().clamp(max=2.0)
-    return 1.0 + weight * dw / 2.0
-
-
 FULL_TURN = 0.75  # |w| / w_max of a full-turn label
 TURNING = 0.1  # |w| / w_max above which the robot counts as turning
 
@@ -74,7 +64,7 @@ def turn_mode_terms(
 
 
 def bc_terms(
-    model, obs, actions, space, keyframe_weight, features: torch.Tensor | None = None
+    model, obs, actions, space, features: torch.Tensor | None = None
 ) -> tuple[torch.Tensor, torch.Tensor, dict[str, float]]:
     """:func:`bc_loss`, the policy mean's w (N,) in units of w_max (detached), which it
     computes anyway, and with turn candidates their statistics (``turn_split``: the mean gap
@@ -106,11 +96,7 @@ def bc_terms(
             extra["turn_split"] = float((w.max(dim=1).values - w.min(dim=1).values).mean())
             hit = err.argmin(dim=1) == logits.argmax(dim=1)
             extra["turn_hit"] = float(hit.float().mean())
-    if keyframe_weight <= 0.0:
-        return per.mean(), pred_w, extra
-    velocity = obs["velocity"].float()
-    wgt = keyframe_weights(actions, velocity, model.action_scale, keyframe_weight)
-    return (wgt * per.mean(dim=-1)).sum() / wgt.sum(), pred_w, extra
+    return per.mean(), pred_w, extra
 
 
 def bc_loss(
@@ -118,10 +104,8 @@ def bc_loss(
     obs: dict[str, torch.Tensor],
     actions: torch.Tensor,
     space: str = "action",
-    keyframe_weight: float = 0.0,
 ) -> torch.Tensor:
     """Imitation loss of the policy mean against expert ``actions``: ``action``, MSE in units of
     the action limits (so v and w errors weigh alike); ``presquash``, Huber (delta 1) between the
-    head's output and :func:`presquash_targets`. ``keyframe_weight`` > 0: the weighted mean
-    over samples with :func:`keyframe_weights` (0: the plain mean)."""
-    return bc_terms(model, obs, actions, space, keyframe_weight)[0]
+    head's output and :func:`presquash_targets`."""
+    return bc_terms(model, obs, actions, space)[0]

@@ -127,9 +127,9 @@ class OnlineLabels:
 
     name = "label"
 
-    def __init__(self, weight: float, space: str = "action", keyframe_weight: float = 0.0,
+    def __init__(self, weight: float, space: str = "action",
                  buffer: LabelledSamples | None = None):  # fmt: skip
-        self.weight, self.space, self.keyframe = weight, space, keyframe_weight
+        self.weight, self.space = weight, space
         self.buffer = buffer if buffer is not None and len(buffer.labels) else None
         self.turns = {"reversal": [0, 0], "continuation": [0, 0]}
 
@@ -147,7 +147,7 @@ class OnlineLabels:
             if not len(rows):
                 return None
             obs, labels, feats = take_obs(step.batch_obs, rows), step.expert[rows], None
-        loss, pred_w, extra = bc_terms(step.model, obs, labels, self.space, self.keyframe, feats)
+        loss, pred_w, extra = bc_terms(step.model, obs, labels, self.space, feats)
         step.stats["label_loss"] += loss.item()
         for k, v in extra.items():
             step.stats[k] = step.stats.get(k, 0.0) + v
@@ -184,7 +184,7 @@ def objectives_for(
         terms.append(Cloning(demos, bc_weight, cfg.bc_space))
     online = None
     if has_expert and label_weight > 0.0:
-        online = OnlineLabels(label_weight, cfg.bc_space, cfg.label_keyframe_weight, buffer)
+        online = OnlineLabels(label_weight, cfg.bc_space, buffer)
     if walker is not None and cfg.aux_walker_coef > 0.0 and buffer is not None:
         active = online is not None and online.buffer is not None
         terms.append(WalkerHead(walker, buffer, cfg.aux_walker_coef, active))

@@ -17,13 +17,15 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from crowdsteer.learn.cloning import BC_SPACES
 from crowdsteer.learn.objectives import Step
 from crowdsteer.learn.obs_tensors import channels_last_obs, obs_to_float, take_obs
+from crowdsteer.world.config_fields import spec
 
 
 @dataclass(frozen=True)
 class PPOConfig:
-    objective: str = "kl"  # "kl" (the paper's adaptive-KL penalty) or "clip"
+    objective: str = spec("kl", choices=("kl", "clip"))  # "kl": the paper's adaptive-KL penalty
     gamma: float = 0.99
     gae_lambda: float = 0.95
     lr: float = 3e-4
@@ -40,7 +42,7 @@ class PPOConfig:
     # Weight of the policy-gradient term (the advantages, after normalization). 0 takes PPO's
     # reward signal out of the actor: it then moves only by its imitation terms, inside the same
     # KL trust region (DAgger with a trust region); the critic still fits the returns.
-    advantage_coef: float = 1.0
+    advantage_coef: float = spec(1.0, 0.0, 10.0)
     # With a behaviour-cloning warm start: weight of an auxiliary loss that keeps the policy mean
     # near the demonstrations (DAPG, Rajeswaran et al. 2018), multiplied by bc_decay each
     # iteration. 0 (default) is the paper's objective alone.
@@ -51,48 +53,44 @@ class PPOConfig:
     # actor step adds label_coef * label_decay**iteration x bc_loss on the minibatch's labelled
     # samples (or on ``label_buffer``'s). 0 (default): off. The labels come from the states the
     # current policy visits.
-    label_every: int = 0
+    label_every: int = spec(0, 0)
     label_coef: float = 0.0
-    label_decay: float = 1.0
+    label_decay: float = spec(1.0, 0.0, 1.0, lo_open=True)
     # The iteration the decay counts from: before it the label term keeps label_coef, from it
     # the weight is label_coef * label_decay**(iteration - label_decay_from), so a resumed run
     # can hand its actor over from the labels to the reward gradually. 0 (default): from the
     # run's first iteration, as above.
-    label_decay_from: int = 0
+    label_decay_from: int = spec(0, 0)
     # > 0: the labelled samples of the last label_buffer rollout samples are kept (a bounded
     # DAgger aggregate, crowdsteer.learn.imitation.LabelBuffer) and the label term draws its
     # minibatches from them instead of from the current batch alone.
-    label_buffer: int = 0
+    label_buffer: int = spec(0, 0)
     # > 0: steps on which a walker's centre is within label_near_walker_m of a robot's centre are
     # labelled too (that robot's, every step), not only every label_every-th: the states where
     # the student lags its labeller most are the few seconds near walkers, a small share of an
     # episode's steps and so of a uniform label sample. 0 (default): off.
-    label_near_walker_m: float = 0.0
+    label_near_walker_m: float = spec(0.0, 0.0, 20.0, unit="m")
     # Where imitation losses compare: "action" (MSE in units of the limits) or "presquash" (Huber
     # on the head's output against logit / atanh of the label clipped inside the range: labels at
     # v_max, which the sigmoid never reaches, otherwise saturate the head and starve the rare
     # slow-down labels of gradient).
-    bc_space: str = "action"
-    # > 0: the online-label term weighs each label by 1 + label_keyframe_weight x |w_label -
-    # w_now| / 2 (w in units of w_max, w_now the observation's current turn rate), normalised
-    # over the minibatch, so labels that change the turn count more than labels that continue
-    # it (keyframes, Wen et al. 2021). A student fitted uniformly learns to copy its velocity
-    # input: most turn labels continue the current turn, and the rare reversals are outvoted.
-    label_keyframe_weight: float = 0.0
+    bc_space: str = spec("action", choices=BC_SPACES)
     # > 0: with a label buffer that keeps the privileged vector, the actor's features also feed
     # a linear head that predicts the nearby agents' true states there (positions, velocities,
     # presence; walker_state_loss), weighted by this. The actor's own observation is unchanged:
     # the head only shapes what its sensor branches extract, and is not part of the policy.
-    aux_walker_coef: float = 0.0
+    aux_walker_coef: float = spec(0.0, 0.0, 100.0)
     # >= 2: the actor's w comes from this many candidate turn rates with a logit each, fitted
     # by multiple-choice imitation (turn_mode_terms: the candidate nearest a label takes it and
     # the logits learn which one wins), so labels that turn left and right in like states are
     # not averaged. Weights without the candidates start them from their mean head's w. 0: off.
-    turn_modes: int = 0
+    turn_modes: int = spec(
+        0, 0, 8, check=lambda n: "must be 0 (off) or 2-8, got 1" if n == 1 else None
+    )
     # "sensors" (the paper: the critic has the actor's architecture on the same observation) or
     # "privileged" (asymmetric actor-critic: an MLP critic on the simulator's state of the goal,
     # the nearby walkers and robots and a pooled scan, crowdsteer/learn/privileged.py).
-    critic: str = "sensors"
+    critic: str = spec("sensors", choices=("sensors", "privileged"))
 
 
 def label_weight(cfg: PPOConfig, iteration: int) -> float:

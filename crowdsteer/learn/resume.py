@@ -1,14 +1,16 @@
 """Continuing a training run from ``OUT/checkpoints/latest.pt`` (``crowdsteer train --resume``):
-weights, optimizer, counters, RNG, label buffer and records, with the recipe changes a resumed
-config may bring (another critic, a new turn head, the auxiliary head on or off, a new lr).
+weights, optimizer, counters, RNG and records, with the recipe changes a resumed config may
+bring (another critic, a new turn head, the auxiliary head on or off, a new lr).
 
-``ResumeMixin`` is a part of :class:`crowdsteer.learn.train.Trainer` (it fills the trainer's
-model, optimizer and counters); it lives here so that the trainer's file holds the PPO loop alone.
+``resume_run`` loads into the objects it is given (the freshly built policy, its optimizer, the
+auxiliary head) and returns the run's :class:`~crowdsteer.learn.run_state.RunState`; the
+trainer's label buffer and demonstrations are files of their own (``load_label_buffer``).
 """
 
 from __future__ import annotations
 
 import copy
+from pathlib import Path
 
 import torch
 
@@ -16,99 +18,109 @@ from crowdsteer.learn.checkpoint import CheckpointError, load_checkpoint, load_t
 from crowdsteer.learn.imitation import LabelBuffer
 from crowdsteer.learn.networks import load_weights, turn_modes_of
 from crowdsteer.learn.run_records import config_diff, plain
-from crowdsteer.learn.train_config import config_from_dict
+from crowdsteer.learn.run_state import RunState
+from crowdsteer.learn.train_config import TrainConfig, config_from_dict
 
 
-class ResumeMixin:
-    """Loading a stored run into a freshly built trainer."""
+def load_actor(model: torch.nn.Module, state: dict) -> None:
+    """Load every weight of ``state`` but the critic's (which is another kind of critic)."""
+    critic = ("critic.", "value_head.")
+    load_weights(model, {k: v for k, v in state.items() if not k.startswith(critic)}, critic)
 
-    def _load_actor(self, state: dict) -> None:
-        """Load every weight of ``state`` but the critic's (which is another kind of critic)."""
-        critic = ("critic.", "value_head.")
-        load_weights(
-            self.model, {k: v for k, v in state.items() if not k.startswith(critic)}, critic
-        )
 
-    def _resume(self) -> None:
-        data = load_checkpoint(self.latest)
-        if data["method"] != self.cfg.method:
-            raise CheckpointError(
-                self.latest,
-                f"holds a '{data['method']}' run, the config trains '{self.cfg.method}'",
-            )
-        stored = config_from_dict(data["config"])
-        if [s.name for s in stored.stages] != [s.name for s in self.cfg.stages]:
-            raise CheckpointError(self.latest, "its stages differ from the config's")
-        stored_dim = int(data.get("net", {}).get("privileged_dim", 0))
-        switch = stored_dim != self.model.privileged_dim
-        try:
-            if switch:  # the config changed the critic: keep the actor, fit a fresh critic
-                self._load_actor(data["model"])
-            else:
-                added = load_weights(self.model, data["model"])
-                self._load_optimizer(data, added)
-                # The stored state carries the lr it was saved with; a resumed config's ppo.lr
-                # (a recipe change between pieces) has to win over it.
-                for group in self.optimizer.param_groups:
-                    group["lr"] = self.cfg.ppo.lr
-        except (RuntimeError, ValueError, KeyError) as exc:
-            raise CheckpointError(self.latest, f"does not fit this network: {exc}") from exc
-        self.beta = float(data["beta"])
-        self.counters = dict(data["counters"])
-        if switch:  # like after cloning: critic-only iterations before the actor moves again
-            self.counters["critic_only_until"] = (
-                self.counters["iteration"] + self.cfg.pretrain.value_iterations
-            )
-            if not self.quiet:
-                print(f"{self.latest.name}: critic changed to {self.cfg.ppo.critic!r}; actor kept, "
-                      f"critic and optimizer start fresh")  # fmt: skip
-        self.history = list(data["history"])
-        self.worker_restarts = int(data.get("worker_restarts", 0))
-        self.pretrain_info = dict(data.get("pretrain_info", {}))
-        self.validation = list(data.get("validation", []))
-        self.config_changes = list(data.get("config_changes", []))
-        # A new critic changes the weights' keys: the average starts again from the next update.
-        average = data.get("model_average")
-        self.average = average if self.cfg.validation.average and not switch else None
-        if self.average is not None and turn_modes_of(self.average) != self.model.turn_modes:
-            # a turn head new to the run: the average's starts from the average's own mean head
-            twin = copy.deepcopy(self.model)
-            load_weights(twin, self.average)
-            self.average = {k: v.detach().clone() for k, v in twin.state_dict().items()}
-        changed = config_diff(plain(data["config"]), plain(self.cfg.to_dict()))
-        if changed:  # a recipe change between pieces of a long run: kept for the model card
-            it = self.counters["iteration"]
-            self.config_changes.append({"iteration": it, "changes": changed})
-        if self.labels is not None:
-            if self.labels_path.is_file():
-                self.labels = LabelBuffer.from_state(
-                    load_tensors(self.labels_path), self.cfg.ppo.label_buffer
-                )
-            elif not self.quiet:  # a fresh checkout: the bulky aggregate is not committed
-                print(f"no {self.labels_path.name}: the label buffer starts empty")
-        torch.set_rng_state(data["torch_rng"])
-        if self.cfg.ppo.bc_coef > 0 and self.counters.get("pretrained"):
-            d = load_tensors(self.demos_path)
-            self.demos = (d["obs"], d["actions"])
+def resume_run(
+    path: Path,
+    cfg: TrainConfig,
+    model: torch.nn.Module,
+    optimizer: torch.optim.Optimizer,
+    aux_head: torch.nn.Module | None,
+    quiet: bool = False,
+) -> RunState:
+    """The run stored at ``path``, its weights and optimizer state loaded into ``model`` and
+    ``optimizer`` (built from ``cfg``); sets torch's RNG state to the stored one. Raises
+    ``CheckpointError`` (naming the file) when the stored run does not fit ``cfg``."""
+    data = load_checkpoint(path)
+    if data["method"] != cfg.method:
+        raise CheckpointError(path, f"holds a '{data['method']}' run, the config trains "
+                                    f"'{cfg.method}'")  # fmt: skip
+    stored = config_from_dict(data["config"])
+    if [s.name for s in stored.stages] != [s.name for s in cfg.stages]:
+        raise CheckpointError(path, "its stages differ from the config's")
+    stored_dim = int(data.get("net", {}).get("privileged_dim", 0))
+    switch = stored_dim != model.privileged_dim
+    try:
+        if switch:  # the config changed the critic: keep the actor, fit a fresh critic
+            load_actor(model, data["model"])
+        else:
+            added = load_weights(model, data["model"])
+            _load_optimizer(data, model, optimizer, aux_head, added)
+            # The stored state carries the lr it was saved with; a resumed config's ppo.lr
+            # (a recipe change between pieces) has to win over it.
+            for group in optimizer.param_groups:
+                group["lr"] = cfg.ppo.lr
+    except (RuntimeError, ValueError, KeyError) as exc:
+        raise CheckpointError(path, f"does not fit this network: {exc}") from exc
+    try:
+        state = RunState.from_checkpoint(data)
+    except ValueError as exc:
+        raise CheckpointError(path, str(exc)) from exc
+    c = state.counters
+    if switch:  # like after cloning: critic-only iterations before the actor moves again
+        c.critic_only_until = c.iteration + cfg.pretrain.value_iterations
+        if not quiet:
+            print(f"{path.name}: critic changed to {cfg.ppo.critic!r}; actor kept, "
+                  f"critic and optimizer start fresh")  # fmt: skip
+    # A new critic changes the weights' keys: the average starts again from the next update.
+    if not cfg.validation.average or switch:
+        state.average = None
+    if state.average is not None and turn_modes_of(state.average) != model.turn_modes:
+        # a turn head new to the run: the average's starts from the average's own mean head
+        twin = copy.deepcopy(model)
+        load_weights(twin, state.average)
+        state.average = {k: v.detach().clone() for k, v in twin.state_dict().items()}
+    # The stored config as this code reads it (options since removed dropped, new ones at their
+    # defaults), so that only what the resumed config itself changes is recorded.
+    changed = config_diff(plain(stored.to_dict()), plain(cfg.to_dict()))
+    if changed:  # a recipe change between pieces of a long run: kept for the model card
+        state.config_changes.append({"iteration": c.iteration, "changes": changed})
+    torch.set_rng_state(data["torch_rng"])
+    return state
 
-    def _load_optimizer(self, data: dict, turn_head_added: bool = False) -> None:
-        """The stored optimizer state, with the auxiliary head's group (the second) as the
-        config now asks: kept, dropped, or added fresh after loading. ``turn_head_added``: the
-        stored weights had no turn head; its parameters (the policy group's last) start with no
-        optimizer state."""
-        state = data["optimizer"]
-        if turn_head_added:
-            state = grow_first_group(state, len(list(self.model.turn_head.parameters())))
-        stored_aux = len(state["param_groups"]) > 1
-        if stored_aux and self.aux_head is None:  # the config turned the head off
-            ids = set(state["param_groups"][1]["params"])
-            state = {"state": {k: v for k, v in state["state"].items() if k not in ids},
-                     "param_groups": state["param_groups"][:1]}  # fmt: skip
-        elif stored_aux:
-            self.optimizer.add_param_group({"params": list(self.aux_head.parameters())})
-            if data.get("aux_head") is not None:
-                self.aux_head.load_state_dict(data["aux_head"])
-        self.optimizer.load_state_dict(state)
+
+def load_label_buffer(path: Path, capacity: int, quiet: bool = False) -> LabelBuffer:
+    """The stored label buffer, or an empty one where ``path`` is missing (a fresh checkout:
+    the bulky aggregate is not committed)."""
+    if path.is_file():
+        return LabelBuffer.from_state(load_tensors(path), capacity)
+    if not quiet:
+        print(f"no {path.name}: the label buffer starts empty")
+    return LabelBuffer(capacity)
+
+
+def _load_optimizer(
+    data: dict,
+    model: torch.nn.Module,
+    optimizer: torch.optim.Optimizer,
+    aux_head: torch.nn.Module | None,
+    turn_head_added: bool = False,
+) -> None:
+    """The stored optimizer state, with the auxiliary head's group (the second) as the config
+    now asks: kept, dropped, or added fresh after loading. ``turn_head_added``: the stored
+    weights had no turn head; its parameters (the policy group's last) start with no optimizer
+    state."""
+    state = data["optimizer"]
+    if turn_head_added:
+        state = grow_first_group(state, len(list(model.turn_head.parameters())))
+    stored_aux = len(state["param_groups"]) > 1
+    if stored_aux and aux_head is None:  # the config turned the head off
+        ids = set(state["param_groups"][1]["params"])
+        state = {"state": {k: v for k, v in state["state"].items() if k not in ids},
+                 "param_groups": state["param_groups"][:1]}  # fmt: skip
+    elif stored_aux:
+        optimizer.add_param_group({"params": list(aux_head.parameters())})
+        if data.get("aux_head") is not None:
+            aux_head.load_state_dict(data["aux_head"])
+    optimizer.load_state_dict(state)
 
 
 def grow_first_group(state: dict, extra: int) -> dict:

@@ -23,6 +23,7 @@ from crowdsteer.learn.averaging import update_average
 from crowdsteer.learn.checkpoint import (
     copy_atomic,
     load_policy,
+    load_tensors,
     remove_stale_temps,
     save_checkpoint,
 )
@@ -38,7 +39,7 @@ from crowdsteer.learn.objectives import (
 from crowdsteer.learn.ppo import label_weight as ppo_label_weight
 from crowdsteer.learn.ppo import ppo_update
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
-from crowdsteer.learn.resume import ResumeMixin
+from crowdsteer.learn.resume import load_actor, load_label_buffer, resume_run
 from crowdsteer.learn.rollout import WorkerTask
 from crowdsteer.learn.run_records import (
     SourceChangedError,
@@ -47,16 +48,18 @@ from crowdsteer.learn.run_records import (
     source_digest,
     write_tables,
 )
+from crowdsteer.learn.run_state import Counters, RunState
 from crowdsteer.learn.samples import merge_results
+from crowdsteer.learn.stage_scenes import block_of, first_scenario, generated_scenes
 from crowdsteer.learn.train_config import TrainConfig
-from crowdsteer.learn.validation import ValidationMixin
-from crowdsteer.learn.warmstart import PretrainMixin, teacher_config
+from crowdsteer.learn.validation import Validator, best_validation, validated_payload
+from crowdsteer.learn.warmstart import WarmStart, teacher_config
 from crowdsteer.learn.workers import make_pool
-from crowdsteer.world.scenario import load_scenario
 
 
-class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
-    """Owns the model, optimizer, counters and outputs of one training run."""
+class Trainer:
+    """Owns the model, optimizer, run state and outputs of one training run; its parts are the
+    resume (``resume_run``), the warm start (``WarmStart``) and validation (``Validator``)."""
 
     def __init__(self, cfg: TrainConfig, out: Path, resume: bool = False, quiet: bool = False):
         self.cfg, self.out, self.quiet = cfg, Path(out), quiet
@@ -64,7 +67,7 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
         self.ckpt_dir = self.out / "checkpoints"
         self.latest = self.ckpt_dir / "latest.pt"
         torch.manual_seed(cfg.seed)
-        first = _first_scenario(cfg)
+        first = first_scenario(cfg)
         ls, ds, lim = first.sensors.lidar, first.sensors.depth, first.limits
         self.privileged = cfg.ppo.critic == "privileged"
         self.net_info = {
@@ -89,29 +92,51 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
         self.aux_head = (
             WalkerStateHead(self.model.spec.fusion) if cfg.ppo.aux_walker_coef > 0 else None
         )
-        self.beta = cfg.ppo.beta_init
-        self.counters = {"stage": 0, "stage_iteration": 0, "iteration": 0, "env_steps": 0}
-        self.history: list[dict] = []
-        self.worker_restarts = 0
+        self.state = RunState(beta=cfg.ppo.beta_init)
         self._restarts_before = 0
         self.demos: tuple[dict, torch.Tensor] | None = None  # kept for ppo.bc_coef > 0
         self.demos_path = self.ckpt_dir / "demos.pt"
-        self.pretrain_info: dict = {}  # per cloning/DAgger round: samples, goal rate, losses
-        self.validation: list[dict] = []  # one row per validation run
-        self.average: dict[str, torch.Tensor] | None = None  # validation.average's weights
-        self.config_changes: list[dict] = []  # fields a resumed run changed, with the iteration
         self.labels_path = self.ckpt_dir / "labels.pt"
         self.labels = LabelBuffer(cfg.ppo.label_buffer) if cfg.ppo.label_buffer else None
+        self.validator = Validator(cfg.validation, self.out, cfg.workers, quiet)
         if resume:
-            self._resume()
+            self.state = resume_run(
+                self.latest, cfg, self.model, self.optimizer, self.aux_head, quiet
+            )
+            if self.labels is not None:
+                self.labels = load_label_buffer(self.labels_path, cfg.ppo.label_buffer, quiet)
+            if cfg.ppo.bc_coef > 0 and self.counters.pretrained:
+                d = load_tensors(self.demos_path)
+                self.demos = (d["obs"], d["actions"])
         elif cfg.init_checkpoint:
             init = load_policy(cfg.init_checkpoint, cfg.method)
             if init.privileged_dim == self.model.privileged_dim:
                 load_weights(self.model, init.state_dict())
             else:  # another kind of critic: the actor is taken, the critic starts fresh
-                self._load_actor(init.state_dict())
+                load_actor(self.model, init.state_dict())
         if self.aux_head is not None and len(self.optimizer.param_groups) == 1:
             self.optimizer.add_param_group({"params": list(self.aux_head.parameters())})
+
+    # The run state's fields, read where the trainer's users (the CLI, tests) look for them.
+    @property
+    def counters(self) -> Counters:
+        return self.state.counters
+
+    @property
+    def history(self) -> list[dict]:
+        return self.state.history
+
+    @property
+    def validation(self) -> list[dict]:
+        return self.state.validation
+
+    @property
+    def pretrain_info(self) -> dict:
+        return self.state.pretrain_info
+
+    @property
+    def config_changes(self) -> list[dict]:
+        return self.state.config_changes
 
     # -- checkpoints --------------------------------------------------------------------------
     def payload(self) -> dict:
@@ -120,16 +145,9 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
             "net": self.net_info,
             "model": self.model.state_dict(),
             "optimizer": self.optimizer.state_dict(),
-            "beta": self.beta,
-            "counters": dict(self.counters),
             "config": self.cfg.to_dict(),
-            "history": self.history,
             "torch_rng": torch.get_rng_state(),
-            "worker_restarts": self.worker_restarts,
-            "pretrain_info": self.pretrain_info,
-            "validation": self.validation,
-            "config_changes": self.config_changes,
-            "model_average": self.average,
+            **self.state.records(),
             "aux_head": None if self.aux_head is None else self.aux_head.state_dict(),
         }
 
@@ -147,7 +165,7 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
         cfg, stage = self.cfg, self.cfg.stages[stage_idx]
         nw = max(1, pool.num_workers)
         per = -(-stage.steps_per_iteration // nw)
-        it = self.counters["iteration"]
+        it = self.counters.iteration
         tasks = [
             WorkerTask(it, w, per, cfg.seed, cfg.ppo.gamma, cfg.ppo.gae_lambda,
                        teacher=teacher_config(cfg) if cfg.ppo.label_every else None,
@@ -162,9 +180,9 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
         batch = merge_results(results)
         gen = torch.Generator().manual_seed(cfg.seed * 1_000_003 + it)
         pre = cfg.pretrain
-        critic_only = (pre.steps > 0 and it < pre.value_iterations) or it < self.counters.get(
-            "critic_only_until", 0
-        )
+        critic_only = (
+            pre.steps > 0 and it < pre.value_iterations
+        ) or it < self.counters.critic_only_until
         use_bc = self.demos is not None and not critic_only
         bc_weight = cfg.ppo.bc_coef * cfg.ppo.bc_decay**it if use_bc else 0.0
         label_weight = ppo_label_weight(cfg.ppo, it)
@@ -186,29 +204,30 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
             buffer, aux,
         )  # fmt: skip
         self.model.train()
-        stats, self.beta = ppo_update(
-            self.model, self.optimizer, batch, cfg.ppo, self.beta, gen, not critic_only, terms
-        )
+        stats, self.state.beta = ppo_update(
+            self.model, self.optimizer, batch, cfg.ppo, self.state.beta, gen, not critic_only,
+            terms,
+        )  # fmt: skip
         stats["label_buffer"] = float(len(self.labels)) if self.labels is not None else 0.0
         if cfg.validation.average:
-            self.average = update_average(
-                self.average, self.model.state_dict(), cfg.validation.average
+            self.state.average = update_average(
+                self.state.average, self.model.state_dict(), cfg.validation.average
             )
         stats["bc_weight"] = bc_weight
         stats["label_weight"] = label_weight
         self.model.eval()
         t2 = time.perf_counter()
         n = len(batch)
-        self.counters["iteration"] += 1
-        self.counters["stage_iteration"] += 1
-        self.counters["env_steps"] += n
-        self.worker_restarts = getattr(pool, "restarts", 0) + self._restarts_before
+        self.counters.iteration += 1
+        self.counters.stage_iteration += 1
+        self.counters.env_steps += n
+        self.state.worker_restarts = getattr(pool, "restarts", 0) + self._restarts_before
         episodes = [e for r in results for e in r["episodes"]]
         row = {
             "stage": stage_idx,
             "stage_name": stage.name,
             "iteration": it,
-            "env_steps": self.counters["env_steps"],
+            "env_steps": self.counters.env_steps,
             **episode_stats(episodes),
             **stats,
             "log_std_v": self.model.log_std[0].item(),
@@ -217,7 +236,7 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
             "update_s": t2 - t1,
             "rollout_steps_per_s": n / max(t1 - t0, 1e-9),
             "env_steps_per_s": n / max(t2 - t0, 1e-9),
-            "worker_restarts": self.worker_restarts,
+            "worker_restarts": self.state.worker_restarts,
         }
         self.history.append(row)
         return row
@@ -234,10 +253,10 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
         for p in remove_stale_temps(self.ckpt_dir):  # left by a kill in the middle of a write
             if not self.quiet:
                 print(f"removed a partial checkpoint write: {p.name}")
-        writer = SummaryWriter(str(self.out / "tensorboard"), purge_step=self.counters["iteration"])
+        writer = SummaryWriter(str(self.out / "tensorboard"), purge_step=self.counters.iteration)
         bar = tqdm(
             total=cfg.total_iterations,
-            initial=self.counters["iteration"],
+            initial=self.counters.iteration,
             desc=cfg.method,
             unit="it",
             disable=self.quiet,
@@ -245,14 +264,15 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
         spec = make_network(cfg.method).spec
         done_here = 0
         try:
-            if cfg.pretrain.steps > 0 and not self.counters.get("pretrained"):
+            if cfg.pretrain.steps > 0 and not self.counters.pretrained:
                 self._pretrain(spec, writer)
-            if self._validation_pending():  # stopped (or killed) before its validation ended
+            c = self.counters
+            if self.validator.pending(c.iteration, self.validation):  # killed during it
                 self.validate(writer)
-            while self.counters["stage"] < len(cfg.stages):
-                k = self.counters["stage"]
+            while self.counters.stage < len(cfg.stages):
+                k = self.counters.stage
                 stage = cfg.stages[k]
-                if self.counters["stage_iteration"] >= stage.iterations:
+                if self.counters.stage_iteration >= stage.iterations:
                     self._next_stage(k)
                     continue
                 block = self._block(stage)
@@ -268,9 +288,9 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
                 ]
                 self._check_source("new workers")
                 pool = self._pool(stage, env_cfgs)
-                self._restarts_before = self.worker_restarts
+                self._restarts_before = self.state.worker_restarts
                 try:
-                    while self.counters["stage_iteration"] < stage.iterations:
+                    while self.counters.stage_iteration < stage.iterations:
                         if stop_after is not None and done_here >= stop_after:
                             break
                         if self._block(stage) != block:
@@ -285,14 +305,14 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
                             succ=f"{row['goal_rate']:.2f}",
                             sps=f"{row['env_steps_per_s']:.0f}",
                         )
-                        done = self.counters["stage_iteration"] >= stage.iterations
-                        if done or self.counters["iteration"] % cfg.checkpoint_every == 0:
+                        done = self.counters.stage_iteration >= stage.iterations
+                        if done or self.counters.iteration % cfg.checkpoint_every == 0:
                             self.save(f"stage{k}-{stage.name}" if done else None)
-                        if self._validation_due():
+                        if self.validator.due(self.counters.iteration):
                             self.validate(writer)
                 finally:
                     pool.close()
-                if self.counters["stage_iteration"] < stage.iterations:
+                if self.counters.stage_iteration < stage.iterations:
                     if stop_after is not None and done_here >= stop_after:
                         self.save()  # stopped early (stop_after): resume continues from here
                         break
@@ -305,6 +325,43 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
                 self._write_tables()
         return self.history[-1] if self.history else {}
 
+    # -- the parts ----------------------------------------------------------------------------
+    def _pretrain(self, spec, writer) -> None:
+        """The warm start, checkpointed after every round; ``pretrained.pt`` is its result."""
+        cfg = self.cfg
+        scenarios = cfg.pretrain.scenarios or [
+            *cfg.stages[0].scenarios,
+            *self._generated_scenes(0, cfg.stages[0]),
+        ]
+        warm = WarmStart(cfg, self.demos_path, self.privileged, self.quiet)
+        self.demos = warm.run(self.model, self.state, scenarios, spec, self.save, writer)
+        self.save()
+        copy_atomic(self.latest, self.ckpt_dir / "pretrained.pt")
+
+    def validate(self, writer=None) -> dict:
+        """Evaluate the current weights (or their average) on the validation scenes; keeps
+        ``best.pt``, the best validated state with its own validation row."""
+        c = self.counters
+        self._check_source("validation's workers")
+        self.save()
+        snap = self.ckpt_dir / f"val-{c.iteration:06d}.pt"
+        if self.state.average is None:
+            copy_atomic(self.latest, snap)
+        else:
+            save_checkpoint(snap, self._validated_payload())
+        row = self.validator.evaluate(snap, c.iteration, c.env_steps)
+        self.validation.append(row)
+        if row["success"] > best_validation(self.validation[:-1], row):
+            c.best_validation_iteration = c.iteration
+            save_checkpoint(self.ckpt_dir / "best.pt", self._validated_payload())
+        snap.unlink(missing_ok=True)
+        self.save()
+        self.validator.log(row, writer)
+        return row
+
+    def _validated_payload(self) -> dict:
+        return validated_payload(self.payload(), self.state.average, self.cfg.validation.average)
+
     def _pool(self, stage, env_cfgs: list[EnvConfig]):
         """The stage's rollout pool: Diagram workers, or the batched world in this process."""
         if stage.world == "batched":
@@ -313,28 +370,12 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
             return BatchedPool(env_cfgs, self.cfg.method, stage.batch)
         return make_pool(self.cfg.backend, env_cfgs, self.cfg.method, self.cfg.workers)
 
-    # -- generated scenes and validation -------------------------------------------------------
+    # -- generated scenes ---------------------------------------------------------------------
     def _block(self, stage) -> int:
-        g = stage.generated
-        return self.counters["stage_iteration"] // g.refresh_every if g and g.refresh_every else 0
+        return block_of(stage, self.counters.stage_iteration)
 
     def _generated_scenes(self, k: int, stage) -> list[str]:
-        """Scenario files of the stage's current block of generated scenes (written into
-        ``OUT/scenes/`` once; the same seeds always give the same files)."""
-        from crowdsteer.world.procgen import PRESETS, generate
-
-        g = stage.generated
-        if g is None:
-            return []
-        folder = self.out / "scenes" / f"stage{k}-block{self._block(stage)}"
-        paths = []
-        for preset, seed in g.scenes(self.counters["stage_iteration"]):
-            name = f"gen-{preset}-{seed}"
-            path = folder / f"{name}.yaml"
-            if not path.is_file():
-                path = generate(seed, PRESETS[preset], name=name).write(folder)
-            paths.append(str(path))
-        return paths
+        return generated_scenes(self.out, k, stage, self.counters.stage_iteration)
 
     def _check_source(self, what: str) -> None:
         """Stop, checkpointed, if the package changed on disk since this run started: ``what``
@@ -344,13 +385,13 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
             raise SourceChangedError(
                 f"{self.out}: the crowdsteer package changed on disk since this run "
                 f"started; {what} would import the changed code unrecorded. "
-                f"Stopped at iteration {self.counters['iteration']} (checkpointed): "
+                f"Stopped at iteration {self.counters.iteration} (checkpointed): "
                 "rerun with --resume to go on with the new code."
             )
 
     def _next_stage(self, k: int) -> None:
-        self.counters["stage"] = k + 1
-        self.counters["stage_iteration"] = 0
+        self.counters.stage = k + 1
+        self.counters.stage_iteration = 0
         self.save()
 
     def _log(self, writer, row: dict) -> None:
@@ -358,18 +399,3 @@ class Trainer(ResumeMixin, PretrainMixin, ValidationMixin):
 
     def _write_tables(self) -> None:
         write_tables(self.out, self.history, self.validation, f"{self.cfg.method} PPO")
-
-
-def _first_scenario(cfg: TrainConfig):
-    """The scene whose sensors and limits size the network: the first stage's first scenario,
-    or its first generated scene."""
-    import tempfile
-
-    from crowdsteer.world.procgen import PRESETS, generate
-
-    stage = cfg.stages[0]
-    if stage.scenarios:
-        return load_scenario(stage.scenarios[0])
-    g = stage.generated
-    with tempfile.TemporaryDirectory() as tmp:
-        return load_scenario(generate(g.seed, PRESETS[g.preset], name="first").write(tmp))

@@ -6,18 +6,22 @@ Shipped configs live in ``crowdsteer/configs/`` and can be named without a path.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import MISSING, asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
 from crowdsteer.errors import read_yaml
-from crowdsteer.learn.cloning import BC_SPACES
 from crowdsteer.learn.networks import METHODS
 from crowdsteer.learn.ppo import PPOConfig
+from crowdsteer.world.config_fields import from_plain, load_section, spec
+from crowdsteer.world.procgen import PRESETS, VALIDATION_SEED
 from crowdsteer.world.reward import RewardConfig
 from crowdsteer.world.scenario import FieldLoader, ScenarioError, expand_scenarios, resolve_scenario
 
 CONFIG_DIR = Path(__file__).resolve().parent.parent / "configs"
+
+
+EXPERTS = ("dwa", "teacher", "mixed")
 
 
 class ConfigError(ScenarioError):
@@ -32,12 +36,12 @@ class GeneratedScenes:
     Seeds stay below ``procgen.VALIDATION_SEED`` (the validation suite's). ``mix_preset``: a
     second preset for the last ``round(count * mix_share)`` seeds of every block."""
 
-    preset: str = "train"
+    preset: str = spec("train", choices=tuple(sorted(PRESETS)))
     count: int = 16
-    seed: int = 0
-    refresh_every: int = 0
-    mix_preset: str = ""
-    mix_share: float = 0.0
+    seed: int = spec(0, 0)
+    refresh_every: int = spec(0, 0)
+    mix_preset: str = spec("", choices=tuple(sorted(PRESETS)))
+    mix_share: float = spec(0.0, 0.0, 1.0)
 
     def seeds(self, stage_iteration: int) -> range:
         block = stage_iteration // self.refresh_every if self.refresh_every else 0
@@ -56,14 +60,14 @@ class GeneratedScenes:
 class StageConfig:
     name: str
     scenarios: tuple[str, ...]  # episodes are drawn from these, one diagram each per worker
-    iterations: int
-    steps_per_iteration: int = 2048  # samples (robot-steps) per iteration, over all workers
+    iterations: int = spec(MISSING, 1, 1_000_000)
+    steps_per_iteration: int = spec(2048, 1, 10**7)  # samples (robot-steps), over all workers
     generated: GeneratedScenes | None = None  # drawn alongside ``scenarios``
     # Where the stage's rollouts run: "drake" (the Diagram, in ``workers`` processes) or
     # "batched" (crowdsteer/batched/: ``batch`` episodes stepped together in this process).
     # Validation and every evaluation stay in the Diagram either way.
-    world: str = "drake"
-    batch: int = 64
+    world: str = spec("drake", choices=("drake", "batched"))
+    batch: int = spec(64, 1, 4096)
 
 
 @dataclass(frozen=True)
@@ -75,18 +79,18 @@ class ValidationConfig:
     every iteration with this decay (0.97: the last ~33 iterations), which smooths the
     policy-to-policy jumps of PPO; training itself always uses the current weights."""
 
-    every: int = 0
+    every: int = spec(0, 0)
     scenarios: tuple[str, ...] = ("val-*",)
     episodes: int = 2
-    seed: int = 7000
-    average: float = 0.0
+    seed: int = spec(7000, 0)
+    average: float = spec(0.0, 0.0, 1.0, hi_open=True)
 
 
 @dataclass(frozen=True)
 class PretrainConfig:
     """Behaviour cloning of the DWA planner before PPO; ``steps: 0`` (default) disables it."""
 
-    steps: int = 0
+    steps: int = spec(0, 0)
     epochs: int = 20
     lr: float = 1e-3
     minibatch: int = 256
@@ -95,38 +99,37 @@ class PretrainConfig:
     # After cloning: the policy's log-std (units of the action limits) at the start of PPO, and
     # how many first PPO iterations fit only the critic (the cloned actor is left untouched).
     log_std: float = -1.0
-    value_iterations: int = 0
+    value_iterations: int = spec(0, 0)
     # DAgger (Ross et al. 2011) after the first cloning: each round drives the robots with the
     # cloned policy (the expert's action instead with probability dagger_beta**(round + 1)),
     # labels every visited state with the expert's action, and re-fits on all samples so far.
-    dagger_rounds: int = 0
+    dagger_rounds: int = spec(0, 0)
     dagger_steps: int = 8000  # samples per round
     dagger_epochs: int = 8  # cloning epochs over the aggregate after each round
-    dagger_beta: float = 0.5
+    dagger_beta: float = spec(0.5, 0.0, 1.0)
     # Who labels the samples: "dwa" (the DWA baseline, sensor-based), "teacher" (the
     # privileged space-time planner of crowdsteer/learn/teacher.py, which sees the crowd's plans) or
     # "mixed" (the teacher in scenes with pedestrians, DWA in the others).
-    expert: str = "dwa"
-    teacher_margin_m: float = 0.02  # the teacher's clearance kept to walkers (m)
-    teacher_wall_margin_m: float = 0.01  # and to walls (m)
-    teacher_wall_comfort_m: float = 0.0  # soft cost below this wall clearance (m, teacher.py)
+    expert: str = spec("dwa", choices=EXPERTS)
+    # the teacher's clearance kept to walkers, and to walls (m)
+    teacher_margin_m: float = spec(0.02, 0.0, 1.0, unit="m")
+    teacher_wall_margin_m: float = spec(0.01, 0.0, 1.0, unit="m")
     teacher_sensed_only: bool = False  # the teacher plans only against walkers the lidar sees now
     teacher_constant_velocity: bool = False  # and extrapolates them at their current velocity
-    teacher_turn_change_weight: float = 0.0  # tie-break toward its current turn (teacher.py)
-    teacher_v_change_weight: float = 0.0  # and toward its current speed (m per v_max)
-    teacher_pass_side_weight: float = 0.0  # keep-right cost per body passed (m, teacher.py)
-    teacher_memory_s: float = 0.0  # sensed-only: walkers seen within this many s still count
-    teacher_depth_view: bool = False  # sensed-only: also walkers in the depth camera's view
+    # tie-breaks toward its current turn and speed (teacher.py), keep-right cost per body passed
+    teacher_turn_change_weight: float = spec(0.0, 0.0, 10.0, unit="m")
+    teacher_v_change_weight: float = spec(0.0, 0.0, 10.0, unit="m")
+    teacher_pass_side_weight: float = spec(0.0, 0.0, 10.0, unit="m")
 
 
 @dataclass(frozen=True)
 class TrainConfig:
-    method: str
-    stages: tuple[StageConfig, ...]
-    seed: int = 0
-    workers: int = 2
-    backend: str = "local"
-    checkpoint_every: int = 5
+    method: str = spec("", choices=METHODS)
+    stages: tuple[StageConfig, ...] = ()
+    seed: int = spec(0, 0, 2**31 - 1)
+    workers: int = spec(2, 0, 1024)
+    backend: str = spec("local", choices=("local", "serial", "ray"))
+    checkpoint_every: int = spec(5, 1, 10**6)
     ppo: PPOConfig = field(default_factory=PPOConfig)
     reward: RewardConfig = field(default_factory=RewardConfig)
     init_checkpoint: str | None = None  # start the first stage from these weights
@@ -159,40 +162,6 @@ def resolve_config(name_or_path: str | Path) -> Path:
     raise ConfigError(str(name_or_path), "", f"no such config file or shipped config ({names})")
 
 
-EXPERTS = ("dwa", "teacher", "mixed")
-# integer fields for which 0 (off) is valid
-_ZERO_OK = {
-    "steps",  # pretrain.steps: 0 (the default) means no warm start
-    "value_iterations",
-    "dagger_rounds",
-    "label_every",
-    "refresh_every",
-    "every",
-    "seed",
-    "label_buffer",
-    "label_decay_from",
-    "turn_modes",
-}
-
-
-def _flat(ld: FieldLoader, cls, v: Any, f: str):
-    """A frozen dataclass of numbers, ints, bools and strings from a mapping (unknown keys fail)."""
-    defaults = cls()
-    v = ld.mapping(v, f, {x.name for x in fields(cls)})
-    kw = {}
-    for k, val in v.items():
-        kind = type(getattr(defaults, k))
-        if kind is bool:
-            kw[k] = ld.boolean(val, f"{f}.{k}")
-        elif kind is int:
-            kw[k] = ld.integer(val, f"{f}.{k}", 0 if k in _ZERO_OK else 1, 10_000_000)
-        elif kind is str:
-            kw[k] = ld.string(val, f"{f}.{k}")
-        else:
-            kw[k] = ld.number(val, f"{f}.{k}", -1e6, 1e6)
-    return cls(**kw)
-
-
 def _scenario_names(ld: FieldLoader, src: str, names: Any, f: str) -> None:
     """Every entry of ``names`` (a list) names a shipped scenario or a scenario file."""
     if not isinstance(names, list):
@@ -205,7 +174,24 @@ def _scenario_names(ld: FieldLoader, src: str, names: Any, f: str) -> None:
             raise ConfigError(src, f"{f}[{j}]", exc.reason) from None
 
 
+def _scenario_list(
+    ld: FieldLoader, src: str, v: Any, f: str, default: list, patterns: bool = False
+) -> tuple[str, ...]:
+    """A scenario name or a list of them, each resolved; with ``patterns``, names such as
+    ``val-*`` stand for every shipped scenario they match."""
+    names = default if v is None else ([v] if isinstance(v, str) else v)
+    if patterns and isinstance(names, list):
+        try:
+            names = expand_scenarios(names)
+        except ScenarioError as exc:
+            raise ConfigError(src, f, exc.reason) from None
+    _scenario_names(ld, src, names, f)
+    return tuple(names)
+
+
 def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -> TrainConfig:
+    """The training config of a file or shipped config name, every field checked against its
+    declaration (``spec`` beside the field) and the relations between fields checked below."""
     path = resolve_config(name_or_path)
     src = str(path)
     raw = read_yaml(path, ConfigError)
@@ -214,146 +200,62 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     raw.update(overrides or {})
     ld = FieldLoader(src, path.parent)
     ld.err = lambda f, reason: ConfigError(src, f, reason)  # type: ignore[method-assign]
-    allowed = {x.name for x in fields(TrainConfig)} - {"source"}
-    raw = ld.mapping(raw, "", allowed, {"method", "stages"})
-    method = ld.string(raw["method"], "method", METHODS)
+    sections = {"stages", "ppo", "reward", "pretrain", "validation", "source"}
+    top = load_section(ld, TrainConfig, raw, "", skip=frozenset(sections),
+                       required=frozenset({"method", "stages"}),
+                       extra={"stages": ()})  # fmt: skip
+    if "source" in raw:
+        raise ConfigError(src, "source", "set by the loader (the file's path), not by a config")
     if not isinstance(raw["stages"], list) or not raw["stages"]:
         raise ConfigError(src, "stages", "expected a non-empty list of stages")
-    stages = []
-    for i, s in enumerate(raw["stages"]):
-        f = f"stages[{i}]"
-        s = ld.mapping(
-            s, f,
-            {"name", "scenarios", "iterations", "steps_per_iteration", "generated", "world",
-             "batch"},
-            {"name", "iterations"},
-        )  # fmt: skip
-        scen = s.get("scenarios", [])
-        if isinstance(scen, str):
-            scen = [scen]
-        gen = None
-        if "generated" in s:
-            gen = _generated(ld, src, s["generated"], f"{f}.generated")
-        if not scen and gen is None:
-            raise ConfigError(src, f"{f}.scenarios", "expected a scenario name or a list of them "
-                              "(or a 'generated' block)")  # fmt: skip
-        _scenario_names(ld, src, scen, f"{f}.scenarios")
-        stages.append(
-            StageConfig(
-                ld.string(s["name"], f"{f}.name"),
-                tuple(scen),
-                ld.integer(s["iterations"], f"{f}.iterations", 1, 1_000_000),
-                ld.integer(
-                    s.get("steps_per_iteration", 2048), f"{f}.steps_per_iteration", 1, 10**7
-                ),
-                gen,
-                ld.string(s.get("world", "drake"), f"{f}.world", ("drake", "batched")),
-                ld.integer(s.get("batch", 64), f"{f}.batch", 1, 4096),
-            )
-        )
-    ppo = _flat(ld, PPOConfig, raw.get("ppo", {}), "ppo")
-    if ppo.objective not in ("kl", "clip"):
-        raise ConfigError(src, "ppo.objective", f"must be kl or clip, got {ppo.objective!r}")
-    init = raw.get("init_checkpoint")
-    pre_raw = ld.mapping(
-        raw.get("pretrain", {}), "pretrain", {x.name for x in fields(PretrainConfig)}
-    )
-    pre_scen = pre_raw.pop("scenarios", [])
-    _scenario_names(ld, src, pre_scen, "pretrain.scenarios")
-    pre = _flat(ld, PretrainConfig, pre_raw, "pretrain")
-    pre = PretrainConfig(**{**asdict(pre), "scenarios": tuple(pre_scen)})
-    if pre.expert not in EXPERTS:
-        raise ConfigError(src, "pretrain.expert", f"must be one of {EXPERTS}, got {pre.expert!r}")
-    for f in ("teacher_margin_m", "teacher_wall_margin_m", "teacher_wall_comfort_m"):
-        if not 0.0 <= getattr(pre, f) <= 1.0:
-            raise ConfigError(src, f"pretrain.{f}", f"must be in [0, 1] m, got {getattr(pre, f)}")
-    for f in ("teacher_turn_change_weight", "teacher_v_change_weight", "teacher_pass_side_weight"):
-        if not 0.0 <= getattr(pre, f) <= 10.0:
-            raise ConfigError(src, f"pretrain.{f}", f"must be in [0, 10] m, got {getattr(pre, f)}")
-    if not 0.0 <= pre.teacher_memory_s <= 60.0:
-        raise ConfigError(src, "pretrain.teacher_memory_s",
-                          f"must be in [0, 60] s, got {pre.teacher_memory_s}")  # fmt: skip
-    reward = _flat(ld, RewardConfig, raw.get("reward", {}), "reward")
-    static_rc = reward.collision_dist_static_m
-    if static_rc is not None and not 0.0 < static_rc <= 1.0:
-        raise ConfigError(src, "reward.collision_dist_static_m",
-                          f"must be in (0, 1] m, got {static_rc}")  # fmt: skip
-    if not 0.0 <= pre.dagger_beta <= 1.0:
-        raise ConfigError(src, "pretrain.dagger_beta", f"must be in [0, 1], got {pre.dagger_beta}")
-    if ppo.critic not in ("sensors", "privileged"):
-        raise ConfigError(src, "ppo.critic", f"must be sensors or privileged, got {ppo.critic!r}")
-    if not 0.0 <= ppo.label_keyframe_weight <= 100.0:
-        raise ConfigError(src, "ppo.label_keyframe_weight",
-                          f"must be in [0, 100], got {ppo.label_keyframe_weight}")  # fmt: skip
-    if not 0.0 < ppo.label_decay <= 1.0:
-        raise ConfigError(src, "ppo.label_decay", f"must be in (0, 1], got {ppo.label_decay}")
-    if not 0.0 <= ppo.advantage_coef <= 10.0:
-        raise ConfigError(src, "ppo.advantage_coef",
-                          f"must be in [0, 10], got {ppo.advantage_coef}")  # fmt: skip
-    if not 0.0 <= ppo.label_near_walker_m <= 20.0:
-        raise ConfigError(src, "ppo.label_near_walker_m",
-                          f"must be in [0, 20] m, got {ppo.label_near_walker_m}")  # fmt: skip
+    stages = tuple(_stage(ld, src, s, f"stages[{i}]") for i, s in enumerate(raw["stages"]))
+    ppo = load_section(ld, PPOConfig, raw.get("ppo", {}), "ppo")
+    pre_raw = raw.get("pretrain", {})
+    pre = load_section(ld, PretrainConfig, pre_raw, "pretrain", skip=frozenset({"scenarios"}),
+                       extra={"scenarios": _scenario_list(ld, src, pre_raw.get("scenarios"),
+                                                          "pretrain.scenarios", [])})  # fmt: skip
+    reward = load_section(ld, RewardConfig, raw.get("reward", {}), "reward")
+    val_raw = raw.get("validation", {})
+    val = load_section(ld, ValidationConfig, val_raw, "validation", skip=frozenset({"scenarios"}),
+                       extra={"scenarios": _scenario_list(ld, src, val_raw.get("scenarios"),
+                                                          "validation.scenarios", ["val-*"],
+                                                          patterns=True)})  # fmt: skip
+    _check_relations(src, ppo, pre)
+    return replace(top, stages=stages, ppo=ppo, reward=reward, pretrain=pre, validation=val,
+                   source=src)  # fmt: skip
+
+
+def _stage(ld: FieldLoader, src: str, s: Any, f: str) -> StageConfig:
+    s = ld.mapping(s, f, {x.name for x in fields(StageConfig)}, {"name", "iterations"})
+    gen = _generated(ld, src, s["generated"], f"{f}.generated") if "generated" in s else None
+    if not s.get("scenarios") and gen is None:
+        raise ConfigError(src, f"{f}.scenarios", "expected a scenario name or a list of them "
+                          "(or a 'generated' block)")  # fmt: skip
+    scen = _scenario_list(ld, src, s.get("scenarios"), f"{f}.scenarios", [])
+    return load_section(ld, StageConfig, s, f, skip=frozenset({"scenarios", "generated"}),
+                        extra={"scenarios": scen, "generated": gen})  # fmt: skip
+
+
+def _check_relations(src: str, ppo: PPOConfig, pre: PretrainConfig) -> None:
+    """What one field needs of another (each field's own range is its ``spec``'s)."""
     if ppo.label_near_walker_m and not ppo.label_every:
         raise ConfigError(src, "ppo.label_near_walker_m", "adds labels to the online ones: set "
                           "ppo.label_every too")  # fmt: skip
-    if not 0.0 <= ppo.aux_walker_coef <= 100.0:
-        raise ConfigError(src, "ppo.aux_walker_coef",
-                          f"must be in [0, 100], got {ppo.aux_walker_coef}")  # fmt: skip
-    if ppo.turn_modes == 1 or not 0 <= ppo.turn_modes <= 8:
-        raise ConfigError(src, "ppo.turn_modes",
-                          f"must be 0 (off) or 2-8, got {ppo.turn_modes}")  # fmt: skip
     if ppo.aux_walker_coef and (ppo.critic != "privileged" or not ppo.label_buffer):
         raise ConfigError(src, "ppo.aux_walker_coef", "its targets are the privileged vectors "
                           "a label buffer keeps: set ppo.critic: privileged and "
                           "ppo.label_buffer")  # fmt: skip
-    if ppo.bc_space not in BC_SPACES:
-        raise ConfigError(src, "ppo.bc_space", f"must be one of {BC_SPACES}, got {ppo.bc_space!r}")
     if ppo.label_every and pre.expert != "teacher":
         raise ConfigError(src, "ppo.label_every", "online labels come from the teacher: set "
                           "pretrain.expert: teacher")  # fmt: skip
-    val_raw = ld.mapping(raw.get("validation", {}), "validation",
-                         {x.name for x in fields(ValidationConfig)})  # fmt: skip
-    val_scen = val_raw.pop("scenarios", ["val-*"])
-    if isinstance(val_scen, str):
-        val_scen = [val_scen]
-    try:
-        val_scen = expand_scenarios(list(val_scen))
-    except ScenarioError as exc:
-        raise ConfigError(src, "validation.scenarios", exc.reason) from None
-    _scenario_names(ld, src, val_scen, "validation.scenarios")
-    val = ValidationConfig(**{**asdict(_flat(ld, ValidationConfig, val_raw, "validation")),
-                              "scenarios": tuple(val_scen)})  # fmt: skip
-    if not 0.0 <= val.average < 1.0:
-        raise ConfigError(src, "validation.average", f"must be in [0, 1), got {val.average}")
     if pre.dagger_rounds and not pre.steps:
         raise ConfigError(src, "pretrain.dagger_rounds", "needs pretrain.steps > 0 (DAgger "
                           "starts from a cloned policy)")  # fmt: skip
-    return TrainConfig(
-        method=method,
-        stages=tuple(stages),
-        seed=ld.integer(raw.get("seed", 0), "seed", 0, 2**31 - 1),
-        workers=ld.integer(raw.get("workers", 2), "workers", 0, 1024),
-        backend=ld.string(raw.get("backend", "local"), "backend", ("local", "serial", "ray")),
-        checkpoint_every=ld.integer(raw.get("checkpoint_every", 5), "checkpoint_every", 1, 10**6),
-        ppo=ppo,
-        reward=reward,
-        init_checkpoint=None if init is None else ld.string(init, "init_checkpoint"),
-        pretrain=pre,
-        validation=val,
-        source=src,
-    )
 
 
 def _generated(ld: FieldLoader, src: str, v: Any, f: str) -> GeneratedScenes:
-    from crowdsteer.world.procgen import PRESETS, VALIDATION_SEED
-
-    g = _flat(ld, GeneratedScenes, v, f)
-    if g.preset not in PRESETS:
-        raise ConfigError(src, f"{f}.preset", f"must be one of {sorted(PRESETS)}, got {g.preset!r}")
-    if g.mix_preset and g.mix_preset not in PRESETS:
-        raise ConfigError(src, f"{f}.mix_preset",
-                          f"must be one of {sorted(PRESETS)}, got {g.mix_preset!r}")  # fmt: skip
-    if not 0.0 <= g.mix_share <= 1.0 or (g.mix_share > 0.0 and not g.mix_preset):
+    g = load_section(ld, GeneratedScenes, v, f)
+    if g.mix_share > 0.0 and not g.mix_preset:
         raise ConfigError(src, f"{f}.mix_share", "must be in [0, 1], with a mix_preset when > 0")
     if g.seed + g.count > VALIDATION_SEED:
         raise ConfigError(src, f"{f}.seed", f"training seeds must stay below {VALIDATION_SEED} "
@@ -363,38 +265,4 @@ def _generated(ld: FieldLoader, src: str, v: Any, f: str) -> GeneratedScenes:
 
 def config_from_dict(d: dict) -> TrainConfig:
     """Rebuild a config stored in a checkpoint (plain data) without re-reading any file."""
-    return TrainConfig(
-        method=d["method"],
-        stages=tuple(
-            StageConfig(
-                s["name"],
-                tuple(s["scenarios"]),
-                s["iterations"],
-                s["steps_per_iteration"],
-                GeneratedScenes(**s["generated"]) if s.get("generated") else None,
-                s.get("world", "drake"),
-                s.get("batch", 64),
-            )
-            for s in d["stages"]
-        ),
-        seed=d["seed"],
-        workers=d["workers"],
-        backend=d["backend"],
-        checkpoint_every=d["checkpoint_every"],
-        ppo=PPOConfig(**d["ppo"]),
-        reward=RewardConfig(**d["reward"]),
-        init_checkpoint=d.get("init_checkpoint"),
-        pretrain=PretrainConfig(
-            **{
-                **d.get("pretrain", {}),
-                "scenarios": tuple(d.get("pretrain", {}).get("scenarios", ())),
-            }
-        ),
-        validation=ValidationConfig(
-            **{
-                **d.get("validation", {}),
-                "scenarios": tuple(d.get("validation", {}).get("scenarios", ("val-*",))),
-            }
-        ),
-        source=d.get("source", ""),
-    )
+    return from_plain(TrainConfig, d)

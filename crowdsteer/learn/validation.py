@@ -1,18 +1,18 @@
 """Model selection during training: the validation suite (``validation`` block of the config)
-run on the current weights or their moving average, and the ``best.pt`` it keeps.
+and the rule for ``best.pt``.
 
-``ValidationMixin`` is a part of :class:`crowdsteer.learn.train.Trainer` (it uses the trainer's
-counters, checkpoints and ``payload``); it lives here so that the trainer's file holds the PPO
-loop alone.
+``Validator`` decides when a validation is due and evaluates one snapshot of the weights in the
+Drake Diagram; the trainer writes the snapshot and ``best.pt`` (``Trainer.validate``).
 """
 
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 
-from crowdsteer.learn.checkpoint import copy_atomic, save_checkpoint
+from crowdsteer.learn.train_config import ValidationConfig
 
 
 def best_validation(rows: list[dict], row: dict) -> float:
@@ -27,72 +27,61 @@ def best_validation(rows: list[dict], row: dict) -> float:
     return max((r["success"] for r in rows if kind(r) == kind(row)), default=-1.0)
 
 
-class ValidationMixin:
-    """The trainer's validation runs and ``best.pt``."""
+class Validator:
+    """The run's validation suite: when it is due and what one run of it measured."""
 
-    def _validation_due(self) -> bool:
-        every = self.cfg.validation.every
-        return bool(every) and self.counters["iteration"] % every == 0
+    def __init__(self, cfg: ValidationConfig, out: Path, workers: int, quiet: bool = False):
+        self.cfg, self.out, self.workers, self.quiet = cfg, Path(out), max(1, workers), quiet
 
-    def _validation_pending(self) -> bool:
+    def due(self, iteration: int) -> bool:
+        return bool(self.cfg.every) and iteration % self.cfg.every == 0
+
+    def pending(self, iteration: int, rows: list[dict]) -> bool:
         """A resumed run whose last iteration was due a validation that never finished."""
-        it = self.counters["iteration"]
         return (
-            it > 0 and self._validation_due() and all(r["iteration"] != it for r in self.validation)
+            iteration > 0 and self.due(iteration) and all(r["iteration"] != iteration for r in rows)
         )
 
-    def validate(self, writer=None) -> dict:
-        """Evaluate the current weights on the validation scenes; keeps ``best.pt``."""
+    def evaluate(self, snapshot: Path, iteration: int, env_steps: int) -> dict:
+        """The validation row of the policy checkpoint ``snapshot``: mean success over the
+        scenes and per scene category, episodes per scene, seconds taken."""
         from crowdsteer.evaluation.evaluate import evaluate, scene_category
 
-        v, it = self.cfg.validation, self.counters["iteration"]
-        self._check_source("validation's workers")
-        self.save()
-        snap = self.ckpt_dir / f"val-{it:06d}.pt"
-        if self.average is None:
-            copy_atomic(self.latest, snap)
-        else:
-            save_checkpoint(snap, self._validated_payload())
+        v = self.cfg
         t0 = time.perf_counter()
         summary = evaluate(
-            [f"policy:{snap}"], list(v.scenarios), v.episodes, v.seed,
-            self.out / "validation" / f"it{it:06d}", workers=max(1, self.cfg.workers),
+            [f"policy:{snapshot}"], list(v.scenarios), v.episodes, v.seed,
+            self.out / "validation" / f"it{iteration:06d}", workers=self.workers,
             replays=False, progress=False,
         )  # fmt: skip
-        per = {s: summary[f"policy:{snap}"][s]["success_rate"]["mean"] for s in v.scenarios}
+        per = {s: summary[f"policy:{snapshot}"][s]["success_rate"]["mean"] for s in v.scenarios}
         cats: dict[str, list[float]] = {}
         for s, x in per.items():
             cats.setdefault(scene_category(s), []).append(x)
-        row = {
-            "iteration": it,
-            "env_steps": self.counters["env_steps"],
+        return {
+            "iteration": iteration,
+            "env_steps": env_steps,
             "episodes": v.episodes,
             "success": float(np.mean(list(per.values()))),
             **{f"success/{c}": float(np.mean(xs)) for c, xs in sorted(cats.items())},
             "seconds": time.perf_counter() - t0,
         }
-        self.validation.append(row)
-        best = best_validation(self.validation[:-1], row)
-        if row["success"] > best:  # the snapshot's weights, with its own validation row
-            self.counters["best_validation_iteration"] = it
-            save_checkpoint(self.ckpt_dir / "best.pt", self._validated_payload())
-        snap.unlink(missing_ok=True)
-        self.save()
+
+    def log(self, row: dict, writer=None) -> None:
         if writer is not None:
             for key, value in row.items():
                 if key.startswith("success"):
-                    writer.add_scalar(f"validation/{key}", value, it)
+                    writer.add_scalar(f"validation/{key}", value, row["iteration"])
             writer.flush()
         if not self.quiet:
-            print(f"validation at iteration {it}: {row}")
-        return row
+            print(f"validation at iteration {row['iteration']}: {row}")
 
-    def _validated_payload(self) -> dict:
-        """The checkpoint of what validation evaluates: the current weights, or their average
-        (``validation.average``) as ``model``, with the current ones kept as ``model_current``."""
-        data = self.payload()
-        if self.average is not None:
-            decay = self.cfg.validation.average
-            data = {**data, "model": self.average, "model_current": data["model"],
-                    "weights": f"moving average, decay {decay} per iteration"}  # fmt: skip
-        return data
+
+def validated_payload(payload: dict, average: dict | None, decay: float) -> dict:
+    """The checkpoint of what validation evaluates: ``payload``'s weights, or their moving
+    ``average`` (``validation.average`` = ``decay``) as ``model`` with the current ones kept as
+    ``model_current``."""
+    if average is None:
+        return payload
+    return {**payload, "model": average, "model_current": payload["model"],
+            "weights": f"moving average, decay {decay} per iteration"}  # fmt: skip

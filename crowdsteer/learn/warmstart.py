@@ -1,40 +1,54 @@
 """The warm start of a training run: cloning an expert (DWA or the teacher) and optional DAgger
 rounds before PPO, and the teacher's settings as a config's ``pretrain`` block sets them.
 
-``PretrainMixin`` is a part of :class:`crowdsteer.learn.train.Trainer` (it uses the trainer's
-model, counters, pool settings and checkpoints); it lives here so that the trainer's file holds
-the PPO loop alone.
+``WarmStart.run`` trains the policy it is given and records its rounds in the run's
+:class:`~crowdsteer.learn.run_state.RunState`; the trainer passes its own ``save`` so that every
+round is checkpointed.
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
+from pathlib import Path
 
 import torch
 
-from crowdsteer.learn.checkpoint import copy_atomic, load_tensors, save_checkpoint
+from crowdsteer.learn.checkpoint import load_tensors, save_checkpoint
 from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.rollout import WorkerTask
+from crowdsteer.learn.run_state import RunState
 from crowdsteer.learn.samples import merge_results
 from crowdsteer.learn.train_config import TrainConfig
 from crowdsteer.learn.workers import make_pool
 
 
-class PretrainMixin:
-    """The trainer's warm start (``pretrain`` block of the config)."""
+class WarmStart:
+    """The trainer's warm start (``pretrain`` block of the config); the cloning aggregate is
+    kept in ``demos_path`` between rounds."""
 
-    def _pretrain(self, spec, writer) -> None:
-        """Behaviour cloning of DWA, then optional DAgger rounds (see learn/imitation.py).
+    def __init__(self, cfg: TrainConfig, demos_path: Path, privileged: bool, quiet: bool = False):
+        self.cfg, self.demos_path, self.privileged = cfg, Path(demos_path), privileged
+        self.quiet = quiet
 
-        The aggregate and the weights are checkpointed after the cloning and after every round,
-        so a killed run resumes at the next round (``counters["dagger_round"]``)."""
+    def run(
+        self,
+        model: torch.nn.Module,
+        state: RunState,
+        scenarios: list[str],
+        spec,
+        save: Callable[[], None],
+        writer,
+    ) -> tuple[dict, torch.Tensor] | None:
+        """Behaviour cloning of DWA, then optional DAgger rounds (see learn/imitation.py), on
+        ``scenarios`` (the config's ``pretrain.scenarios`` or the first stage's); returns the
+        demonstrations when PPO keeps using them (``ppo.bc_coef`` > 0).
+
+        The aggregate and the weights are checkpointed (``save``) after the cloning and after
+        every round, so a killed run resumes at the next round (``counters.dagger_round``)."""
         from crowdsteer.learn.imitation import behaviour_cloning
 
-        cfg, pre = self.cfg, self.cfg.pretrain
-        scenarios = pre.scenarios or [
-            *cfg.stages[0].scenarios,
-            *self._generated_scenes(0, cfg.stages[0]),
-        ]
+        cfg, pre, c = self.cfg, self.cfg.pretrain, state.counters
         # The teacher passes walkers closer than r_c's 0.3 m (contact is the test's collision):
         # its episodes run on to the monitor's outcome so its samples cover the whole pass.
         env_cfgs = [
@@ -44,11 +58,11 @@ class PretrainMixin:
         ]  # fmt: skip
         teacher = teacher_config(cfg)
         t0 = time.perf_counter()
-        info = dict(self.pretrain_info)
+        info = dict(state.pretrain_info)
         pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
         try:
             nw = max(1, pool.num_workers)
-            rnd = self.counters.get("dagger_round", -1)  # -1: the first cloning is still to do
+            rnd = c.dagger_round  # -1: the first cloning is still to do
             data = None if rnd < 0 else load_tensors(self.demos_path)
             while rnd < pre.dagger_rounds:
                 steps = pre.steps if rnd < 0 else pre.dagger_steps
@@ -60,8 +74,8 @@ class PretrainMixin:
                                teacher=teacher)
                     for w in range(nw)
                 ]  # fmt: skip
-                state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}
-                results = pool.run(state, tasks)
+                weights = {k: v.detach().clone() for k, v in model.state_dict().items()}
+                results = pool.run(weights, tasks)
                 batch = merge_results(results)
                 if data is None:
                     data = {"obs": batch.obs, "actions": batch.actions}
@@ -72,7 +86,7 @@ class PretrainMixin:
                     }
                 epochs = pre.epochs if rnd < 0 else pre.dagger_epochs
                 losses = behaviour_cloning(
-                    self.model, data["obs"], data["actions"], epochs, pre.lr, pre.minibatch,
+                    model, data["obs"], data["actions"], epochs, pre.lr, pre.minibatch,
                     cfg.seed + rnd + 1, cfg.ppo.bc_space,
                 )  # fmt: skip
                 episodes = [e for r in results for e in r["episodes"]]
@@ -91,24 +105,22 @@ class PretrainMixin:
                 info["seconds"] = info.get("seconds", 0.0) + time.perf_counter() - t0
                 t0 = time.perf_counter()
                 rnd += 1
-                self.counters["dagger_round"] = rnd
-                self.counters["pretrain_samples"] = int(data["actions"].shape[0])
-                self.pretrain_info = info
+                c.dagger_round = rnd
+                c.pretrain_samples = int(data["actions"].shape[0])
+                state.pretrain_info = info
                 save_checkpoint(self.demos_path, data)
-                self.save()
+                save()
                 if not self.quiet:
                     print(f"pretrain {name}: {info[name]}")
         finally:
             pool.close()
         with torch.no_grad():
-            self.model.log_std.fill_(pre.log_std)
+            model.log_std.fill_(pre.log_std)
+        c.pretrained = True
         if cfg.ppo.bc_coef > 0:  # the demonstrations stay in use during PPO; kept for --resume
-            self.demos = (data["obs"], data["actions"])
-        else:
-            self.demos_path.unlink(missing_ok=True)
-        self.counters["pretrained"] = 1
-        self.save()
-        copy_atomic(self.latest, self.ckpt_dir / "pretrained.pt")
+            return data["obs"], data["actions"]
+        self.demos_path.unlink(missing_ok=True)
+        return None
 
 
 def teacher_config(cfg: TrainConfig):
@@ -119,7 +131,6 @@ def teacher_config(cfg: TrainConfig):
     return TeacherConfig(
         ped_margin_m=pre.teacher_margin_m, wall_margin_m=pre.teacher_wall_margin_m,
         sensed_only=pre.teacher_sensed_only, constant_velocity=pre.teacher_constant_velocity,
-        turn_change_weight=pre.teacher_turn_change_weight, memory_s=pre.teacher_memory_s,
-        depth_view=pre.teacher_depth_view, pass_side_weight=pre.teacher_pass_side_weight,
-        wall_comfort_m=pre.teacher_wall_comfort_m, v_change_weight=pre.teacher_v_change_weight,
+        turn_change_weight=pre.teacher_turn_change_weight,
+        pass_side_weight=pre.teacher_pass_side_weight, v_change_weight=pre.teacher_v_change_weight,
     )  # fmt: skip

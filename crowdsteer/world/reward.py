@@ -22,6 +22,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from crowdsteer.world.config_fields import spec
+
 
 @dataclass(frozen=True)
 class RewardConfig:
@@ -32,7 +34,8 @@ class RewardConfig:
     progress_gain: float = 2.5
     r_collision: float = -20.0
     collision_dist_m: float = 0.3
-    collision_dist_static_m: float | None = None  # walls and boxes; None: collision_dist_m
+    # walls and boxes; None: collision_dist_m
+    collision_dist_static_m: float | None = spec(None, 0.0, 1.0, lo_open=True, unit="m")
     osc_gain: float = 0.1
     osc_threshold_rad_s: float = 0.3
     safedist_gain: float = 0.1

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import difflib
 import math
-from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
 from crowdsteer.errors import read_yaml
 from crowdsteer.paths import data_dir, scenarios_dir, sdf_dir
+from crowdsteer.world.config_fields import load_section
 from crowdsteer.world.robots import PROFILES
 from crowdsteer.world.scenario_types import (
     DepthSpec,
@@ -204,20 +204,9 @@ class FieldLoader:
         return p
 
     def simple(self, cls, v: Any, f: str):
-        """A flat dataclass of numbers/bools/ints with defaults."""
-        names = {x.name: x for x in fields(cls)}
-        v = self.mapping(v, f, set(names))
-        kw = {}
-        for k, val in v.items():
-            default = getattr(cls(), k) if _has_all_defaults(cls) else None
-            kind = type(default)
-            if kind is bool:
-                kw[k] = self.boolean(val, f"{f}.{k}")
-            elif kind is int:
-                kw[k] = self.integer(val, f"{f}.{k}", 1, 100_000)
-            else:
-                kw[k] = self.number(val, f"{f}.{k}", 0.0)
-        return cls(**kw)
+        """A flat dataclass of numbers (>= 0 unless its fields declare bounds), bools and
+        integers (1-100,000) with defaults."""
+        return load_section(self, cls, v, f, int_bounds=(1, 100_000), float_bounds=(0.0, None))
 
     # -- sections ---------------------------------------------------------------------------
     def pose(self, v: Any, f: str) -> Pose2:
@@ -368,14 +357,6 @@ class FieldLoader:
             recorded_crowd=None if rec is None else self.recorded(rec, "recorded_crowd"),
         )
         return scenario
-
-
-def _has_all_defaults(cls) -> bool:
-    try:
-        cls()
-        return True
-    except TypeError:
-        return False
 
 
 def _package_path(folder: str) -> Path:
