@@ -65,13 +65,14 @@ def test_rows_without_a_privileged_vector_are_left_out():
 
 def _cfg(aux: float, critic: str = "privileged"):
     from crowdsteer.learn.ppo import PPOConfig
-    from crowdsteer.learn.train_config import StageConfig, TrainConfig
+    from crowdsteer.learn.train_config import NetworkConfig, StageConfig, TrainConfig
 
     return TrainConfig(
         method="lidar", stages=(StageConfig("a", ("narrow-ped",), 4, 64),),
         backend="serial", workers=0, checkpoint_every=1, seed=5,
-        ppo=PPOConfig(epochs=1, minibatch=32, critic=critic, label_every=2, label_buffer=500,
-                      label_coef=1.0, aux_walker_coef=aux),
+        network=NetworkConfig(critic=critic),
+        ppo=PPOConfig(epochs=1, minibatch=32, label_every=2, label_buffer=500, label_coef=1.0,
+                      aux_walker_coef=aux),
     )  # fmt: skip
 
 
@@ -108,7 +109,7 @@ def test_the_head_needs_the_privileged_vectors_of_a_label_buffer(tmp_path):
     for ppo, match in [
         ("{aux_walker_coef: -1}", r"ppo\.aux_walker_coef.*\[0, 100\]"),
         ("{aux_walker_coef: 1, label_buffer: 100}", r"ppo\.aux_walker_coef.*critic"),
-        ("{aux_walker_coef: 1, critic: privileged}", r"ppo\.aux_walker_coef.*buffer"),
+        ("{aux_walker_coef: 1}\nnetwork: {critic: privileged}", r"ppo\.aux_walker_coef.*buffer"),
     ]:
         cfg.write_text(f"method: lidar\nppo: {ppo}\n" + stages)
         with pytest.raises(ConfigError, match=match):

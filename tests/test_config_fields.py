@@ -91,3 +91,13 @@ def test_source_is_not_a_config_field(tmp_path):
                    "iterations: 1}]\n")  # fmt: skip
     with pytest.raises(ConfigError, match="bad.yaml: source: set by the loader"):
         load_train_config(bad)
+
+
+def test_a_config_stored_before_the_network_section_reads_its_critic_there():
+    from crowdsteer.learn.train_config import NetworkConfig
+
+    cfg = load_train_config(CONFIG_DIR / "crowdsteer-cpu-campaign.yaml")
+    old = cfg.to_dict()
+    old["ppo"].update(old.pop("network"))  # as checkpoints stored it before 2026-12-20
+    assert config_from_dict(old).network == NetworkConfig(critic="privileged", turn_modes=2)
+    assert config_from_dict(old) == cfg

@@ -58,13 +58,13 @@ def test_training_with_a_privileged_critic_resumes_and_deploys(tmp_path):
     from crowdsteer.cli import main
     from crowdsteer.learn.checkpoint import load_policy
     from crowdsteer.learn.ppo import PPOConfig
-    from crowdsteer.learn.train_config import StageConfig, TrainConfig
+    from crowdsteer.learn.train_config import NetworkConfig, StageConfig, TrainConfig
 
     def cfg():
         return TrainConfig(
             method="lidar", stages=(StageConfig("a", ("narrow-ped",), 3, 64),),
             backend="serial", workers=0, checkpoint_every=1, seed=2,
-            ppo=PPOConfig(epochs=1, minibatch=32, critic="privileged"),
+            network=NetworkConfig(critic="privileged"), ppo=PPOConfig(epochs=1, minibatch=32),
         )  # fmt: skip
 
     straight = straight_and_resumed(cfg, tmp_path, stop_after=2)
@@ -82,14 +82,20 @@ def test_resuming_with_another_critic_keeps_the_actor_and_fits_the_new_critic_fi
     resume keeps every actor weight, starts a fresh critic and gives it critic-only iterations."""
     from crowdsteer.learn.ppo import PPOConfig
     from crowdsteer.learn.train import Trainer
-    from crowdsteer.learn.train_config import PretrainConfig, StageConfig, TrainConfig
+    from crowdsteer.learn.train_config import (
+        NetworkConfig,
+        PretrainConfig,
+        StageConfig,
+        TrainConfig,
+    )
 
     def cfg(critic: str):
         return TrainConfig(
             method="lidar", stages=(StageConfig("a", ("narrow-ped",), 4, 64),),
             backend="serial", workers=0, checkpoint_every=1, seed=3,
             pretrain=PretrainConfig(value_iterations=1),
-            ppo=PPOConfig(epochs=1, minibatch=32, critic=critic, label_every=2, label_buffer=500),
+            network=NetworkConfig(critic=critic),
+            ppo=PPOConfig(epochs=1, minibatch=32, label_every=2, label_buffer=500),
         )  # fmt: skip
 
     Trainer(cfg("sensors"), tmp_path, quiet=True).run(stop_after=2)  # the buffer holds labels
@@ -99,7 +105,7 @@ def test_resuming_with_another_critic_keeps_the_actor_and_fits_the_new_critic_fi
     assert resumed.model.privileged_dim == PRIVILEGED_DIM and len(resumed.labels) > 0
     assert resumed.counters.critic_only_until == 3
     assert resumed.config_changes == [
-        {"iteration": 2, "changes": {"ppo.critic": ["sensors", "privileged"]}}
+        {"iteration": 2, "changes": {"network.critic": ["sensors", "privileged"]}}
     ]
     actor_keys = [k for k in before if not k.startswith(("critic.", "value_head."))]
     for k in actor_keys:

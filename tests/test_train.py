@@ -127,15 +127,16 @@ def test_config_errors_name_file_field_reason(tmp_path):
          r"bad.yaml: pretrain.teacher_sensed_only: expected"),
         ("ppo: {label_decay: 1.5}", r"bad.yaml: ppo.label_decay: must be in \(0, 1\]"),
         ("ppo: {label_decay_from: -5}", r"bad.yaml: ppo.label_decay_from: must be between 0 and"),
-        ("ppo: {turn_modes: 1}", r"bad.yaml: ppo.turn_modes: must be 0 \(off\) or 2-8"),
+        ("network: {turn_modes: 1}", r"bad.yaml: network.turn_modes: must be 0 \(off\) or 2-8"),
+        ("ppo: {critic: privileged}", r"bad.yaml: ppo.critic: unknown field"),  # in network
         ("pretrain: {dagger_rounds: 2}", "pretrain.dagger_rounds: needs pretrain.steps > 0"),
     ]  # fmt: skip
     for section, match in cases:
         bad.write_text(f"method: lidar\n{section}\n" + stage)
         with pytest.raises(ConfigError, match=match):
             load_train_config(bad)
-    bad.write_text("method: lidar\nppo: {turn_modes: 0}\n" + stage)  # 0: off, as documented
-    assert load_train_config(bad).ppo.turn_modes == 0
+    bad.write_text("method: lidar\nnetwork: {turn_modes: 0}\n" + stage)  # 0: off, as documented
+    assert load_train_config(bad).network.turn_modes == 0
     assert main(["train", "--config", str(tmp_path / "missing.yaml"), "--out", str(tmp_path)]) == 2
 
 

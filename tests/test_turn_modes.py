@@ -101,14 +101,19 @@ def test_grown_optimizer_state_keeps_the_old_moments():
 
 def _cfg(turn_modes: int):
     from crowdsteer.learn.ppo import PPOConfig
-    from crowdsteer.learn.train_config import StageConfig, TrainConfig, ValidationConfig
+    from crowdsteer.learn.train_config import (
+        NetworkConfig,
+        StageConfig,
+        TrainConfig,
+        ValidationConfig,
+    )
 
     return TrainConfig(
         method="lidar", stages=(StageConfig("a", ("narrow-ped",), 4, 64),),
         backend="serial", workers=0, checkpoint_every=1, seed=5,
         validation=ValidationConfig(average=0.9),
-        ppo=PPOConfig(epochs=1, minibatch=32, critic="privileged", label_every=2,
-                      label_buffer=500, label_coef=1.0, turn_modes=turn_modes),
+        network=NetworkConfig(critic="privileged", turn_modes=turn_modes),
+        ppo=PPOConfig(epochs=1, minibatch=32, label_every=2, label_buffer=500, label_coef=1.0),
     )  # fmt: skip
 
 

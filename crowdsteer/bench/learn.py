@@ -58,6 +58,7 @@ def bench_train(
     from crowdsteer.learn.train import Trainer
     from crowdsteer.learn.train_config import (
         ConfigError,
+        NetworkConfig,
         PPOConfig,
         StageConfig,
         TrainConfig,
@@ -66,13 +67,14 @@ def bench_train(
 
     scen = scenario or BENCH_SCENARIO.get(method, "train-obstacles")
     try:  # the method's own recipe sets the update's cost (epochs, minibatch)
-        ppo = load_train_config(config or BENCH_CONFIG.get(method, method)).ppo
+        recipe = load_train_config(config or BENCH_CONFIG.get(method, method))
+        ppo, net = recipe.ppo, recipe.network
     except ConfigError:
         if config is not None:
             raise
-        ppo = PPOConfig()
+        ppo, net = PPOConfig(), NetworkConfig()
     if critic is not None:
-        ppo = replace(ppo, critic=critic)
+        net = replace(net, critic=critic)
     cfg = TrainConfig(
         method=method,
         stages=(
@@ -81,6 +83,7 @@ def bench_train(
         workers=workers,
         backend=backend,
         checkpoint_every=10**6,
+        network=net,
         ppo=ppo,
     )
     with tempfile.TemporaryDirectory() as tmp:
@@ -112,7 +115,7 @@ def bench_train(
             "objective": ppo.objective,
             "epochs": ppo.epochs,
             "minibatch": ppo.minibatch,
-            "critic": ppo.critic,
+            "critic": net.critic,
         },
         "iterations_measured": len(rows),
         "rollout_steps_per_s": med("rollout_steps_per_s"),

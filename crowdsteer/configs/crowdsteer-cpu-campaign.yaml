@@ -35,6 +35,7 @@ pretrain:
   teacher_v_change_weight: 0.2
   log_std: -1.6
   value_iterations: 3
+network: {critic: privileged, turn_modes: 2}
 ppo:
   objective: kl
   epochs: 4
@@ -51,8 +52,6 @@ ppo:
   bc_space: presquash
   advantage_coef: 1.0
   aux_walker_coef: 0.5
-  turn_modes: 2
-  critic: privileged
 reward:
   collision_dist_m: 0.24
   collision_dist_static_m: 0.2

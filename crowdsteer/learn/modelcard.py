@@ -172,7 +172,7 @@ def package(
             else "none (pure PPO, the paper's path)"
         ),
         f"- Reward: r_osc {'on' if cfg['reward'].get('use_osc', True) else 'OFF (ablation)'}",
-        f"- Critic: {cfg.get('ppo', {}).get('critic', 'sensors')} (at the end of the run)",
+        f"- Critic: {_critic(cfg)} (at the end of the run)",
         f"- Weights: {data.get('weights', 'the policy at that iteration')}",
         ("- Stages: " if c["iteration"] else "- Stages (configured, none run; warm start only): ")
         + ", ".join(_stage_text(s) for s in cfg["stages"]),
@@ -244,3 +244,8 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
+
+
+def _critic(cfg: dict) -> str:
+    """The stored config's critic (``network.critic``; ``ppo.critic`` before 2026-12-20)."""
+    return cfg.get("network", cfg.get("ppo", {})).get("critic", "sensors")

@@ -80,17 +80,6 @@ class PPOConfig:
     # presence; walker_state_loss), weighted by this. The actor's own observation is unchanged:
     # the head only shapes what its sensor branches extract, and is not part of the policy.
     aux_walker_coef: float = spec(0.0, 0.0, 100.0)
-    # >= 2: the actor's w comes from this many candidate turn rates with a logit each, fitted
-    # by multiple-choice imitation (turn_mode_terms: the candidate nearest a label takes it and
-    # the logits learn which one wins), so labels that turn left and right in like states are
-    # not averaged. Weights without the candidates start them from their mean head's w. 0: off.
-    turn_modes: int = spec(
-        0, 0, 8, check=lambda n: "must be 0 (off) or 2-8, got 1" if n == 1 else None
-    )
-    # "sensors" (the paper: the critic has the actor's architecture on the same observation) or
-    # "privileged" (asymmetric actor-critic: an MLP critic on the simulator's state of the goal,
-    # the nearby walkers and robots and a pooled scan, crowdsteer/learn/privileged.py).
-    critic: str = spec("sensors", choices=("sensors", "privileged"))
 
 
 def label_weight(cfg: PPOConfig, iteration: int) -> float:

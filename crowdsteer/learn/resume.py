@@ -68,7 +68,7 @@ def resume_run(
     if switch:  # like after cloning: critic-only iterations before the actor moves again
         c.critic_only_until = c.iteration + cfg.pretrain.value_iterations
         if not quiet:
-            print(f"{path.name}: critic changed to {cfg.ppo.critic!r}; actor kept, "
+            print(f"{path.name}: critic changed to {cfg.network.critic!r}; actor kept, "
                   f"critic and optimizer start fresh")  # fmt: skip
     # A new critic changes the weights' keys: the average starts again from the next update.
     if not cfg.validation.average or switch:

@@ -69,14 +69,14 @@ class Trainer:
         torch.manual_seed(cfg.seed)
         first = first_scenario(cfg)
         ls, ds, lim = first.sensors.lidar, first.sensors.depth, first.limits
-        self.privileged = cfg.ppo.critic == "privileged"
+        self.privileged = cfg.network.critic == "privileged"
         self.net_info = {
             "num_beams": ls.num_beams,
             "depth_shape": [ds.height, ds.width],
             "v_max": lim.v_max,
             "w_max": lim.w_max,
             "privileged_dim": PRIVILEGED_DIM if self.privileged else 0,
-            "turn_modes": cfg.ppo.turn_modes,
+            "turn_modes": cfg.network.turn_modes,
         }
         self.model = make_network(
             cfg.method,
@@ -85,7 +85,7 @@ class Trainer:
             v_max=lim.v_max,
             w_max=lim.w_max,
             privileged_dim=self.net_info["privileged_dim"],
-            turn_modes=cfg.ppo.turn_modes,
+            turn_modes=cfg.network.turn_modes,
         )
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=cfg.ppo.lr)
         # not part of the policy: its parameters are the optimizer's second group

@@ -123,6 +123,23 @@ class PretrainConfig:
 
 
 @dataclass(frozen=True)
+class NetworkConfig:
+    """What the trained network is beyond its method's sensor branches (``networks.py``)."""
+
+    # "sensors" (the paper: the critic has the actor's architecture on the same observation) or
+    # "privileged" (asymmetric actor-critic: an MLP critic on the simulator's state of the goal,
+    # the nearby walkers and robots and a pooled scan, crowdsteer/learn/privileged.py).
+    critic: str = spec("sensors", choices=("sensors", "privileged"))
+    # >= 2: the actor's w comes from this many candidate turn rates with a logit each, fitted
+    # by multiple-choice imitation (turn_mode_terms: the candidate nearest a label takes it and
+    # the logits learn which one wins), so labels that turn left and right in like states are
+    # not averaged. Weights without the candidates start them from their mean head's w. 0: off.
+    turn_modes: int = spec(
+        0, 0, 8, check=lambda n: "must be 0 (off) or 2-8, got 1" if n == 1 else None
+    )
+
+
+@dataclass(frozen=True)
 class TrainConfig:
     method: str = spec("", choices=METHODS)
     stages: tuple[StageConfig, ...] = ()
@@ -130,6 +147,7 @@ class TrainConfig:
     workers: int = spec(2, 0, 1024)
     backend: str = spec("local", choices=("local", "serial", "ray"))
     checkpoint_every: int = spec(5, 1, 10**6)
+    network: NetworkConfig = field(default_factory=NetworkConfig)
     ppo: PPOConfig = field(default_factory=PPOConfig)
     reward: RewardConfig = field(default_factory=RewardConfig)
     init_checkpoint: str | None = None  # start the first stage from these weights
@@ -200,7 +218,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     raw.update(overrides or {})
     ld = FieldLoader(src, path.parent)
     ld.err = lambda f, reason: ConfigError(src, f, reason)  # type: ignore[method-assign]
-    sections = {"stages", "ppo", "reward", "pretrain", "validation", "source"}
+    sections = {"stages", "network", "ppo", "reward", "pretrain", "validation", "source"}
     top = load_section(ld, TrainConfig, raw, "", skip=frozenset(sections),
                        required=frozenset({"method", "stages"}),
                        extra={"stages": ()})  # fmt: skip
@@ -209,6 +227,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     if not isinstance(raw["stages"], list) or not raw["stages"]:
         raise ConfigError(src, "stages", "expected a non-empty list of stages")
     stages = tuple(_stage(ld, src, s, f"stages[{i}]") for i, s in enumerate(raw["stages"]))
+    net = load_section(ld, NetworkConfig, raw.get("network", {}), "network")
     ppo = load_section(ld, PPOConfig, raw.get("ppo", {}), "ppo")
     pre_raw = raw.get("pretrain", {})
     pre = load_section(ld, PretrainConfig, pre_raw, "pretrain", skip=frozenset({"scenarios"}),
@@ -220,9 +239,9 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
                        extra={"scenarios": _scenario_list(ld, src, val_raw.get("scenarios"),
                                                           "validation.scenarios", ["val-*"],
                                                           patterns=True)})  # fmt: skip
-    _check_relations(src, ppo, pre)
-    return replace(top, stages=stages, ppo=ppo, reward=reward, pretrain=pre, validation=val,
-                   source=src)  # fmt: skip
+    _check_relations(src, net, ppo, pre)
+    return replace(top, stages=stages, network=net, ppo=ppo, reward=reward, pretrain=pre,
+                   validation=val, source=src)  # fmt: skip
 
 
 def _stage(ld: FieldLoader, src: str, s: Any, f: str) -> StageConfig:
@@ -236,14 +255,14 @@ def _stage(ld: FieldLoader, src: str, s: Any, f: str) -> StageConfig:
                         extra={"scenarios": scen, "generated": gen})  # fmt: skip
 
 
-def _check_relations(src: str, ppo: PPOConfig, pre: PretrainConfig) -> None:
+def _check_relations(src: str, net: NetworkConfig, ppo: PPOConfig, pre: PretrainConfig) -> None:
     """What one field needs of another (each field's own range is its ``spec``'s)."""
     if ppo.label_near_walker_m and not ppo.label_every:
         raise ConfigError(src, "ppo.label_near_walker_m", "adds labels to the online ones: set "
                           "ppo.label_every too")  # fmt: skip
-    if ppo.aux_walker_coef and (ppo.critic != "privileged" or not ppo.label_buffer):
+    if ppo.aux_walker_coef and (net.critic != "privileged" or not ppo.label_buffer):
         raise ConfigError(src, "ppo.aux_walker_coef", "its targets are the privileged vectors "
-                          "a label buffer keeps: set ppo.critic: privileged and "
+                          "a label buffer keeps: set network.critic: privileged and "
                           "ppo.label_buffer")  # fmt: skip
     if ppo.label_every and pre.expert != "teacher":
         raise ConfigError(src, "ppo.label_every", "online labels come from the teacher: set "
@@ -264,5 +283,10 @@ def _generated(ld: FieldLoader, src: str, v: Any, f: str) -> GeneratedScenes:
 
 
 def config_from_dict(d: dict) -> TrainConfig:
-    """Rebuild a config stored in a checkpoint (plain data) without re-reading any file."""
+    """Rebuild a config stored in a checkpoint (plain data) without re-reading any file. Stored
+    before 2026-12-20, the ``network`` fields were ``ppo.critic`` and ``ppo.turn_modes``."""
+    if "network" not in d:
+        ppo = dict(d.get("ppo", {}))
+        net = {k: ppo.pop(k) for k in ("critic", "turn_modes") if k in ppo}
+        d = {**d, "ppo": ppo, "network": net}
     return from_plain(TrainConfig, d)

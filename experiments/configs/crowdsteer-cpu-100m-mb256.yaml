@@ -11,6 +11,7 @@ workers: 2
 backend: local
 checkpoint_every: 5
 init_checkpoint: experiments/gap-run/policy.pt
+network: {critic: privileged}
 ppo:
   objective: clip
   clip: 0.2
@@ -22,7 +23,6 @@ ppo:
   minibatch: 256
   lr: 0.0003
   entropy_coef: 0.0
-  critic: privileged
 reward:
   collision_dist_m: 0.24
   collision_dist_static_m: 0.2
