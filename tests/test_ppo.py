@@ -166,13 +166,14 @@ def test_label_weight_holds_until_its_decay_start_then_decays_per_iteration():
     assert label_weight(PPOConfig(label_every=0, label_coef=2.0), 5) == 0.0  # no online labels
 
 
-def test_an_objective_is_any_object_with_a_name_a_weight_and_a_loss():
+def test_a_new_objective_is_a_subclass_with_a_name_a_weight_and_a_loss():
     """The update's extension point: a new term adds weight x its loss and logs its statistic,
     without a change to ppo_update (here: pulling the log-std toward -2)."""
     from crowdsteer.learn.networks import make_network
+    from crowdsteer.learn.objectives import Objective
     from crowdsteer.learn.ppo import PPOConfig, ppo_update
 
-    class LogStdPull:
+    class LogStdPull(Objective):
         name, weight = "log_std_pull", 5.0
 
         def begin(self, stats, expert):

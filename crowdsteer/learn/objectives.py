@@ -1,10 +1,11 @@
 """The terms PPO's update adds to its surrogate, one object each (the reward-terms style).
 
-An objective has a ``name``, typed inputs (a dataclass given at construction), a ``weight``, and
-``loss(step)``: its unweighted loss on one minibatch step (or None where it has nothing to fit
-there), adding its statistics to ``step.stats`` under its own keys. ``ppo.ppo_update`` sums
+An objective (a subclass of ``Objective``) has a ``name``, typed inputs (a dataclass given at
+construction), a ``weight``, and ``loss(step)``: its unweighted loss on one minibatch step (or
+None where it has nothing to fit there), adding its statistics to ``step.stats`` under its own
+keys. ``ppo.ppo_update`` sums
 ``weight x loss`` over the objectives in the order given (``objectives_for`` fixes it) and logs
-each term by name. Adding an objective: a class here, a line in ``objectives_for`` and its
+each term by name. Adding an objective: a subclass here, a line in ``objectives_for`` and its
 section of the config (``PPOConfig``).
 
 The terms: ``Cloning`` (behaviour cloning on demonstrations, DAPG), ``OnlineLabels`` (expert
@@ -62,7 +63,28 @@ class Step:
     shared: dict = field(default_factory=dict)
 
 
-class Cloning:
+class Objective:
+    """What every term has: a ``name``, a ``weight`` and ``loss(step)``; ``begin`` and ``finish``
+    (before and after an update's minibatches) set and finalize its statistics; ``parameters``
+    are modules of its own the optimizer also steps (none by default)."""
+
+    name = "objective"
+    weight = 0.0
+
+    def begin(self, stats: dict[str, float], expert: torch.Tensor | None) -> None:
+        """Start the term's statistics for one update (``expert``: the batch's labels)."""
+
+    def loss(self, step: Step) -> torch.Tensor | None:
+        raise NotImplementedError
+
+    def finish(self, stats: dict[str, float]) -> None:
+        """Turn the term's accumulated counts into the update's statistics."""
+
+    def parameters(self) -> list[torch.nn.Parameter]:
+        return []
+
+
+class Cloning(Objective):
     """``bc_loss`` on a random minibatch of demonstrations, as large as the PPO minibatch."""
 
     name = "bc"
@@ -70,9 +92,6 @@ class Cloning:
     def __init__(self, demos: Demonstrations, weight: float, space: str = "action"):
         self.demos = Demonstrations(channels_last_obs(demos.obs), demos.actions)
         self.weight, self.space = weight, space
-
-    def begin(self, stats: dict[str, float], expert: torch.Tensor | None) -> None:
-        pass
 
     def loss(self, step: Step) -> torch.Tensor:
         d = self.demos
@@ -94,7 +113,7 @@ def _buffer_draw(step: Step, buffer: LabelledSamples, features: bool) -> dict:
     return draw
 
 
-class WalkerHead:
+class WalkerHead(Objective):
     """``walker_state_loss`` of the walker head on the actor's features of the label-buffer
     minibatch (the head's parameters must be in the optimizer)."""
 
@@ -105,8 +124,8 @@ class WalkerHead:
         self.walker, self.buffer, self.weight = walker, buffer, weight
         self.active = active  # False: logged as 0 (no labels this update, or an empty buffer)
 
-    def parameters(self):
-        return self.walker.head.parameters()
+    def parameters(self) -> list[torch.nn.Parameter]:
+        return list(self.walker.head.parameters())
 
     def begin(self, stats: dict[str, float], expert: torch.Tensor | None) -> None:
         stats["aux_loss"] = 0.0
@@ -120,7 +139,7 @@ class WalkerHead:
         return loss
 
 
-class OnlineLabels:
+class OnlineLabels(Objective):
     """``bc_terms`` on expert labels: a random minibatch of ``buffer`` when it holds any, else the
     minibatch's own labelled samples. Logs ``label_loss``, the turn-candidate statistics and
     how often a full-turn label's sign is matched (``label_reversal_agree``, ...)."""
@@ -172,14 +191,14 @@ def objectives_for(
     label_weight: float = 0.0,
     buffer: LabelledSamples | None = None,
     walker: WalkerTargets | None = None,
-) -> list:
+) -> list[Objective]:
     """The terms one update adds, in the order their losses are summed: cloning (with
     demonstrations and ``bc_weight`` > 0), the walker head (with a label buffer, targets and
     ``cfg.aux_walker_coef`` > 0), then the online labels (``label_weight`` > 0 and a batch that
     carries expert labels). A critic-only update (``train_actor`` False) adds none."""
     if not train_actor:
         return []
-    terms: list = []
+    terms: list[Objective] = []
     if demos is not None and bc_weight > 0.0:
         terms.append(Cloning(demos, bc_weight, cfg.bc_space))
     online = None

@@ -234,16 +234,15 @@ def ppo_update(
             torch.nn.utils.clip_grad_norm_(model.actor_parameters(), cfg.max_grad_norm)
             torch.nn.utils.clip_grad_norm_(model.critic_parameters(), cfg.max_grad_norm)
             for term in objectives:  # modules of an objective's own (the walker head)
-                if hasattr(term, "parameters"):
-                    torch.nn.utils.clip_grad_norm_(term.parameters(), cfg.max_grad_norm)
+                if params := term.parameters():
+                    torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
             optimizer.step()
             for k, v in parts.items():
                 stats[k] += v
             count += 1
     stats = {k: v if k == "labelled_frac" else v / max(count, 1) for k, v in stats.items()}
     for term in objectives:
-        if hasattr(term, "finish"):
-            term.finish(stats)
+        term.finish(stats)
     if cfg.objective == "kl" and train_actor:
         beta = adapt_beta(beta, stats["kl"], cfg.kl_target)
     stats["beta"] = beta
