@@ -178,6 +178,36 @@ class Trainer:
         results = pool.run(state, tasks)
         t1 = time.perf_counter()
         batch = merge_results(results)
+        stats = self._update(batch, it)
+        t2 = time.perf_counter()
+        n = len(batch)
+        self.counters.iteration += 1
+        self.counters.stage_iteration += 1
+        self.counters.env_steps += n
+        self.state.worker_restarts = getattr(pool, "restarts", 0) + self._restarts_before
+        episodes = [e for r in results for e in r["episodes"]]
+        row = {
+            "stage": stage_idx,
+            "stage_name": stage.name,
+            "iteration": it,
+            "env_steps": self.counters.env_steps,
+            **episode_stats(episodes),
+            **stats,
+            "log_std_v": self.model.log_std[0].item(),
+            "log_std_w": self.model.log_std[1].item(),
+            "rollout_s": t1 - t0,
+            "update_s": t2 - t1,
+            "rollout_steps_per_s": n / max(t1 - t0, 1e-9),
+            "env_steps_per_s": n / max(t2 - t0, 1e-9),
+            "worker_restarts": self.state.worker_restarts,
+        }
+        self.history.append(row)
+        return row
+
+    def _update(self, batch, it: int) -> dict:
+        """The learner's step on one iteration's ``batch``: the label buffer takes the batch's
+        labels, then ``ppo_update`` with the objectives this iteration uses; its statistics."""
+        cfg = self.cfg
         gen = torch.Generator().manual_seed(cfg.seed * 1_000_003 + it)
         pre = cfg.pretrain
         critic_only = (
@@ -216,30 +246,7 @@ class Trainer:
         stats["bc_weight"] = bc_weight
         stats["label_weight"] = label_weight
         self.model.eval()
-        t2 = time.perf_counter()
-        n = len(batch)
-        self.counters.iteration += 1
-        self.counters.stage_iteration += 1
-        self.counters.env_steps += n
-        self.state.worker_restarts = getattr(pool, "restarts", 0) + self._restarts_before
-        episodes = [e for r in results for e in r["episodes"]]
-        row = {
-            "stage": stage_idx,
-            "stage_name": stage.name,
-            "iteration": it,
-            "env_steps": self.counters.env_steps,
-            **episode_stats(episodes),
-            **stats,
-            "log_std_v": self.model.log_std[0].item(),
-            "log_std_w": self.model.log_std[1].item(),
-            "rollout_s": t1 - t0,
-            "update_s": t2 - t1,
-            "rollout_steps_per_s": n / max(t1 - t0, 1e-9),
-            "env_steps_per_s": n / max(t2 - t0, 1e-9),
-            "worker_restarts": self.state.worker_restarts,
-        }
-        self.history.append(row)
-        return row
+        return stats
 
     # -- the run ------------------------------------------------------------------------------
     def run(self, stop_after: int | None = None) -> dict:
@@ -275,48 +282,17 @@ class Trainer:
                 if self.counters.stage_iteration >= stage.iterations:
                     self._next_stage(k)
                     continue
-                block = self._block(stage)
-                env_cfgs = [
-                    EnvConfig(
-                        s,
-                        lidar=spec.lidar,
-                        depth=spec.depth,
-                        reward=cfg.reward,
-                        privileged=self.privileged,
-                    )
-                    for s in [*stage.scenarios, *self._generated_scenes(k, stage)]
-                ]
-                self._check_source("new workers")
-                pool = self._pool(stage, env_cfgs)
-                self._restarts_before = self.state.worker_restarts
+                pool = self._stage_pool(k, stage, spec)
+                budget = None if stop_after is None else stop_after - done_here
                 try:
-                    while self.counters.stage_iteration < stage.iterations:
-                        if stop_after is not None and done_here >= stop_after:
-                            break
-                        if self._block(stage) != block:
-                            break  # the next block of generated scenes: a new pool
-                        row = self.iteration(pool, k)
-                        done_here += 1
-                        self._log(writer, row)
-                        bar.update(1)
-                        bar.set_postfix(
-                            stage=stage.name,
-                            ret=f"{row['ep_return']:.1f}",
-                            succ=f"{row['goal_rate']:.2f}",
-                            sps=f"{row['env_steps_per_s']:.0f}",
-                        )
-                        done = self.counters.stage_iteration >= stage.iterations
-                        if done or self.counters.iteration % cfg.checkpoint_every == 0:
-                            self.save(f"stage{k}-{stage.name}" if done else None)
-                        if self.validator.due(self.counters.iteration):
-                            self.validate(writer)
+                    done_here += self._run_block(pool, k, writer, bar, budget)
                 finally:
                     pool.close()
                 if self.counters.stage_iteration < stage.iterations:
                     if stop_after is not None and done_here >= stop_after:
                         self.save()  # stopped early (stop_after): resume continues from here
                         break
-                    continue
+                    continue  # the next block of generated scenes: a new pool
                 self._next_stage(k)
         finally:
             bar.close()
@@ -361,6 +337,42 @@ class Trainer:
 
     def _validated_payload(self) -> dict:
         return validated_payload(self.payload(), self.state.average, self.cfg.validation.average)
+
+    def _stage_pool(self, k: int, stage, spec):
+        """The rollout pool of stage ``k`` on its scenarios and current block of generated
+        scenes (checked first: new workers import the package as it is on disk now)."""
+        env_cfgs = [
+            EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=self.cfg.reward,
+                      privileged=self.privileged)
+            for s in [*stage.scenarios, *self._generated_scenes(k, stage)]
+        ]  # fmt: skip
+        self._check_source("new workers")
+        pool = self._pool(stage, env_cfgs)
+        self._restarts_before = self.state.worker_restarts
+        return pool
+
+    def _run_block(self, pool, k: int, writer, bar, budget: int | None) -> int:
+        """Iterations of stage ``k`` on ``pool`` until the stage ends, its block of generated
+        scenes changes or ``budget`` iterations (None: no limit) have run, each logged,
+        checkpointed and validated when due; returns how many ran."""
+        stage, done_here = self.cfg.stages[k], 0
+        block = self._block(stage)
+        while self.counters.stage_iteration < stage.iterations:
+            if (budget is not None and done_here >= budget) or self._block(stage) != block:
+                break
+            row = self.iteration(pool, k)
+            done_here += 1
+            self._log(writer, row)
+            bar.update(1)
+            bar.set_postfix(stage=stage.name, ret=f"{row['ep_return']:.1f}",
+                            succ=f"{row['goal_rate']:.2f}",
+                            sps=f"{row['env_steps_per_s']:.0f}")  # fmt: skip
+            done = self.counters.stage_iteration >= stage.iterations
+            if done or self.counters.iteration % self.cfg.checkpoint_every == 0:
+                self.save(f"stage{k}-{stage.name}" if done else None)
+            if self.validator.due(self.counters.iteration):
+                self.validate(writer)
+        return done_here
 
     def _pool(self, stage, env_cfgs: list[EnvConfig]):
         """The stage's rollout pool: Diagram workers, or the batched world in this process."""

@@ -61,47 +61,22 @@ class WarmStart:
         info = dict(state.pretrain_info)
         pool = make_pool(cfg.backend, env_cfgs, cfg.method, cfg.workers)
         try:
-            nw = max(1, pool.num_workers)
             rnd = c.dagger_round  # -1: the first cloning is still to do
             data = None if rnd < 0 else load_tensors(self.demos_path)
             while rnd < pre.dagger_rounds:
-                steps = pre.steps if rnd < 0 else pre.dagger_steps
                 prob = 1.0 if rnd < 0 else pre.dagger_beta ** (rnd + 1)
-                tasks = [
-                    WorkerTask(-1 - (rnd + 1), w, -(-steps // nw), cfg.seed, cfg.ppo.gamma,
-                               cfg.ppo.gae_lambda, kind="demo", action_noise=pre.action_noise,
-                               expert_prob=prob, expert=pre.expert,
-                               teacher=teacher)
-                    for w in range(nw)
-                ]  # fmt: skip
-                weights = {k: v.detach().clone() for k, v in model.state_dict().items()}
-                results = pool.run(weights, tasks)
-                batch = merge_results(results)
-                if data is None:
-                    data = {"obs": batch.obs, "actions": batch.actions}
-                else:
-                    data = {
-                        "obs": {k: torch.cat([data["obs"][k], batch.obs[k]]) for k in batch.obs},
-                        "actions": torch.cat([data["actions"], batch.actions]),
-                    }
+                results, batch = self._collect(pool, model, rnd, prob, teacher)
+                data = _aggregate(data, batch)
                 epochs = pre.epochs if rnd < 0 else pre.dagger_epochs
                 losses = behaviour_cloning(
                     model, data["obs"], data["actions"], epochs, pre.lr, pre.minibatch,
                     cfg.seed + rnd + 1, cfg.ppo.bc_space,
                 )  # fmt: skip
-                episodes = [e for r in results for e in r["episodes"]]
-                goal = sum(e["outcome"] == "goal" for e in episodes) / max(len(episodes), 1)
                 name = "bc" if rnd < 0 else f"dagger{rnd + 1}"
+                info[name] = _round_info(results, batch, prob, losses)
                 for e, loss in enumerate(losses):
                     writer.add_scalar(f"pretrain/{name}_loss", loss, e)
-                writer.add_scalar("pretrain/goal_rate", goal, rnd + 1)
-                info[name] = {
-                    "samples": len(batch),
-                    "expert_prob": prob,
-                    "goal_rate": goal,
-                    "episodes": len(episodes),
-                    "loss_first_last": [losses[0], losses[-1]],
-                }
+                writer.add_scalar("pretrain/goal_rate", info[name]["goal_rate"], rnd + 1)
                 info["seconds"] = info.get("seconds", 0.0) + time.perf_counter() - t0
                 t0 = time.perf_counter()
                 rnd += 1
@@ -121,6 +96,41 @@ class WarmStart:
             return data["obs"], data["actions"]
         self.demos_path.unlink(missing_ok=True)
         return None
+
+    def _collect(self, pool, model, rnd: int, prob: float, teacher) -> tuple[list, object]:
+        """One round's samples: the first cloning (``rnd`` -1) drives the expert alone, a DAgger
+        round the policy with the expert's action taken with probability ``prob``."""
+        cfg, pre = self.cfg, self.cfg.pretrain
+        nw = max(1, pool.num_workers)
+        steps = pre.steps if rnd < 0 else pre.dagger_steps
+        tasks = [
+            WorkerTask(-1 - (rnd + 1), w, -(-steps // nw), cfg.seed, cfg.ppo.gamma,
+                       cfg.ppo.gae_lambda, kind="demo", action_noise=pre.action_noise,
+                       expert_prob=prob, expert=pre.expert, teacher=teacher)
+            for w in range(nw)
+        ]  # fmt: skip
+        weights = {k: v.detach().clone() for k, v in model.state_dict().items()}
+        results = pool.run(weights, tasks)
+        return results, merge_results(results)
+
+
+def _aggregate(data: dict | None, batch) -> dict:
+    """The cloning aggregate with ``batch``'s observations and expert actions appended."""
+    if data is None:
+        return {"obs": batch.obs, "actions": batch.actions}
+    return {
+        "obs": {k: torch.cat([data["obs"][k], batch.obs[k]]) for k in batch.obs},
+        "actions": torch.cat([data["actions"], batch.actions]),
+    }
+
+
+def _round_info(results: list, batch, prob: float, losses: list[float]) -> dict:
+    """What a warm-start round records: samples, expert share, the goal rate of its episodes
+    and the cloning loss of its first and last epoch."""
+    episodes = [e for r in results for e in r["episodes"]]
+    goal = sum(e["outcome"] == "goal" for e in episodes) / max(len(episodes), 1)
+    return {"samples": len(batch), "expert_prob": prob, "goal_rate": goal,
+            "episodes": len(episodes), "loss_first_last": [losses[0], losses[-1]]}  # fmt: skip
 
 
 def teacher_config(cfg: TrainConfig):

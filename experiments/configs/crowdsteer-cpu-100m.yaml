@@ -16,7 +16,9 @@ ppo:
   objective: clip
   clip: 0.2
   epochs: 1
-  minibatch: 1024
+  # 256 from iteration 100 (1024 before): 64 gradient steps per iteration instead of 16 at the
+  # same compute; adopted by the rule of its branch (docs/experiments.md, 2026-12-20).
+  minibatch: 256
   lr: 0.0003
   entropy_coef: 0.0
 reward:
