@@ -192,6 +192,9 @@ class BatchedPool:
         return boot
 
     def collect(self, task: WorkerTask) -> dict:
+        """Samples and episode statistics for ``task`` from the batched cores. One function on
+        purpose: its locals (open segments, buffer rows, both RNG streams) are the collection's
+        state, and the order of their draws is what makes a run reproducible."""
         if task.kind != "ppo":
             raise InputError("the batched world collects PPO samples only (pretraining uses the "
                              "Drake world)")  # fmt: skip

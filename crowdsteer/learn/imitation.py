@@ -25,7 +25,8 @@ def demonstrate(cores: list, keys: tuple[str, ...], task, learner=None) -> dict:
     """Expert-labelled samples (obs, expert action) from ``cores``' scenes, in ``collect``'s
     layout. Each robot-step executes the expert's action with probability ``task.expert_prob``,
     else ``learner``'s (a batched mean-action callable; required when expert_prob < 1), plus
-    Gaussian noise of ``task.action_noise`` times the action limits."""
+    Gaussian noise of ``task.action_noise`` times the action limits. One loop on purpose: the
+    order of its random draws (expert choice, noise, resets) is what reproduces a round."""
     from crowdsteer.learn.samples import compact_obs, pack_samples, stack_obs, task_seed
 
     if task.expert_prob < 1.0 and learner is None:

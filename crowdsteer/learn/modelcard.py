@@ -130,7 +130,8 @@ def package(
     notes: str = "",
     checkpoint: str = "latest.pt",
 ) -> tuple[Path, Path]:
-    """``checkpoint``: which of the run's checkpoints ships (``best.pt``: the best validated)."""
+    """``checkpoint``: which of the run's checkpoints ships (``best.pt``: the best validated).
+    Long because it is the card itself: its lines in reading order."""
     data = load_checkpoint(run / "checkpoints" / checkpoint)
     history = data.get("history", [])
     slim = {

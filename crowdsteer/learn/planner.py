@@ -216,6 +216,8 @@ def plan_command(
     ``radii`` (N,) their radii. Cost (m): geodesic distance still to go at the horizon (or minus
     the distance the robot could have driven after reaching its current target), plus heading and
     comfort terms; a sequence that hits something costs ``hit_cost`` more the earlier it hits.
+    One function on purpose: the beam's segments (expand, roll out, check contacts, prune)
+    share a dozen arrays of the search, which pieces would pass back and forth each segment.
     """
     cmds = np.array(
         [(fv * limits.v_max, fw * limits.w_max) for fv in cfg.v_levels for fw in cfg.w_levels]

@@ -110,7 +110,9 @@ class RolloutWorker:
         out.setdefault("expert", []).extend(s.expert)
 
     def collect(self, state_dict: dict, task: WorkerTask) -> dict:
-        """Samples and episode statistics for ``task`` with weights ``state_dict``."""
+        """Samples and episode statistics for ``task`` with weights ``state_dict``. One loop on
+        purpose: the order of its draws (actions, resets, labels) is what makes two workers and
+        a resumed run reproduce the same samples."""
         if task.kind == "demo":
             from crowdsteer.learn.imitation import demonstrate
 
