@@ -101,3 +101,14 @@ def test_a_config_stored_before_the_network_section_reads_its_critic_there():
     old["ppo"].update(old.pop("network"))  # as checkpoints stored it before 2026-12-20
     assert config_from_dict(old).network == NetworkConfig(critic="privileged", turn_modes=2)
     assert config_from_dict(old) == cfg
+
+
+def test_a_one_sided_bound_reads_as_an_open_interval():
+    @dataclass(frozen=True)
+    class OneSided:
+        rate: float = spec(1.0, lo=0.0, lo_open=True, unit="Hz")
+
+    ld = FieldLoader("f.yaml", Path("."))
+    with pytest.raises(ScenarioError, match=r"o.rate: must be in \(0, inf\) Hz, got -1"):
+        load_section(ld, OneSided, {"rate": -1.0}, "o")
+    assert load_section(ld, OneSided, {"rate": 1e9}, "o").rate == 1e9

@@ -141,8 +141,8 @@ class NetworkConfig:
 
 @dataclass(frozen=True)
 class TrainConfig:
-    method: str = spec("", choices=METHODS)
-    stages: tuple[StageConfig, ...] = ()
+    method: str = spec(MISSING, choices=METHODS)
+    stages: tuple[StageConfig, ...]
     seed: int = spec(0, 0, 2**31 - 1)
     workers: int = spec(2, 0, 1024)
     backend: str = spec("local", choices=("local", "serial", "ray"))

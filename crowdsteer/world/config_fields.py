@@ -47,10 +47,12 @@ def _kind(tp: Any) -> tuple[Any, bool]:
 
 
 def _interval(m: dict) -> str:
-    left = "(" if m["lo_open"] else "["
-    right = ")" if m["hi_open"] else "]"
+    left = "(" if m["lo_open"] or m["lo"] is None else "["
+    right = ")" if m["hi_open"] or m["hi"] is None else "]"
+    lo = "-inf" if m["lo"] is None else f"{m['lo']:g}"
+    hi = "inf" if m["hi"] is None else f"{m['hi']:g}"
     unit = f" {m['unit']}" if m["unit"] else ""
-    return f"{left}{m['lo']:g}, {m['hi']:g}{right}{unit}"
+    return f"{left}{lo}, {hi}{right}{unit}"
 
 
 def _outside(x: float, m: dict) -> bool:
