@@ -2,6 +2,13 @@
 
 from __future__ import annotations
 
+import os
+
+# The suite runs in two pytest-xdist workers (pyproject's addopts) on a 2-core machine; OpenMP
+# threads that spin while they wait would steal the other worker's core. Set before torch loads.
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
+
 import numpy as np
 import pytest
 from crowdsteer.systems.diff_drive import add_robot_model

@@ -55,7 +55,9 @@ def test_drives_while_fed_then_the_watchdog_and_the_exit_stop_the_robot(stub):
     assert msgs and all(m["topic"] == "/cmd_vel" for m in msgs)
     fed = [m["msg"] for m in msgs if 0.3 < m["t"] < 1.9]
     after = [m["msg"] for m in msgs if m["t"] > 2.0 + 0.3 + 0.15]  # inputs older than 0.3 s
-    assert len(fed) >= 10 and len(after) >= 10
+    # A few commands in each window, not the 10 Hz count: on a loaded machine the bridge may
+    # tick late (7 of 16 ticks seen beside a full test run and a trainer).
+    assert len(fed) >= 3 and len(after) >= 3
     assert all(0.0 < c["linear"]["x"] <= 1.0 and abs(c["angular"]["z"]) <= 0.4 for c in fed)
     assert all(c["linear"]["x"] == 0.0 and c["angular"]["z"] == 0.0 for c in after)
     assert msgs[-1]["msg"]["linear"]["x"] == 0.0
