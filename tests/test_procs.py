@@ -18,9 +18,10 @@ from crowdsteer.learn.workers import ProcessPool
 if __name__ == "__main__":
     pool = ProcessPool([EnvConfig("empty", depth=False)], "lidar", num_workers=1)
     print("ready", flush=True)
-    # the real evaluation, with its own pool of two workers: DWA episodes of ~50 s of
-    # simulated time each (well over the 15 s the test gives the workers to exit)
-    evaluate(["dwa"], ["occluded-ped"], 4, 1000, sys.argv[1], workers=2, replays=False,
+    # the real evaluation, with its own pool of two workers: jobs of 10 DWA episodes of ~50 s
+    # of simulated time each (>= 150 s of work a job, well over the 90 s the test gives the
+    # workers to exit; a worker without its parent check would finish its job first)
+    evaluate(["dwa"], ["occluded-ped"], 40, 1000, sys.argv[1], workers=2, replays=False,
              progress=False)
 """
 
@@ -69,10 +70,11 @@ def test_workers_exit_when_their_parent_is_killed(tmp_path):
         time.sleep(2)  # the evaluation workers are inside their episodes
         proc.send_signal(signal.SIGKILL)
         proc.wait()
-        # exit_with_parent polls every 0.5 s; without it a worker would finish its episode first
-        # 15 s: under an evaluation worker's remaining episodes (>= 15 s of DWA each) but room
-        # for a loaded machine to schedule the 0.5 s parent checks (5 s failed beside a CPU hog).
-        deadline = time.monotonic() + 15
+        # exit_with_parent polls every 0.5 s; without it a worker would finish its job first.
+        # 90 s: under a job's >= 150 s of episodes, and room for a loaded machine to finish a
+        # worker's start-up and schedule its parent checks (15 s failed beside two busy
+        # processes, two test workers and a trainer: the workers were still starting).
+        deadline = time.monotonic() + 90
         while any(_alive(p) for p in children) and time.monotonic() < deadline:
             time.sleep(0.1)
         left = [(p, Path(f"/proc/{p}/stat").read_text()[:80]) for p in children if _alive(p)]
