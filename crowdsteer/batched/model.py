@@ -151,6 +151,16 @@ def _walker_depth() -> tuple[np.ndarray, np.ndarray]:
     return verts, np.array([[lo, hi] for _, lo, hi, _ in parts])
 
 
+def model_groups(scenarios: list[Scenario]) -> list[list[Scenario]]:
+    """Scenes grouped by what one batched model may hold (robots, sensors, limits, dt), in
+    first-seen order."""
+    out: dict = {}
+    for sc in scenarios:
+        key = (tuple(r.profile for r in sc.robots), sc.sensors, sc.limits, sc.dt_s)
+        out.setdefault(key, []).append(sc)
+    return list(out.values())
+
+
 def put_model(
     scenarios: list[Scenario] | Scenario, crowd: SocialForceParams | None = None
 ) -> Model:

@@ -38,9 +38,10 @@ def merge_jobs(jobs: list[Job]) -> list[Job]:
     return list(out.values())
 
 
-def _driver(job: Job, core: BatchedCore, scenario):
-    """(observation, state) -> (B, R, 2) commands of the job's method."""
-    choice = parse_method(job.method, job.checkpoint)
+def method_driver(method: str, checkpoint: str | None, core: BatchedCore, scenario):
+    """(observation, state) -> (B, R, 2) commands of ``method`` (with its ``checkpoint``, if
+    any) for the episodes of ``core``; ``scenario``: the scene DWA plans its routes in."""
+    choice = parse_method(method, checkpoint)
     lim = core.limits
     if choice.kind == "goal":
         return lambda obs, st: go_to_goal(st.robots, st.current_target, lim)
@@ -61,7 +62,7 @@ def _driver(job: Job, core: BatchedCore, scenario):
 
         return dwa
     if choice.kind != "policy":
-        raise InputError(f"--world batched cannot run '{job.method}' (it plans in a Diagram)")
+        raise InputError(f"--world batched cannot run '{method}' (it plans in a Diagram)")
     from crowdsteer.learn.checkpoint import load_policy
 
     model = load_policy(choice.checkpoint, choice.architecture).eval()
@@ -83,7 +84,7 @@ def run_job_batched(job: Job) -> list[dict]:
     # No r_c stop: an evaluation episode ends on the monitor's outcomes only, as in the Diagram.
     core = BatchedCore(BatchedEnvConfig(batch=len(job.seeds), terminate_on_r_c=False), model)
     obs = core.reset(np.arange(len(job.seeds)), np.array(job.seeds))
-    drive = _driver(job, core, scenario)
+    drive = method_driver(job.method, job.checkpoint, core, scenario)
     st = core.state
     states, agents = [st.robots.copy()], [st.agents()]
     times = np.where(st.outcome != Outcome.RUNNING, 0.0, np.nan)

@@ -20,7 +20,7 @@ import numpy as np
 import torch
 
 from crowdsteer.batched.env import TERMS, BatchedCore, BatchedEnvConfig
-from crowdsteer.batched.model import put_model
+from crowdsteer.batched.model import model_groups, put_model
 from crowdsteer.errors import InputError
 from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.image_kernels import gather_channels_last
@@ -67,16 +67,6 @@ class _Buffer:
         return torch.from_numpy(self.array(key, rows))
 
 
-def _groups(env_cfgs: list[EnvConfig]) -> list[list]:
-    """Scenes grouped by what one batched model may hold (robots, sensors, limits, dt)."""
-    out: dict = {}
-    for c in env_cfgs:
-        sc = load_scenario(c.scenario, c.overrides)
-        key = (tuple(r.profile for r in sc.robots), sc.sensors, sc.limits, sc.dt_s)
-        out.setdefault(key, []).append(sc)
-    return list(out.values())
-
-
 class BatchedPool:
     """The ``pool`` interface of workers.py (``run``, ``close``, ``num_workers``) over batched
     worlds."""
@@ -89,7 +79,7 @@ class BatchedPool:
             raise InputError("a batched stage needs at least one scene")
         torch.set_num_threads(torch_threads)
         cfg0 = env_cfgs[0]
-        groups = _groups(env_cfgs)
+        groups = model_groups([load_scenario(c.scenario, c.overrides) for c in env_cfgs])
         total = sum(len(g) for g in groups)
         self.cores = []
         for g in groups:

@@ -60,26 +60,20 @@ def drive_heldout(checkpoint: str, scenes: list[str], episodes: int, seed: int) 
     every scene stepped in one batch per group of scenes one batched model may hold, the
     policy's mean action, episodes ending on the monitor's outcomes (goal, collision, time)."""
     from crowdsteer.batched.env import BatchedCore, BatchedEnvConfig
-    from crowdsteer.batched.model import put_model
-    from crowdsteer.evaluation.batched_eval import _driver
-    from crowdsteer.evaluation.jobs import Job
+    from crowdsteer.batched.model import model_groups, put_model
+    from crowdsteer.evaluation.batched_eval import method_driver
     from crowdsteer.world.events import Outcome
     from crowdsteer.world.scenario import load_scenario
 
-    groups: dict = {}
-    for path in scenes:
-        sc = load_scenario(path)
-        key = (tuple(r.profile for r in sc.robots), sc.sensors, sc.limits, sc.dt_s)
-        groups.setdefault(key, []).append(sc)
+    groups = model_groups([load_scenario(path) for path in scenes])
     rows = []
-    for group in groups.values():
+    for group in groups:
         n = len(group) * episodes
         core = BatchedCore(BatchedEnvConfig(batch=n, terminate_on_r_c=False), put_model(group))
         scene_of = np.repeat(np.arange(len(group)), episodes)
         episode_of = np.tile(np.arange(episodes), len(group))
         obs = core.reset(np.arange(n), seed + episode_of, scene_of)
-        job = Job("crowdsteer-cpu", group[0].name, (), (), checkpoint, None, None, None)
-        drive = _driver(job, core, group[0])
+        drive = method_driver("crowdsteer-cpu", checkpoint, core, group[0])
         st = core.state
         limit = int(np.ceil(max(sc.time_limit_s for sc in group) / group[0].dt_s)) + 1
         for _ in range(limit):
