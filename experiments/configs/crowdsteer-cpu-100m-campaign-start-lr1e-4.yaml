@@ -1,7 +1,7 @@
 # Branch of the 100 M-step run (docs/experiments.md, 2026-12-21, "Branch rule: the campaign's
 # cloned start at a third of the learning rate"): crowdsteer-cpu-100m-campaign-start.yaml with
 # ppo.lr 1e-4 instead of 3e-4. From the campaign's average at 1550 (log-std of v / w -2.28 /
-# -2.11, a policy ~3x narrower than the 100 M-step run's) the first branch's updates moved the
+# -2.11, a policy ~2x narrower than the 100 M-step run's) the first branch's updates moved the
 # policy by a median KL of 0.035 per iteration (clip fraction 0.22) against the main line's
 # 0.006 (0.065), and its validation fell from its start's. Validation in the Drake Diagram on
 # val-* with 2 episodes per scene (seed 7000) every 60 iterations.
