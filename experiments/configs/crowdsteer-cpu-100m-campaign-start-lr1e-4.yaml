@@ -4,7 +4,11 @@
 # -2.11, a policy ~2x narrower than the 100 M-step run's) the first branch's updates moved the
 # policy by a median KL of 0.035 per iteration (clip fraction 0.22) against the main line's
 # 0.006 (0.065), and its validation fell from its start's. Validation in the Drake Diagram on
-# val-* with 2 episodes per scene (seed 7000) every 60 iterations.
+# val-* with 2 episodes per scene (seed 7000): at 60 (where the branch was judged), then every 80
+# from 80 on (the check its rule sets at 160, then every 1.3 M env steps).
+# Adopted as the 100 M-step run's line at its iteration 60 (validation 0.594 against the former
+# line's 0.271 at its 500; docs/experiments.md, 2026-12-21); 6,200 iterations are planned
+# from here as before.
 method: crowdsteer-cpu
 seed: 20261221
 workers: 2
@@ -22,7 +26,7 @@ ppo:
 reward:
   collision_dist_m: 0.24
   collision_dist_static_m: 0.2
-validation: {every: 60, scenarios: [val-*], episodes: 2, seed: 7000}
+validation: {every: 80, scenarios: [val-*], episodes: 2, seed: 7000}
 stages:
   - name: generated-worlds
     world: batched
