@@ -4,8 +4,9 @@
 # -2.11, a policy ~2x narrower than the 100 M-step run's) the first branch's updates moved the
 # policy by a median KL of 0.035 per iteration (clip fraction 0.22) against the main line's
 # 0.006 (0.065), and its validation fell from its start's. Validation in the Drake Diagram on
-# val-* with 2 episodes per scene (seed 7000): at 60 (where the branch was judged), then every 80
-# from 80 on (the check its rule sets at 160, then every 1.3 M env steps).
+# val-* with 2 episodes per scene (seed 7000) every 80 iterations (1.3 M env steps), so that the
+# revert check its rule sets at 160 is a validation; the run validated every 60 up to its
+# iteration 60, where the branch was judged (recorded in its checkpoint's config_changes).
 # Adopted as the 100 M-step run's line at its iteration 60 (validation 0.594 against the former
 # line's 0.271 at its 500; docs/experiments.md, 2026-12-21); 6,200 iterations are planned
 # from here as before.
