@@ -68,7 +68,7 @@ def _cfg(aux: float, critic: str = "privileged"):
     from crowdsteer.learn.train_config import NetworkConfig, StageConfig, TrainConfig
 
     return TrainConfig(
-        method="lidar", stages=(StageConfig("a", ("narrow-ped",), 4, 64),),
+        method="lidar", stages=(StageConfig("a", ("narrow-ped",), 4, 64, world="drake"),),
         backend="serial", workers=0, checkpoint_every=1, seed=5,
         network=NetworkConfig(critic=critic),
         ppo=PPOConfig(epochs=1, minibatch=32, label_every=2, label_buffer=500, label_coef=1.0,

@@ -75,3 +75,35 @@ def test_an_unknown_world_is_refused(tmp_path):
                    " world: gazebo}\n")  # fmt: skip
     with pytest.raises(ConfigError, match=r"stages\[0\]\.world"):
         load_train_config(bad)
+
+
+def test_training_defaults_to_the_batched_world_and_old_runs_keep_the_diagram(tmp_path):
+    from crowdsteer.learn.train_config import config_from_dict
+
+    plain = tmp_path / "plain.yaml"
+    plain.write_text("method: lidar\nstages:\n  - {name: s, scenarios: [empty], iterations: 1}\n")
+    cfg = load_train_config(plain)
+    assert cfg.stages[0].world == "batched"
+    stored = cfg.to_dict()
+    assert config_from_dict(stored).stages[0].world == "batched"
+    # A run stored before stages named their world ran in the Diagram: resuming it must not
+    # move it to the batched world.
+    del stored["stages"][0]["world"]
+    assert config_from_dict(stored).stages[0].world == "drake"
+    labels = tmp_path / "labels.yaml"
+    labels.write_text("method: lidar\npretrain: {expert: teacher}\nppo: {label_every: 4}\n"
+                      "stages:\n  - {name: s, scenarios: [empty], iterations: 1}\n")  # fmt: skip
+    with pytest.raises(ConfigError, match=r"stages\[0\]\.world: .*need world: drake"):
+        load_train_config(labels)
+
+
+def test_the_shipped_recipes_name_the_world_they_were_trained_in():
+    """A shipped config reproduces its model: a change of the default world must not move it."""
+    import yaml
+
+    from crowdsteer.paths import PACKAGE_DIR
+
+    for path in sorted((PACKAGE_DIR / "configs").glob("*.yaml")):
+        raw = yaml.safe_load(path.read_text())
+        for i, stage in enumerate(raw["stages"]):
+            assert stage.get("world") in ("drake", "batched"), f"{path.name} stages[{i}]"

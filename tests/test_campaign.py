@@ -93,7 +93,8 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path, monkey
     def cfg():
         return TrainConfig(
             method="lidar",
-            stages=(StageConfig("g", (), 3, 48, GeneratedScenes("static", 2, 5, 2)),),
+            stages=(StageConfig("g", (), 3, 48, GeneratedScenes("static", 2, 5, 2),
+                                world="drake"),),
             backend="serial", workers=0, checkpoint_every=1, seed=4,
             ppo=PPOConfig(epochs=1, minibatch=48, label_every=2, label_coef=1.0,
                           bc_space="presquash", label_buffer=40),
@@ -162,7 +163,7 @@ def _small_generated_run(iterations: int, refresh_every: int, **kw) -> TrainConf
     return TrainConfig(
         method="lidar",
         stages=(StageConfig("g", (), iterations, 48,
-                            GeneratedScenes("static", 1, 5, refresh_every)),),
+                            GeneratedScenes("static", 1, 5, refresh_every), world="drake"),),
         backend="serial", workers=0, checkpoint_every=5, seed=4,
         ppo=PPOConfig(epochs=1, minibatch=48), **kw,
     )  # fmt: skip

@@ -79,8 +79,8 @@ def test_dagger_without_a_learner_is_refused(core):
 def _dagger_config() -> TrainConfig:
     pre = PretrainConfig(steps=48, epochs=2, dagger_rounds=2, dagger_steps=32, dagger_epochs=2)
     return TrainConfig(
-        method="lidar", stages=(StageConfig("a", ("empty",), 1, 48),), backend="serial",
-        workers=0, checkpoint_every=1, pretrain=pre,
+        method="lidar", stages=(StageConfig("a", ("empty",), 1, 48, world="drake"),),
+        backend="serial", workers=0, checkpoint_every=1, pretrain=pre,
     )  # fmt: skip
 
 

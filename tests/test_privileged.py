@@ -62,7 +62,7 @@ def test_training_with_a_privileged_critic_resumes_and_deploys(tmp_path):
 
     def cfg():
         return TrainConfig(
-            method="lidar", stages=(StageConfig("a", ("narrow-ped",), 3, 64),),
+            method="lidar", stages=(StageConfig("a", ("narrow-ped",), 3, 64, world="drake"),),
             backend="serial", workers=0, checkpoint_every=1, seed=2,
             network=NetworkConfig(critic="privileged"), ppo=PPOConfig(epochs=1, minibatch=32),
         )  # fmt: skip
@@ -91,7 +91,7 @@ def test_resuming_with_another_critic_keeps_the_actor_and_fits_the_new_critic_fi
 
     def cfg(critic: str):
         return TrainConfig(
-            method="lidar", stages=(StageConfig("a", ("narrow-ped",), 4, 64),),
+            method="lidar", stages=(StageConfig("a", ("narrow-ped",), 4, 64, world="drake"),),
             backend="serial", workers=0, checkpoint_every=1, seed=3,
             pretrain=PretrainConfig(value_iterations=1),
             network=NetworkConfig(critic=critic),
@@ -134,7 +134,7 @@ def test_resuming_with_another_learning_rate_applies_it(tmp_path):
 
     def cfg(lr: float):
         return TrainConfig(
-            method="lidar", stages=(StageConfig("a", ("narrow-ped",), 3, 64),),
+            method="lidar", stages=(StageConfig("a", ("narrow-ped",), 3, 64, world="drake"),),
             backend="serial", workers=0, checkpoint_every=1, seed=3,
             ppo=PPOConfig(epochs=1, minibatch=32, lr=lr),
         )  # fmt: skip

@@ -23,7 +23,7 @@ from crowdsteer.learn.workers import ProcessPool, SerialPool
 def tiny(iterations: int, backend: str = "serial", workers: int = 0, **kw) -> TrainConfig:
     return TrainConfig(
         method="lidar",
-        stages=(StageConfig("a", ("empty",), iterations, 96),),
+        stages=(StageConfig("a", ("empty",), iterations, 96, world="drake"),),
         backend=backend,
         workers=workers,
         checkpoint_every=1,
@@ -333,8 +333,8 @@ def test_ppo_learns_to_drive_at_the_goal_faster_in_seconds(tmp_path):
     scene = tmp_path / "toy-ahead.yaml"
     scene.write_text(TOY_AHEAD)
     cfg = TrainConfig(
-        method="lidar", stages=(StageConfig("a", (str(scene),), 10, 256),), backend="serial",
-        workers=0, checkpoint_every=100, seed=0,
+        method="lidar", stages=(StageConfig("a", (str(scene),), 10, 256, world="drake"),),
+        backend="serial", workers=0, checkpoint_every=100, seed=0,
         ppo=PPOConfig(objective="clip", epochs=4, minibatch=64, lr=3e-3, entropy_coef=0.0),
     )  # fmt: skip
     trainer = Trainer(cfg, tmp_path / "run", quiet=True)

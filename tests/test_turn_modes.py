@@ -109,7 +109,7 @@ def _cfg(turn_modes: int):
     )
 
     return TrainConfig(
-        method="lidar", stages=(StageConfig("a", ("narrow-ped",), 4, 64),),
+        method="lidar", stages=(StageConfig("a", ("narrow-ped",), 4, 64, world="drake"),),
         backend="serial", workers=0, checkpoint_every=1, seed=5,
         validation=ValidationConfig(average=0.9),
         network=NetworkConfig(critic="privileged", turn_modes=turn_modes),

@@ -58,6 +58,7 @@ reward:
 validation: {every: 50, scenarios: [val-*], episodes: 3, seed: 7000, average: 0.97}
 stages:
   - name: generated-worlds
+    world: drake
     iterations: 2500
     steps_per_iteration: 4096
     generated: {preset: tight, count: 24, seed: 0, refresh_every: 10, mix_preset: crowd,

@@ -20,6 +20,6 @@ pretrain:
   dagger_beta: 0.5
 ppo: {objective: kl, epochs: 4, minibatch: 256, lr: 0.0003, entropy_coef: 0.0}
 stages:
-  - {name: static, scenarios: [train-static, train-static-random, train-gaps-a, train-gaps-b], iterations: 8, steps_per_iteration: 2048}
-  - {name: obstacles, scenarios: [train-obstacles], iterations: 12, steps_per_iteration: 2048}
-  - {name: corridor, scenarios: [train-corridor, train-static-random, train-gaps-a, train-gaps-b], iterations: 12, steps_per_iteration: 2048}
+  - {name: static, scenarios: [train-static, train-static-random, train-gaps-a, train-gaps-b], iterations: 8, steps_per_iteration: 2048, world: drake}
+  - {name: obstacles, scenarios: [train-obstacles], iterations: 12, steps_per_iteration: 2048, world: drake}
+  - {name: corridor, scenarios: [train-corridor, train-static-random, train-gaps-a, train-gaps-b], iterations: 12, steps_per_iteration: 2048, world: drake}

@@ -14,4 +14,4 @@ checkpoint_every: 5
 pretrain: {steps: 6000, epochs: 30, log_std: -1.6, value_iterations: 2}
 ppo: {objective: kl, epochs: 4, minibatch: 256, lr: 0.0001, entropy_coef: 0.0, kl_target: 0.005, gae_lambda: 0.99, gamma: 0.999}
 stages:
-  - {name: empty, scenarios: [empty], iterations: 8, steps_per_iteration: 2048}
+  - {name: empty, scenarios: [empty], iterations: 8, steps_per_iteration: 2048, world: drake}

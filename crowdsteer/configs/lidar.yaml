@@ -8,4 +8,4 @@ backend: local
 checkpoint_every: 10
 ppo: {objective: clip, clip: 0.1, epochs: 2, minibatch: 1024, lr: 0.00005, entropy_coef: 0.0005}
 stages:
-  - {name: cooperative, scenarios: [train-fan], iterations: 500, steps_per_iteration: 8192}
+  - {name: cooperative, scenarios: [train-fan], iterations: 500, steps_per_iteration: 8192, world: drake}

@@ -63,10 +63,11 @@ class StageConfig:
     iterations: int = spec(MISSING, 1, 1_000_000)
     steps_per_iteration: int = spec(2048, 1, 10**7)  # samples (robot-steps), over all workers
     generated: GeneratedScenes | None = None  # drawn alongside ``scenarios``
-    # Where the stage's rollouts run: "drake" (the Diagram, in ``workers`` processes) or
-    # "batched" (crowdsteer/batched/: ``batch`` episodes stepped together in this process).
-    # Validation and every evaluation stay in the Diagram either way.
-    world: str = spec("drake", choices=("drake", "batched"))
+    # Where the stage's rollouts run: "batched" (crowdsteer/batched/: ``batch`` episodes stepped
+    # together in this process; the default since 2026-12-21) or "drake" (the Diagram, in
+    # ``workers`` processes: what a stage with online teacher labels needs). Validation and
+    # every evaluation stay in the Diagram either way.
+    world: str = spec("batched", choices=("drake", "batched"))
     batch: int = spec(64, 1, 4096)
 
 
@@ -239,7 +240,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
                        extra={"scenarios": _scenario_list(ld, src, val_raw.get("scenarios"),
                                                           "validation.scenarios", ["val-*"],
                                                           patterns=True)})  # fmt: skip
-    _check_relations(src, net, ppo, pre)
+    _check_relations(src, net, ppo, pre, stages)
     return replace(top, stages=stages, network=net, ppo=ppo, reward=reward, pretrain=pre,
                    validation=val, source=src)  # fmt: skip
 
@@ -255,7 +256,9 @@ def _stage(ld: FieldLoader, src: str, s: Any, f: str) -> StageConfig:
                         extra={"scenarios": scen, "generated": gen})  # fmt: skip
 
 
-def _check_relations(src: str, net: NetworkConfig, ppo: PPOConfig, pre: PretrainConfig) -> None:
+def _check_relations(
+    src: str, net: NetworkConfig, ppo: PPOConfig, pre: PretrainConfig, stages: tuple = ()
+) -> None:
     """What one field needs of another (each field's own range is its ``spec``'s)."""
     if ppo.label_near_walker_m and not ppo.label_every:
         raise ConfigError(src, "ppo.label_near_walker_m", "adds labels to the online ones: set "
@@ -270,6 +273,11 @@ def _check_relations(src: str, net: NetworkConfig, ppo: PPOConfig, pre: Pretrain
     if pre.dagger_rounds and not pre.steps:
         raise ConfigError(src, "pretrain.dagger_rounds", "needs pretrain.steps > 0 (DAgger "
                           "starts from a cloned policy)")  # fmt: skip
+    batched = [i for i, s in enumerate(stages) if s.world == "batched"]
+    if ppo.label_every and batched:
+        raise ConfigError(src, f"stages[{batched[0]}].world", "online teacher labels "
+                          "(ppo.label_every) need world: drake, the teacher plans in a Diagram "
+                          "(batched is the default)")  # fmt: skip
 
 
 def _generated(ld: FieldLoader, src: str, v: Any, f: str) -> GeneratedScenes:
@@ -284,7 +292,10 @@ def _generated(ld: FieldLoader, src: str, v: Any, f: str) -> GeneratedScenes:
 
 def config_from_dict(d: dict) -> TrainConfig:
     """Rebuild a config stored in a checkpoint (plain data) without re-reading any file. Stored
-    before 2026-12-20, the ``network`` fields were ``ppo.critic`` and ``ppo.turn_modes``."""
+    before 2026-12-20, the ``network`` fields were ``ppo.critic`` and ``ppo.turn_modes``; a
+    stage stored without ``world`` ran in the Diagram (the default until 2026-12-21)."""
+    if any("world" not in s for s in d.get("stages", [])):
+        d = {**d, "stages": [{"world": "drake", **s} for s in d["stages"]]}
     if "network" not in d:
         ppo = dict(d.get("ppo", {}))
         net = {k: ppo.pop(k) for k in ("critic", "turn_modes") if k in ppo}

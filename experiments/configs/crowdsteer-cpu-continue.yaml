@@ -21,5 +21,5 @@ checkpoint_every: 2
 init_checkpoint: models/crowdsteer-cpu-ppo.pt
 ppo: {objective: kl, epochs: 4, minibatch: 256, lr: 0.0001, entropy_coef: 0.0, kl_target: 0.005, gae_lambda: 0.99, gamma: 0.999}
 stages:
-  - {name: obstacles, scenarios: [train-obstacles], iterations: 30, steps_per_iteration: 2048}
-  - {name: corridor, scenarios: [train-corridor, train-static-random], iterations: 30, steps_per_iteration: 2048}
+  - {name: obstacles, scenarios: [train-obstacles], iterations: 30, steps_per_iteration: 2048, world: drake}
+  - {name: corridor, scenarios: [train-corridor, train-static-random], iterations: 30, steps_per_iteration: 2048, world: drake}

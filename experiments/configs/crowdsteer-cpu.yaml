@@ -9,7 +9,7 @@ backend: local
 checkpoint_every: 5
 ppo: {objective: kl, epochs: 4, minibatch: 256, lr: 0.0003}
 stages:
-  - {name: static-fixed, scenarios: [train-static], iterations: 40, steps_per_iteration: 4096}
-  - {name: static-random, scenarios: [train-static-random], iterations: 40, steps_per_iteration: 4096}
-  - {name: obstacles, scenarios: [train-obstacles], iterations: 60, steps_per_iteration: 4096}
-  - {name: corridor, scenarios: [train-corridor, train-static-random], iterations: 60, steps_per_iteration: 4096}
+  - {name: static-fixed, scenarios: [train-static], iterations: 40, steps_per_iteration: 4096, world: drake}
+  - {name: static-random, scenarios: [train-static-random], iterations: 40, steps_per_iteration: 4096, world: drake}
+  - {name: obstacles, scenarios: [train-obstacles], iterations: 60, steps_per_iteration: 4096, world: drake}
+  - {name: corridor, scenarios: [train-corridor, train-static-random], iterations: 60, steps_per_iteration: 4096, world: drake}

@@ -13,6 +13,6 @@ pretrain:
   scenarios: [train-static-random, train-obstacles, train-corridor]
 ppo: {objective: kl, epochs: 4, minibatch: 256, lr: 0.0003, entropy_coef: 0.0}
 stages:
-  - {name: static, scenarios: [train-static, train-static-random], iterations: 8, steps_per_iteration: 2048}
-  - {name: obstacles, scenarios: [train-obstacles], iterations: 12, steps_per_iteration: 2048}
-  - {name: corridor, scenarios: [train-corridor, train-static-random], iterations: 12, steps_per_iteration: 2048}
+  - {name: static, scenarios: [train-static, train-static-random], iterations: 8, steps_per_iteration: 2048, world: drake}
+  - {name: obstacles, scenarios: [train-obstacles], iterations: 12, steps_per_iteration: 2048, world: drake}
+  - {name: corridor, scenarios: [train-corridor, train-static-random], iterations: 12, steps_per_iteration: 2048, world: drake}

@@ -9,4 +9,4 @@ backend: local
 checkpoint_every: 5
 ppo: {objective: clip, clip: 0.2, epochs: 8, minibatch: 256, lr: 0.0003, entropy_coef: 0.0}
 stages:
-  - {name: empty, scenarios: [empty], iterations: 25, steps_per_iteration: 2048}
+  - {name: empty, scenarios: [empty], iterations: 25, steps_per_iteration: 2048, world: drake}

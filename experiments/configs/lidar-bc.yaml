@@ -8,4 +8,4 @@ checkpoint_every: 2
 pretrain: {steps: 8000, epochs: 20}
 ppo: {objective: clip, clip: 0.1, epochs: 2, minibatch: 1024, lr: 0.00005, entropy_coef: 0.0005}
 stages:
-  - {name: cooperative, scenarios: [train-fan], iterations: 12, steps_per_iteration: 4096}
+  - {name: cooperative, scenarios: [train-fan], iterations: 12, steps_per_iteration: 4096, world: drake}
