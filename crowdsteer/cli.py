@@ -98,6 +98,7 @@ def _print(out: dict, as_json: bool) -> None:
 
 
 def _cmd_train(args: argparse.Namespace) -> int:
+    from crowdsteer.learn.device import check_device_recipe, resolve_device
     from crowdsteer.learn.train import Trainer
     from crowdsteer.learn.train_config import load_train_config
 
@@ -109,6 +110,8 @@ def _cmd_train(args: argparse.Namespace) -> int:
     if args.seed is not None:
         overrides["seed"] = args.seed
     cfg = load_train_config(args.config, overrides)
+    device = resolve_device(args.device)  # before anything is written: one line, exit 2
+    check_device_recipe(device, cfg)
     out = Path(args.out)
     latest = out / "checkpoints" / "latest.pt"
     if latest.exists() and not args.resume:
@@ -125,7 +128,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
 
         unpack_run(out)
         print(f"{latest}: unpacked from {packed.name} (Adam's first moments restart at zero)")
-    trainer = Trainer(cfg, out, resume=args.resume)
+    trainer = Trainer(cfg, out, resume=args.resume, device=args.device)
     last = trainer.run(stop_after=args.stop_after)
     print(
         f"trained {cfg.method}: {trainer.counters.iteration} iterations, "
@@ -453,6 +456,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--stop-after", type=COUNT, help="stop (checkpointed) after N iterations; --resume later"
     )
+    s.add_argument("--device", default="cpu",
+                   help="the networks' device: cpu (default), cuda, cuda:N, mps (the PPO update "
+                        "and batched rollouts' networks; the worlds stay on the CPU)")  # fmt: skip
     s.set_defaults(func=_cmd_train)
 
     s = sub.add_parser("pack", help="a run's resumable state in under 3 MB, for committing")

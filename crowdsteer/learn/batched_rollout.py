@@ -74,7 +74,7 @@ class BatchedPool:
     restarts = 0
 
     def __init__(self, env_cfgs: list[EnvConfig], method: str, batch: int = DEFAULT_BATCH,
-                 torch_threads: int = 2):  # fmt: skip
+                 torch_threads: int = 2, device: torch.device | None = None):  # fmt: skip
         if not env_cfgs:
             raise InputError("a batched stage needs at least one scene")
         torch.set_num_threads(torch_threads)
@@ -96,6 +96,7 @@ class BatchedPool:
             "privileged_dim": PRIVILEGED_DIM if self.privileged else 0,
         }  # fmt: skip
         self._method = method
+        self._device = device or torch.device("cpu")  # the networks' (the world's is the CPU)
         self._build(0)
 
     @property
@@ -107,13 +108,18 @@ class BatchedPool:
 
     def _build(self, turn_modes: int) -> None:
         self.model = make_network(self._method, **self._net, turn_modes=turn_modes)
-        self.model.eval()
+        self.model.to(self._device).eval()
         self.keys = self.model.stored_keys
 
     def _load(self, state_dict: dict) -> None:
         if turn_modes_of(state_dict) != self.model.turn_modes:
             self._build(turn_modes_of(state_dict))
         self.model.load_state_dict(state_dict)
+
+    def _on_device(self, x: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
+        if self._device.type == "cpu":
+            return x
+        return {k: v.to(self._device) for k, v in x.items()}
 
     def run(self, state_dict: dict, tasks: list[WorkerTask]) -> list[dict]:
         """One result per task (the workers' format: ``samples.merge_results`` merges them)."""
@@ -211,11 +217,16 @@ class BatchedPool:
                 if not active.any():
                     continue
                 rows = self._store(core, buf, active)
-                x = obs_to_float({key: buf.tensor(key, rows) for key in self.model.input_keys})
+                x = self._on_device(
+                    obs_to_float({key: buf.tensor(key, rows) for key in self.model.input_keys})
+                )
                 with torch.no_grad():
                     mean = self.model.mean(x)
-                    act = mean + std * torch.randn(mean.shape, generator=gen)
+                    # the noise from the CPU generator, so that a device keeps the stream
+                    noise = torch.randn(mean.shape, generator=gen).to(mean.device)
+                    act = mean + std * noise
                     logp = gaussian_log_prob(mean, std, act)
+                    act, logp, mean = act.cpu(), logp.cpu(), mean.cpu()
                 actions = np.zeros((core.batch, core.num_robots, 2))
                 actions[active] = act.numpy()
                 _, rew, term, trunc, info = core.step(actions, observe=False)
@@ -295,5 +306,5 @@ class BatchedPool:
             for a in range(0, n, VALUE_BATCH):
                 x = obs_to_float({k: torch.from_numpy(obs[k][a : a + VALUE_BATCH])
                                   for k in self.model.critic_keys})  # fmt: skip
-                out.append(self.model.value(x).double().numpy())
+                out.append(self.model.value(self._on_device(x)).double().cpu().numpy())
         return np.concatenate(out)

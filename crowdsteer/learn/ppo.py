@@ -218,7 +218,8 @@ def ppo_update(
     all_obs = channels_last_obs(batch.obs)
     count = 0
     for _ in range(cfg.epochs):
-        perm = torch.randperm(n, generator=generator)
+        # drawn on the CPU generator either way, so that a device does not change the order
+        perm = torch.randperm(n, generator=generator).to(adv.device)
         for start in range(0, n, cfg.minibatch):
             idx = perm[start : start + cfg.minibatch]
             obs = obs_to_float(take_obs(all_obs, idx))

@@ -27,6 +27,7 @@ from crowdsteer.learn.checkpoint import (
     remove_stale_temps,
     save_checkpoint,
 )
+from crowdsteer.learn.device import batch_to, check_device_recipe, learner_on, resolve_device
 from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.imitation import LabelBuffer
 from crowdsteer.learn.networks import load_weights, make_network
@@ -61,8 +62,11 @@ class Trainer:
     """Owns the model, optimizer, run state and outputs of one training run; its parts are the
     resume (``resume_run``), the warm start (``WarmStart``) and validation (``Validator``)."""
 
-    def __init__(self, cfg: TrainConfig, out: Path, resume: bool = False, quiet: bool = False):
+    def __init__(self, cfg: TrainConfig, out: Path, resume: bool = False, quiet: bool = False,
+                 device: str = "cpu"):  # fmt: skip
         self.cfg, self.out, self.quiet = cfg, Path(out), quiet
+        self.device = resolve_device(device)  # the networks' (learn/device.py)
+        check_device_recipe(self.device, cfg)
         self._source = source_digest()  # the code this process and its workers run
         self.ckpt_dir = self.out / "checkpoints"
         self.latest = self.ckpt_dir / "latest.pt"
@@ -234,10 +238,12 @@ class Trainer:
             buffer, aux,
         )  # fmt: skip
         self.model.train()
-        stats, self.state.beta = ppo_update(
-            self.model, self.optimizer, batch, cfg.ppo, self.state.beta, gen, not critic_only,
-            terms,
-        )  # fmt: skip
+        modules = [self.model] + ([self.aux_head] if self.aux_head is not None else [])
+        with learner_on(self.device, modules, self.optimizer):
+            stats, self.state.beta = ppo_update(
+                self.model, self.optimizer, batch_to(batch, self.device), cfg.ppo,
+                self.state.beta, gen, not critic_only, terms,
+            )  # fmt: skip
         stats["label_buffer"] = float(len(self.labels)) if self.labels is not None else 0.0
         if cfg.validation.average:
             self.state.average = update_average(
@@ -379,7 +385,7 @@ class Trainer:
         if stage.world == "batched":
             from crowdsteer.learn.batched_rollout import BatchedPool
 
-            return BatchedPool(env_cfgs, self.cfg.method, stage.batch)
+            return BatchedPool(env_cfgs, self.cfg.method, stage.batch, device=self.device)
         return make_pool(self.cfg.backend, env_cfgs, self.cfg.method, self.cfg.workers)
 
     # -- generated scenes ---------------------------------------------------------------------
