@@ -29,7 +29,12 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
     mixed = GeneratedScenes("tight", 4, 10, 4, mix_preset="crowd", mix_share=0.25)
     assert mixed.scenes(4) == [("tight", 14), ("tight", 15), ("tight", 16), ("crowd", 17)]
     assert g.scenes(0) == [("train", 10), ("train", 11), ("train", 12)]
+    several = GeneratedScenes("tight", 6, 0, 0, mix_share=0.5, mix_presets=("dense", "pinch"))
+    assert [p for p, _ in several.scenes(0)] == ["tight"] * 3 + ["dense", "pinch", "dense"]
     cfg = tmp_path / "c.yaml"
+    cfg.write_text("method: lidar\nstages:\n  - {name: g, iterations: 2, generated: {preset: "
+                   "tight, count: 4, mix_share: 0.5, mix_presets: [dense, static]}}\n")  # fmt: skip
+    assert load_train_config(cfg).stages[0].generated.mix_presets == ("dense", "static")
     cases = [
         ("stages:\n  - {name: g, iterations: 2, generated: {preset: train, count: 4, "
          "seed: 999998}}\n", r"stages\[0\]\.generated\.seed.*below 1000000"),
@@ -43,6 +48,12 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
          r"generated\.mix_share.*mix_preset"),
         ("stages:\n  - {name: g, iterations: 2, generated: {preset: tight, mix_preset: nope, "
          "mix_share: 0.3}}\n", r"generated\.mix_preset"),
+        ("stages:\n  - {name: g, iterations: 2, generated: {preset: tight, mix_presets: [dense, "
+         "nope], mix_share: 0.3}}\n", r"generated\.mix_presets\[1\]"),
+        ("stages:\n  - {name: g, iterations: 2, generated: {preset: tight, mix_presets: [], "
+         "mix_share: 0.3}}\n", r"generated\.mix_presets: expected a non-empty list"),
+        ("stages:\n  - {name: g, iterations: 2, generated: {preset: tight, mix_preset: crowd, "
+         "mix_presets: [dense], mix_share: 0.3}}\n", r"generated\.mix_presets: .*not both"),
         ("validation: {average: 1.0}\nstages:\n  - {name: a, iterations: 1, "
          "scenarios: [empty]}\n", r"validation\.average.*\[0, 1\)"),
         # options no recipe used, removed 2026-12-20 (the teacher's own CLI keeps them)

@@ -34,7 +34,8 @@ class GeneratedScenes:
     scenes of ``preset`` from generator seed ``seed`` on, replaced by the next ``count`` seeds
     every ``refresh_every`` iterations (0: never), so that a long stage keeps meeting new worlds.
     Seeds stay below ``procgen.VALIDATION_SEED`` (the validation suite's). ``mix_preset``: a
-    second preset for the last ``round(count * mix_share)`` seeds of every block."""
+    second preset for the last ``round(count * mix_share)`` seeds of every block;
+    ``mix_presets`` instead: several, those seeds taking them in turn."""
 
     preset: str = spec("train", choices=tuple(sorted(PRESETS)))
     count: int = 16
@@ -42,6 +43,7 @@ class GeneratedScenes:
     refresh_every: int = spec(0, 0)
     mix_preset: str = spec("", choices=tuple(sorted(PRESETS)))
     mix_share: float = spec(0.0, 0.0, 1.0)
+    mix_presets: tuple[str, ...] = ()
 
     def seeds(self, stage_iteration: int) -> range:
         block = stage_iteration // self.refresh_every if self.refresh_every else 0
@@ -51,8 +53,10 @@ class GeneratedScenes:
     def scenes(self, stage_iteration: int) -> list[tuple[str, int]]:
         """(preset, generator seed) of each scene of the block in use at ``stage_iteration``."""
         seeds = self.seeds(stage_iteration)
-        k = round(self.count * self.mix_share) if self.mix_preset else 0
-        return [(self.preset if j < self.count - k else self.mix_preset, s)
+        mixed = self.mix_presets or ((self.mix_preset,) if self.mix_preset else ())
+        k = round(self.count * self.mix_share) if mixed else 0
+        first = self.count - k
+        return [(self.preset if j < first else mixed[(j - first) % len(mixed)], s)
                 for j, s in enumerate(seeds)]  # fmt: skip
 
 
@@ -281,8 +285,16 @@ def _check_relations(
 
 
 def _generated(ld: FieldLoader, src: str, v: Any, f: str) -> GeneratedScenes:
-    g = load_section(ld, GeneratedScenes, v, f)
-    if g.mix_share > 0.0 and not g.mix_preset:
+    names = v.get("mix_presets", []) if isinstance(v, dict) else []
+    if not isinstance(names, list) or not names and isinstance(v, dict) and "mix_presets" in v:
+        raise ConfigError(src, f"{f}.mix_presets", "expected a non-empty list of presets")
+    mixed = tuple(ld.string(n, f"{f}.mix_presets[{i}]", tuple(sorted(PRESETS)))
+                  for i, n in enumerate(names))  # fmt: skip
+    g = load_section(ld, GeneratedScenes, v, f, skip=frozenset({"mix_presets"}),
+                     extra={"mix_presets": mixed})  # fmt: skip
+    if g.mix_preset and g.mix_presets:
+        raise ConfigError(src, f"{f}.mix_presets", "set mix_preset or mix_presets, not both")
+    if g.mix_share > 0.0 and not (g.mix_preset or g.mix_presets):
         raise ConfigError(src, f"{f}.mix_share", "must be in [0, 1], with a mix_preset when > 0")
     if g.seed + g.count > VALIDATION_SEED:
         raise ConfigError(src, f"{f}.seed", f"training seeds must stay below {VALIDATION_SEED} "
