@@ -92,7 +92,8 @@ def check_device_recipe(device: torch.device, cfg) -> None:
         return
     used = [name for name, on in (("ppo.bc_coef", cfg.ppo.bc_coef > 0),
                                   ("ppo.aux_walker_coef", cfg.ppo.aux_walker_coef > 0),
-                                  ("ppo.label_every", cfg.ppo.label_every > 0)) if on]  # fmt: skip
+                                  ("ppo.label_every", cfg.ppo.label_every > 0),
+                                  ("ppo.anchor_coef", cfg.ppo.anchor_coef > 0)) if on]  # fmt: skip
     if used:
         raise InputError(f"--device {device}: the update runs there with plain PPO only; this "
                          f"config sets {', '.join(used)} (use --device cpu)")  # fmt: skip

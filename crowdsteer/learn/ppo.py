@@ -80,6 +80,11 @@ class PPOConfig:
     # presence; walker_state_loss), weighted by this. The actor's own observation is unchanged:
     # the head only shapes what its sensor branches extract, and is not part of the policy.
     aux_walker_coef: float = spec(0.0, 0.0, 100.0)
+    # > 0: every sample is labelled with a frozen reference policy's mean action (learn/anchor.py;
+    # ``anchor_checkpoint``, default the run's init_checkpoint) and the actor step adds
+    # anchor_coef x the online-label term on them: PPO fine-tuning kept near a good start.
+    anchor_coef: float = spec(0.0, 0.0, 100.0)
+    anchor_checkpoint: str | None = None
 
 
 def label_weight(cfg: PPOConfig, iteration: int) -> float:

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import torch
 
+from crowdsteer.learn.anchor import PolicyAnchor
 from crowdsteer.learn.auxiliary import WalkerStateHead, walker_state_targets
 from crowdsteer.learn.averaging import update_average
 from crowdsteer.learn.checkpoint import (
@@ -92,6 +93,8 @@ class Trainer:
             turn_modes=cfg.network.turn_modes,
         )
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=cfg.ppo.lr)
+        reference = cfg.ppo.anchor_checkpoint or cfg.init_checkpoint
+        self.anchor = PolicyAnchor(reference, cfg.method) if cfg.ppo.anchor_coef > 0 else None
         # not part of the policy: its parameters are the optimizer's second group
         self.aux_head = (
             WalkerStateHead(self.model.spec.fusion) if cfg.ppo.aux_walker_coef > 0 else None
@@ -220,6 +223,8 @@ class Trainer:
         use_bc = self.demos is not None and not critic_only
         bc_weight = cfg.ppo.bc_coef * cfg.ppo.bc_decay**it if use_bc else 0.0
         label_weight = ppo_label_weight(cfg.ppo, it)
+        if self.anchor is not None:  # every sample labelled by the reference policy
+            batch, label_weight = self.anchor.label(batch), cfg.ppo.anchor_coef
         buffer = aux = None
         if self.labels is not None and batch.expert is not None:
             lab = torch.isfinite(batch.expert).all(dim=1)

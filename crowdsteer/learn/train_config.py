@@ -245,6 +245,9 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
                                                           "validation.scenarios", ["val-*"],
                                                           patterns=True)})  # fmt: skip
     _check_relations(src, net, ppo, pre, stages)
+    if ppo.anchor_coef and not (ppo.anchor_checkpoint or top.init_checkpoint):
+        raise ConfigError(src, "ppo.anchor_coef", "needs a reference policy: set "
+                          "ppo.anchor_checkpoint or init_checkpoint")  # fmt: skip
     return replace(top, stages=stages, network=net, ppo=ppo, reward=reward, pretrain=pre,
                    validation=val, source=src)  # fmt: skip
 
@@ -277,6 +280,9 @@ def _check_relations(
     if pre.dagger_rounds and not pre.steps:
         raise ConfigError(src, "pretrain.dagger_rounds", "needs pretrain.steps > 0 (DAgger "
                           "starts from a cloned policy)")  # fmt: skip
+    if ppo.anchor_coef and (ppo.label_every or ppo.label_buffer):
+        raise ConfigError(src, "ppo.anchor_coef", "labels every sample with the reference "
+                          "policy: not with ppo.label_every / label_buffer")  # fmt: skip
     batched = [i for i, s in enumerate(stages) if s.world == "batched"]
     if ppo.label_every and batched:
         raise ConfigError(src, f"stages[{batched[0]}].world", "online teacher labels "
