@@ -350,3 +350,14 @@ def test_metrics_table_keeps_statistics_that_later_rows_add(tmp_path):
     write_tables(tmp_path, history, [], "t")
     rows = list(csv.DictReader(open(tmp_path / "metrics.csv")))
     assert [r["label_reversal_agree"] for r in rows] == ["", "0.4"]
+
+
+def test_the_model_card_command_runs_after_every_definition():
+    """``python -m crowdsteer.learn.modelcard`` calls ``main()`` from its ``__main__`` block: a
+    helper defined below that block is missing when the command runs (a NameError seen once)."""
+    import inspect
+
+    import crowdsteer.learn.modelcard as modelcard
+
+    src = inspect.getsource(modelcard).rstrip()
+    assert src.endswith('if __name__ == "__main__":\n    main()'), src[-200:]

@@ -212,6 +212,11 @@ def package(
     return pt, md
 
 
+def _critic(cfg: dict) -> str:
+    """The stored config's critic (``network.critic``; ``ppo.critic`` before 2026-12-20)."""
+    return cfg.get("network", cfg.get("ppo", {})).get("critic", "sensors")
+
+
 def _branch_lines(run: Path, hours: float) -> list[str]:
     """The dropped branches' compute, so that the card accounts for every hour of the run."""
     branches = branch_compute(run)
@@ -245,8 +250,3 @@ def main() -> None:
 
 if __name__ == "__main__":
     main()
-
-
-def _critic(cfg: dict) -> str:
-    """The stored config's critic (``network.critic``; ``ppo.critic`` before 2026-12-20)."""
-    return cfg.get("network", cfg.get("ppo", {})).get("critic", "sensors")
