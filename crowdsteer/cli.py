@@ -128,7 +128,7 @@ def _cmd_train(args: argparse.Namespace) -> int:
 
         unpack_run(out)
         print(f"{latest}: unpacked from {packed.name} (Adam's first moments restart at zero)")
-    trainer = Trainer(cfg, out, resume=args.resume, device=args.device)
+    trainer = Trainer(cfg, out, resume=args.resume, device=device)
     last = trainer.run(stop_after=args.stop_after)
     print(
         f"trained {cfg.method}: {trainer.counters.iteration} iterations, "

@@ -1,7 +1,7 @@
 """An anchor for PPO fine-tuning of a good start: the reference policy's mean actions as labels.
 
-Fine-tuned by PPO alone, the campaign's cloned policy lost validation successes (0.594 at the
-100 M-step line's iteration 60, 0.417 at 160; docs/experiments.md, 2026-12-21). With
+Fine-tuned by PPO alone, the campaign's cloned policy lost validation successes
+(docs/experiments.md, 2026-12-21, "Branch rule: an anchor to the cloned start"). With
 ``ppo.anchor_coef`` > 0 every sample of an iteration's batch is labelled with the mean action of
 a frozen reference policy (``ppo.anchor_checkpoint``, default the run's ``init_checkpoint``) on
 the sample's own observation, and the actor step adds ``anchor_coef`` x the online-label term

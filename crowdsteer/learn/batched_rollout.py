@@ -22,6 +22,7 @@ import torch
 from crowdsteer.batched.env import TERMS, BatchedCore, BatchedEnvConfig
 from crowdsteer.batched.model import model_groups, put_model
 from crowdsteer.errors import InputError
+from crowdsteer.learn.device import obs_to
 from crowdsteer.learn.env import EnvConfig
 from crowdsteer.learn.image_kernels import gather_channels_last
 from crowdsteer.learn.networks import make_network, turn_modes_of
@@ -115,11 +116,6 @@ class BatchedPool:
         if turn_modes_of(state_dict) != self.model.turn_modes:
             self._build(turn_modes_of(state_dict))
         self.model.load_state_dict(state_dict)
-
-    def _on_device(self, x: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-        if self._device.type == "cpu":
-            return x
-        return {k: v.to(self._device) for k, v in x.items()}
 
     def run(self, state_dict: dict, tasks: list[WorkerTask]) -> list[dict]:
         """One result per task (the workers' format: ``samples.merge_results`` merges them)."""
@@ -217,8 +213,9 @@ class BatchedPool:
                 if not active.any():
                     continue
                 rows = self._store(core, buf, active)
-                x = self._on_device(
-                    obs_to_float({key: buf.tensor(key, rows) for key in self.model.input_keys})
+                x = obs_to(
+                    obs_to_float({key: buf.tensor(key, rows) for key in self.model.input_keys}),
+                    self._device,
                 )
                 with torch.no_grad():
                     mean = self.model.mean(x)
@@ -306,5 +303,5 @@ class BatchedPool:
             for a in range(0, n, VALUE_BATCH):
                 x = obs_to_float({k: torch.from_numpy(obs[k][a : a + VALUE_BATCH])
                                   for k in self.model.critic_keys})  # fmt: skip
-                out.append(self.model.value(self._on_device(x)).double().cpu().numpy())
+                out.append(self.model.value(obs_to(x, self._device)).double().cpu().numpy())
         return np.concatenate(out)

@@ -17,7 +17,7 @@ import torch
 from crowdsteer.errors import InputError
 
 
-def resolve_device(name: str) -> torch.device:
+def resolve_device(name: str | torch.device) -> torch.device:
     """The torch device ``name`` names, checked to exist here; ``InputError`` (one line) for a
     malformed name or a device this machine or this torch build does not have."""
     try:
@@ -71,6 +71,13 @@ def learner_on(
         _move_optimizer_state(optimizer, cpu)
 
 
+def obs_to(obs: dict[str, torch.Tensor], device: torch.device) -> dict[str, torch.Tensor]:
+    """The observation tensors on ``device`` (the dict itself for the CPU)."""
+    if device.type == "cpu":
+        return obs
+    return {k: x.to(device) for k, x in obs.items()}
+
+
 def batch_to(batch, device: torch.device):
     """A copy of a ``ppo.Batch`` (any dataclass of tensors and dicts of tensors) on ``device``;
     the batch itself for the CPU."""
@@ -79,7 +86,7 @@ def batch_to(batch, device: torch.device):
 
     def move(v):
         if isinstance(v, dict):
-            return {k: x.to(device) for k, x in v.items()}
+            return obs_to(v, device)
         return v.to(device) if torch.is_tensor(v) else v
 
     return replace(batch, **{f.name: move(getattr(batch, f.name)) for f in fields(batch)})

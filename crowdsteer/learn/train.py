@@ -64,7 +64,7 @@ class Trainer:
     resume (``resume_run``), the warm start (``WarmStart``) and validation (``Validator``)."""
 
     def __init__(self, cfg: TrainConfig, out: Path, resume: bool = False, quiet: bool = False,
-                 device: str = "cpu"):  # fmt: skip
+                 device: str | torch.device = "cpu"):  # fmt: skip
         self.cfg, self.out, self.quiet = cfg, Path(out), quiet
         self.device = resolve_device(device)  # the networks' (learn/device.py)
         check_device_recipe(self.device, cfg)

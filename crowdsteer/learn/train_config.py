@@ -244,10 +244,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
                        extra={"scenarios": _scenario_list(ld, src, val_raw.get("scenarios"),
                                                           "validation.scenarios", ["val-*"],
                                                           patterns=True)})  # fmt: skip
-    _check_relations(src, net, ppo, pre, stages)
-    if ppo.anchor_coef and not (ppo.anchor_checkpoint or top.init_checkpoint):
-        raise ConfigError(src, "ppo.anchor_coef", "needs a reference policy: set "
-                          "ppo.anchor_checkpoint or init_checkpoint")  # fmt: skip
+    _check_relations(src, net, ppo, pre, stages, top.init_checkpoint)
     return replace(top, stages=stages, network=net, ppo=ppo, reward=reward, pretrain=pre,
                    validation=val, source=src)  # fmt: skip
 
@@ -264,7 +261,12 @@ def _stage(ld: FieldLoader, src: str, s: Any, f: str) -> StageConfig:
 
 
 def _check_relations(
-    src: str, net: NetworkConfig, ppo: PPOConfig, pre: PretrainConfig, stages: tuple = ()
+    src: str,
+    net: NetworkConfig,
+    ppo: PPOConfig,
+    pre: PretrainConfig,
+    stages: tuple = (),
+    init_checkpoint: str | None = None,
 ) -> None:
     """What one field needs of another (each field's own range is its ``spec``'s)."""
     if ppo.label_near_walker_m and not ppo.label_every:
@@ -280,6 +282,9 @@ def _check_relations(
     if pre.dagger_rounds and not pre.steps:
         raise ConfigError(src, "pretrain.dagger_rounds", "needs pretrain.steps > 0 (DAgger "
                           "starts from a cloned policy)")  # fmt: skip
+    if ppo.anchor_coef and not (ppo.anchor_checkpoint or init_checkpoint):
+        raise ConfigError(src, "ppo.anchor_coef", "needs a reference policy: set "
+                          "ppo.anchor_checkpoint or init_checkpoint")  # fmt: skip
     if ppo.anchor_coef and (ppo.label_every or ppo.label_buffer):
         raise ConfigError(src, "ppo.anchor_coef", "labels every sample with the reference "
                           "policy: not with ppo.label_every / label_buffer")  # fmt: skip
@@ -291,11 +296,11 @@ def _check_relations(
 
 
 def _generated(ld: FieldLoader, src: str, v: Any, f: str) -> GeneratedScenes:
-    names = v.get("mix_presets", []) if isinstance(v, dict) else []
-    if not isinstance(names, list) or not names and isinstance(v, dict) and "mix_presets" in v:
+    names = v.get("mix_presets") if isinstance(v, dict) else None
+    if names is not None and (not isinstance(names, list) or not names):
         raise ConfigError(src, f"{f}.mix_presets", "expected a non-empty list of presets")
     mixed = tuple(ld.string(n, f"{f}.mix_presets[{i}]", tuple(sorted(PRESETS)))
-                  for i, n in enumerate(names))  # fmt: skip
+                  for i, n in enumerate(names or []))  # fmt: skip
     g = load_section(ld, GeneratedScenes, v, f, skip=frozenset({"mix_presets"}),
                      extra={"mix_presets": mixed})  # fmt: skip
     if g.mix_preset and g.mix_presets:
