@@ -34,7 +34,7 @@ def test_the_anchor_labels_every_sample_with_the_reference_and_fits_them(tmp_pat
     # the actor starts at the reference: its labels are what it does, up to one small update
     assert row["labelled_frac"] == 1.0 and row["label_weight"] == 2.0
     assert 0.0 <= row["label_loss"] < 1e-3, row["label_loss"]
-    anchor = PolicyAnchor(ref, "lidar")
+    anchor = PolicyAnchor(ref)
     rng = np.random.default_rng(0)
     obs = {"lidar": rng.uniform(0, 4, (5, 3, 512)), "goal": np.ones((5, 2)),
            "velocity": np.zeros((5, 2))}  # fmt: skip
@@ -53,3 +53,76 @@ def test_the_anchor_needs_a_reference_and_labels_of_its_own(tmp_path):
                               ppo=", anchor_coef: 1.0, label_buffer: 100"))  # fmt: skip
     with pytest.raises(ConfigError, match=r"ppo\.anchor_coef: .*label_buffer"):
         load_train_config(cfg)
+
+
+def _fused_reference(path) -> torch.nn.Module:
+    """A seeded crowdsteer-cpu checkpoint (lidar + depth) at ``path`` whose mean actions are
+    far from an untrained network's (~0): its mean head's bias is set to 0.5."""
+    from crowdsteer.learn.checkpoint import save_checkpoint
+    from crowdsteer.learn.networks import make_network
+
+    torch.manual_seed(0)
+    net = make_network("crowdsteer-cpu")
+    with torch.no_grad():
+        net.mean_head.bias.fill_(0.5)
+    save_checkpoint(path, {"method": "crowdsteer-cpu", "model": net.state_dict(),
+                           "net": {"num_beams": 512, "depth_shape": [120, 150]}})  # fmt: skip
+    return net.eval()
+
+
+def test_a_reference_of_another_architecture_labels_a_students_rollouts(tmp_path):
+    # distillation: a crowdsteer-cpu reference (lidar + depth) for a lidar-only student; the
+    # batched world records the depth the reference reads, the update sees the student's keys
+    ref = tmp_path / "ref.pt"
+    _fused_reference(ref)
+    student = tmp_path / "student.yaml"
+    student.write_text(RUN.format(extra="", ppo=f", anchor_coef: 2.0, anchor_checkpoint: {ref}"))
+    run = Trainer(load_train_config(student), tmp_path / "student", quiet=True)
+    assert run.anchor.method == "crowdsteer-cpu" and run.model.spec.method == "lidar"
+    assert set(run._rollout_keys()) == {"goal", "velocity", "lidar", "depth"}
+    row = run.run()
+    assert row["labelled_frac"] == 1.0 and row["label_weight"] == 2.0
+    # the student starts near 0, the reference near its biased mean: a loss to fit
+    assert row["label_loss"] > 0.01, row["label_loss"]
+
+
+def test_a_distilling_label_is_the_references_mean_and_keeps_the_students_keys(tmp_path):
+    from crowdsteer.learn.networks import example_observation
+    from crowdsteer.learn.ppo import Batch
+
+    teacher = _fused_reference(tmp_path / "t.pt")
+    anchor = PolicyAnchor(tmp_path / "t.pt")
+    assert anchor.method == "crowdsteer-cpu" and {"lidar", "depth"} <= set(anchor.keys)
+    n = 6
+    obs = example_observation(teacher, n)
+    obs["lidar"] = torch.rand(n, 3, 512)
+    z = torch.zeros(n)
+    batch = Batch(obs, torch.zeros(n, 2), z, torch.zeros(n, 2), z, z)
+    out = anchor.label(batch, keep=("lidar", "goal", "velocity"))
+    with torch.no_grad():
+        want = teacher.mean(obs_to_float(obs))
+    assert torch.allclose(out.expert, want, atol=1e-6)
+    assert set(out.obs) == {"lidar", "goal", "velocity"} and "depth" in batch.obs
+
+
+def test_a_reference_of_another_architecture_needs_the_batched_world(tmp_path):
+    from crowdsteer.errors import InputError
+
+    ref = tmp_path / "ref.pt"
+    _fused_reference(ref)
+    cfg = tmp_path / "drake.yaml"
+    cfg.write_text(RUN.format(extra="", ppo=f", anchor_coef: 1.0, anchor_checkpoint: {ref}")
+                   .replace("world: batched, batch: 4", "world: drake"))  # fmt: skip
+    with pytest.raises(InputError, match=r"'crowdsteer-cpu' reference for a 'lidar' run "
+                                         r"needs world: batched"):  # fmt: skip
+        Trainer(load_train_config(cfg), tmp_path / "d", quiet=True)
+
+
+def test_the_model_card_names_the_reference_policy():
+    from crowdsteer.learn.modelcard import _reference_lines
+
+    assert _reference_lines({"ppo": {"anchor_coef": 0.0}}) == []
+    (line,) = _reference_lines({"ppo": {"anchor_coef": 10.0, "anchor_checkpoint": "models/x.pt"}})
+    assert "`models/x.pt`" in line and "weight 10.0" in line
+    (line,) = _reference_lines({"ppo": {"anchor_coef": 1.0}, "init_checkpoint": "start.pt"})
+    assert "`start.pt`" in line

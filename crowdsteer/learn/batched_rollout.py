@@ -75,7 +75,10 @@ class BatchedPool:
     restarts = 0
 
     def __init__(self, env_cfgs: list[EnvConfig], method: str, batch: int = DEFAULT_BATCH,
-                 torch_threads: int = 2, device: torch.device | None = None):  # fmt: skip
+                 torch_threads: int = 2, device: torch.device | None = None,
+                 keys: tuple[str, ...] | None = None):  # fmt: skip
+        """``keys``: the observations to record (default the network's stored keys; a
+        distilling run adds its reference's inputs)."""
         if not env_cfgs:
             raise InputError("a batched stage needs at least one scene")
         torch.set_num_threads(torch_threads)
@@ -98,6 +101,7 @@ class BatchedPool:
         }  # fmt: skip
         self._method = method
         self._device = device or torch.device("cpu")  # the networks' (the world's is the CPU)
+        self._keys = keys
         self._build(0)
 
     @property
@@ -110,7 +114,7 @@ class BatchedPool:
     def _build(self, turn_modes: int) -> None:
         self.model = make_network(self._method, **self._net, turn_modes=turn_modes)
         self.model.to(self._device).eval()
-        self.keys = self.model.stored_keys
+        self.keys = self._keys or self.model.stored_keys
 
     def _load(self, state_dict: dict) -> None:
         if turn_modes_of(state_dict) != self.model.turn_modes:

@@ -173,6 +173,7 @@ def package(
             else "none (pure PPO, the paper's path)"
         ),
         f"- Reward: r_osc {'on' if cfg['reward'].get('use_osc', True) else 'OFF (ablation)'}",
+        *_reference_lines(cfg),
         f"- Critic: {_critic(cfg)} (at the end of the run)",
         f"- Weights: {data.get('weights', 'the policy at that iteration')}",
         ("- Stages: " if c["iteration"] else "- Stages (configured, none run; warm start only): ")
@@ -210,6 +211,18 @@ def package(
     md = models_dir() / f"{name}.md"
     md.write_text("\n".join(lines) + "\n")
     return pt, md
+
+
+def _reference_lines(cfg: dict) -> list[str]:
+    """The reference policy of ``ppo.anchor_coef`` (an anchor, or a teacher to distil)."""
+    ppo = cfg.get("ppo", {})
+    if not ppo.get("anchor_coef"):
+        return []
+    ref = ppo.get("anchor_checkpoint") or cfg.get("init_checkpoint")
+    return [
+        f"- Reference policy: every PPO sample labelled with the mean action of `{ref}`, "
+        f"fitted with weight {ppo['anchor_coef']} (`ppo.anchor_coef`, learn/anchor.py)"
+    ]
 
 
 def _critic(cfg: dict) -> str:

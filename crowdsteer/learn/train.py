@@ -18,6 +18,7 @@ from pathlib import Path
 
 import torch
 
+from crowdsteer.errors import InputError
 from crowdsteer.learn.anchor import PolicyAnchor
 from crowdsteer.learn.auxiliary import WalkerStateHead, walker_state_targets
 from crowdsteer.learn.averaging import update_average
@@ -94,7 +95,8 @@ class Trainer:
         )
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=cfg.ppo.lr)
         reference = cfg.ppo.anchor_checkpoint or cfg.init_checkpoint
-        self.anchor = PolicyAnchor(reference, cfg.method) if cfg.ppo.anchor_coef > 0 else None
+        self.anchor = PolicyAnchor(reference) if cfg.ppo.anchor_coef > 0 else None
+        self._check_reference()
         # not part of the policy: its parameters are the optimizer's second group
         self.aux_head = (
             WalkerStateHead(self.model.spec.fusion) if cfg.ppo.aux_walker_coef > 0 else None
@@ -123,6 +125,32 @@ class Trainer:
                 load_actor(self.model, init.state_dict())
         if self.aux_head is not None and len(self.optimizer.param_groups) == 1:
             self.optimizer.add_param_group({"params": list(self.aux_head.parameters())})
+
+    def _check_reference(self) -> None:
+        """A reference of another architecture (distillation) needs the batched world, which
+        records its inputs beside the student's; its sensors must be this run's."""
+        a = self.anchor
+        if a is None or a.method == self.cfg.method:
+            return
+        drake = [s.name for s in self.cfg.stages if s.world != "batched"]
+        if drake:
+            raise InputError(
+                f"{a.path}: a '{a.method}' reference for a '{self.cfg.method}' "
+                f"run needs world: batched in every stage (not in {drake})"
+            )
+        mine = (self.net_info["num_beams"], tuple(self.net_info["depth_shape"]))
+        ref = (a.model.num_beams, tuple(a.model.depth_shape))
+        if mine != ref:
+            raise InputError(
+                f"{a.path}: the reference reads {ref[0]} beams and {ref[1]} "
+                f"depth images, this run's scenes give {mine[0]} and {mine[1]}"
+            )
+
+    def _rollout_keys(self) -> tuple[str, ...]:
+        """What rollouts record: the student's stored keys and a reference's inputs."""
+        extra = self.anchor.keys if self.anchor is not None else ()
+        own = self.model.stored_keys
+        return own + tuple(k for k in extra if k not in own)
 
     # The run state's fields, read where the trainer's users (the CLI, tests) look for them.
     @property
@@ -224,7 +252,8 @@ class Trainer:
         bc_weight = cfg.ppo.bc_coef * cfg.ppo.bc_decay**it if use_bc else 0.0
         label_weight = ppo_label_weight(cfg.ppo, it)
         if self.anchor is not None:  # every sample labelled by the reference policy
-            batch, label_weight = self.anchor.label(batch), cfg.ppo.anchor_coef
+            batch = self.anchor.label(batch, keep=self.model.stored_keys)
+            label_weight = cfg.ppo.anchor_coef
         buffer = aux = None
         if self.labels is not None and batch.expert is not None:
             lab = torch.isfinite(batch.expert).all(dim=1)
@@ -352,8 +381,9 @@ class Trainer:
     def _stage_pool(self, k: int, stage, spec):
         """The rollout pool of stage ``k`` on its scenarios and current block of generated
         scenes (checked first: new workers import the package as it is on disk now)."""
+        keys = self._rollout_keys()
         env_cfgs = [
-            EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=self.cfg.reward,
+            EnvConfig(s, lidar="lidar" in keys, depth="depth" in keys, reward=self.cfg.reward,
                       privileged=self.privileged)
             for s in [*stage.scenarios, *self._generated_scenes(k, stage)]
         ]  # fmt: skip
@@ -390,7 +420,13 @@ class Trainer:
         if stage.world == "batched":
             from crowdsteer.learn.batched_rollout import BatchedPool
 
-            return BatchedPool(env_cfgs, self.cfg.method, stage.batch, device=self.device)
+            return BatchedPool(
+                env_cfgs,
+                self.cfg.method,
+                stage.batch,
+                device=self.device,
+                keys=self._rollout_keys(),
+            )
         return make_pool(self.cfg.backend, env_cfgs, self.cfg.method, self.cfg.workers)
 
     # -- generated scenes ---------------------------------------------------------------------
