@@ -70,7 +70,7 @@ def _fused_reference(path) -> torch.nn.Module:
     return net.eval()
 
 
-def test_a_reference_of_another_architecture_labels_a_students_rollouts(tmp_path):
+def test_a_reference_of_another_architecture_labels_a_students_rollouts(tmp_path, monkeypatch):
     # distillation: a crowdsteer-cpu reference (lidar + depth) for a lidar-only student; the
     # batched world records the depth the reference reads, the update sees the student's keys
     ref = tmp_path / "ref.pt"
@@ -84,6 +84,25 @@ def test_a_reference_of_another_architecture_labels_a_students_rollouts(tmp_path
     assert row["labelled_frac"] == 1.0 and row["label_weight"] == 2.0
     # the student starts near 0, the reference near its biased mean: a loss to fit
     assert row["label_loss"] > 0.01, row["label_loss"]
+    # shipped as float16 weights: half the bytes, the float32 network's actions to rounding
+    import crowdsteer.learn.modelcard as modelcard
+    from crowdsteer.learn.checkpoint import load_checkpoint, load_policy
+    from crowdsteer.learn.networks import example_observation
+
+    monkeypatch.setattr(modelcard, "models_dir", lambda: tmp_path)  # not the shipped models/
+    pt, md = modelcard.package(tmp_path / "student", "distilled", float16=True)
+    stored = load_checkpoint(pt)["model"]
+    assert all(v.dtype == torch.float16 for v in stored.values() if v.is_floating_point())
+    card = md.read_text()
+    assert f"mean action of `{ref}`, fitted with weight 2.0" in card
+    assert "labelled by the reference policy below" in card and "float16" in card
+    shipped = load_policy(pt, "lidar")
+    assert next(shipped.parameters()).dtype == torch.float32
+    obs = example_observation(shipped, 8)
+    obs["lidar"] = torch.rand(8, 3, 512)
+    with torch.no_grad():
+        diff = (shipped.mean(obs) - run.model.eval().mean(obs)).abs().max()
+    assert 0.0 < diff < 1e-2, diff
 
 
 def test_a_distilling_label_is_the_references_mean_and_keeps_the_students_keys(tmp_path):

@@ -4,7 +4,8 @@ from the run's own records (never typed by hand).
     python -m crowdsteer.learn.modelcard RUN_DIR NAME [--checkpoint best.pt] [--eval EVAL_DIR]
         [--eval-command "..."] [--hardware "..."] [--notes "..."]
 
-writes ``models/NAME.pt`` (weights, network sizes, config, counters, history; no optimizer) and
+writes ``models/NAME.pt`` (weights, float16 with ``--float16``, network sizes, config, counters,
+history; no optimizer) and
 ``models/NAME.md`` (method, config, seed, env steps, wall-clock time, hardware, warm start,
 evaluation numbers with the command that produced them).
 """
@@ -129,8 +130,11 @@ def package(
     hardware: str = "",
     notes: str = "",
     checkpoint: str = "latest.pt",
+    float16: bool = False,
 ) -> tuple[Path, Path]:
     """``checkpoint``: which of the run's checkpoints ships (``best.pt``: the best validated).
+    ``float16``: store the weights rounded to float16 (half the bytes; loading copies them into
+    the float32 network), so that evaluations must be of the stored file.
     Long because it is the card itself: its lines in reading order."""
     data = load_checkpoint(run / "checkpoints" / checkpoint)
     history = data.get("history", [])
@@ -140,6 +144,10 @@ def package(
         if k in data
     }
     slim["history"] = history
+    if float16:
+        slim["model"] = {k: v.half() if v.is_floating_point() else v
+                         for k, v in slim["model"].items()}  # fmt: skip
+        slim["weights_dtype"] = "float16"
     for k in ("validation", "config_changes"):
         slim[k] = data.get(k, [])
     pt = save_checkpoint(models_dir() / f"{name}.pt", slim)
@@ -170,12 +178,20 @@ def package(
             if pre.get("steps")
             else "from the initial weights above (see the notes)"
             if cfg.get("init_checkpoint")
+            else "none (random weights; labelled by the reference policy below)"
+            if cfg.get("ppo", {}).get("anchor_coef")
             else "none (pure PPO, the paper's path)"
         ),
         f"- Reward: r_osc {'on' if cfg['reward'].get('use_osc', True) else 'OFF (ablation)'}",
         *_reference_lines(cfg),
         f"- Critic: {_critic(cfg)} (at the end of the run)",
-        f"- Weights: {data.get('weights', 'the policy at that iteration')}",
+        f"- Weights: {data.get('weights', 'the policy at that iteration')}"
+        + (
+            "; stored rounded to float16 (run in float32 after loading; the evaluation below is "
+            "of the stored weights, the validation above of the run's float32 ones)"
+            if float16
+            else ""
+        ),
         ("- Stages: " if c["iteration"] else "- Stages (configured, none run; warm start only): ")
         + ", ".join(_stage_text(s) for s in cfg["stages"]),
         f"- Wall-clock time of the PPO iterations: {wall / 60:.1f} min "
@@ -255,9 +271,14 @@ def main() -> None:
     p.add_argument("--hardware", default="")
     p.add_argument("--notes", default="")
     p.add_argument("--checkpoint", default="latest.pt", help="of the run's checkpoints/ folder")
+    p.add_argument(
+        "--float16",
+        action="store_true",
+        help="store the weights as float16 (evaluate the written file afterwards)",
+    )
     a = p.parse_args()
     for f in package(a.run, a.name, a.eval, a.eval_method, a.eval_command, a.hardware, a.notes,
-                     a.checkpoint):  # fmt: skip
+                     a.checkpoint, a.float16):  # fmt: skip
         print(f"wrote {f}")
 
 
