@@ -188,7 +188,7 @@ def package(
         f"- Weights: {data.get('weights', 'the policy at that iteration')}"
         + (
             "; stored rounded to float16 (run in float32 after loading; the evaluation below is "
-            "of the stored weights, the validation above of the run's float32 ones)"
+            "of the stored weights, the validation table of the run's float32 ones)"
             if float16
             else ""
         ),
