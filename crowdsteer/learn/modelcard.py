@@ -2,7 +2,7 @@
 from the run's own records (never typed by hand).
 
     python -m crowdsteer.learn.modelcard RUN_DIR NAME [--checkpoint best.pt] [--eval EVAL_DIR]
-        [--eval-command "..."] [--hardware "..."] [--notes "..."]
+        [--eval-command "..."] [--hardware "..."] [--notes "..."] [--float16]
 
 writes ``models/NAME.pt`` (weights, float16 with ``--float16``, network sizes, config, counters,
 history; no optimizer) and
@@ -147,7 +147,6 @@ def package(
     if float16:
         slim["model"] = {k: v.half() if v.is_floating_point() else v
                          for k, v in slim["model"].items()}  # fmt: skip
-        slim["weights_dtype"] = "float16"
     for k in ("validation", "config_changes"):
         slim[k] = data.get(k, [])
     pt = save_checkpoint(models_dir() / f"{name}.pt", slim)

@@ -322,7 +322,7 @@ class Trainer:
                 if self.counters.stage_iteration >= stage.iterations:
                     self._next_stage(k)
                     continue
-                pool = self._stage_pool(k, stage, spec)
+                pool = self._stage_pool(k, stage)
                 budget = None if stop_after is None else stop_after - done_here
                 try:
                     done_here += self._run_block(pool, k, writer, bar, budget)
@@ -378,7 +378,7 @@ class Trainer:
     def _validated_payload(self) -> dict:
         return validated_payload(self.payload(), self.state.average, self.cfg.validation.average)
 
-    def _stage_pool(self, k: int, stage, spec):
+    def _stage_pool(self, k: int, stage):
         """The rollout pool of stage ``k`` on its scenarios and current block of generated
         scenes (checked first: new workers import the package as it is on disk now)."""
         keys = self._rollout_keys()
@@ -388,7 +388,7 @@ class Trainer:
             for s in [*stage.scenarios, *self._generated_scenes(k, stage)]
         ]  # fmt: skip
         self._check_source("new workers")
-        pool = self._pool(stage, env_cfgs)
+        pool = self._pool(stage, env_cfgs, keys)
         self._restarts_before = self.state.worker_restarts
         return pool
 
@@ -415,7 +415,7 @@ class Trainer:
                 self.validate(writer)
         return done_here
 
-    def _pool(self, stage, env_cfgs: list[EnvConfig]):
+    def _pool(self, stage, env_cfgs: list[EnvConfig], keys: tuple[str, ...]):
         """The stage's rollout pool: Diagram workers, or the batched world in this process."""
         if stage.world == "batched":
             from crowdsteer.learn.batched_rollout import BatchedPool
@@ -425,7 +425,7 @@ class Trainer:
                 self.cfg.method,
                 stage.batch,
                 device=self.device,
-                keys=self._rollout_keys(),
+                keys=keys,
             )
         return make_pool(self.cfg.backend, env_cfgs, self.cfg.method, self.cfg.workers)
 
