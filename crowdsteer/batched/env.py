@@ -11,7 +11,7 @@ episode when ``terminate_on_r_c``, timeouts as truncations, done robots paid not
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -165,6 +165,39 @@ class BatchedCore:
         if timer:
             timer.mark("observation")  # normalizing, stacking, the reward terms
         return obs, rewards, terminated, truncated, info
+
+    # -- episodes in flight, across processes ----------------------------------------------
+    _CORE_ARRAYS = ("lidar_stack", "depth_stack", "done", "ranges")
+
+    def snapshot(self) -> dict[str, np.ndarray]:
+        """Every array that changes during an episode (the state's, its crowd plan's and the
+        sensor stacks), copied: with ``restore`` a later process continues these episodes
+        bit for bit. The episode specs are not stored; ``restore`` redraws them from each
+        slot's (scene, seed)."""
+        st = self.state
+        out = {f"state.{f.name}": np.array(getattr(st, f.name)) for f in fields(st)
+               if f.name not in ("plan", "episodes")}  # fmt: skip
+        out |= {f"plan.{f.name}": np.array(getattr(st.plan, f.name)) for f in fields(st.plan)}
+        return out | {k: getattr(self, k).copy() for k in self._CORE_ARRAYS}
+
+    def restore(self, snap: dict[str, np.ndarray]) -> None:
+        """Continue the episodes of ``snapshot()`` taken from a core of the same scenes and
+        batch (``ValueError`` names what differs)."""
+        expected = set(self.snapshot())
+        if set(snap) != expected:
+            raise ValueError(f"a snapshot of other fields: {sorted(set(snap) ^ expected)}")
+        for k in ("state.scene", *self._CORE_ARRAYS):
+            mine = getattr(self.state, k[6:]) if k.startswith("state.") else getattr(self, k)
+            if np.shape(snap[k]) != mine.shape:
+                raise ValueError(f"{k}: shape {np.shape(snap[k])}, this core's {mine.shape}")
+        started = np.flatnonzero(snap["state.seed"] >= 0)
+        if len(started):  # the episode specs (the static map, the crowd's plan) from the seeds
+            reset(self.model, self.state, started, snap["state.seed"][started],
+                  snap["state.scene"][started])  # fmt: skip
+        for k, v in snap.items():
+            part, name = k.split(".", 1) if "." in k else ("core", k)
+            target = {"state": self.state, "plan": self.state.plan, "core": self}[part]
+            setattr(target, name, np.array(v, copy=True))
 
     @property
     def slots_done(self) -> np.ndarray:

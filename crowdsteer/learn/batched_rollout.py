@@ -6,7 +6,11 @@ its batch). Per control step the actor runs once on every running robot of every
 critic values each stored observation in batches when the iteration's samples are in; GAE runs
 per trajectory segment as in ``RolloutWorker``. A finished slot (all its robots done) restarts
 with the next episode drawn from the task's seed, so an iteration is a pure function of weights,
-seed and iteration number, as the Diagram's workers' are (``--resume`` stays bit-exact).
+seed and iteration number, as the Diagram's workers' are (``--resume`` stays bit-exact). With
+``carry`` (a stage's ``carry_episodes``) the episodes still running when the budget is spent go
+on in the next iteration, as a vectorized env's do: an iteration is then a function of the
+episodes in flight too, which the trainer checkpoints (``episodes_state``) so that a resume
+stays bit-exact.
 
 Not here: online teacher labels (the teacher plans against a Diagram; a stage that asks for
 labels stays in ``world: drake``).
@@ -45,6 +49,15 @@ class _Segment:
     scenario: str
     samples: list = field(default_factory=list)
     terms: dict = field(default_factory=lambda: dict.fromkeys(TERMS, 0.0))
+    # the episode's earlier segments (an episode carried over from earlier iterations)
+    prior_return: float = 0.0
+    prior_length: int = 0
+
+    def continued(self, rewards: np.ndarray) -> _Segment:
+        """The next segment of this episode, after this one was cut at the budget."""
+        return _Segment(self.scenario, [], dict(self.terms),
+                        self.prior_return + float(rewards[self.samples].sum()),
+                        self.prior_length + len(self.samples))  # fmt: skip
 
 
 @dataclass
@@ -76,9 +89,12 @@ class BatchedPool:
 
     def __init__(self, env_cfgs: list[EnvConfig], method: str, batch: int = DEFAULT_BATCH,
                  torch_threads: int = 2, device: torch.device | None = None,
-                 keys: tuple[str, ...] | None = None):  # fmt: skip
+                 keys: tuple[str, ...] | None = None, carry: bool = False):  # fmt: skip
         """``keys``: the observations to record (default the network's stored keys; a
-        distilling run adds its reference's inputs)."""
+        distilling run adds its reference's inputs). ``carry``: episodes still running when an
+        iteration's budget is spent go on in the next iteration (cut and bootstrapped as
+        before) instead of every slot restarting; without it a slot sees at most
+        ``steps / batch`` control steps of any episode."""
         if not env_cfgs:
             raise InputError("a batched stage needs at least one scene")
         torch.set_num_threads(torch_threads)
@@ -102,6 +118,8 @@ class BatchedPool:
         self._method = method
         self._device = device or torch.device("cpu")  # the networks' (the world's is the CPU)
         self._keys = keys
+        self.carry = carry
+        self._open: list[dict] | None = None  # per core, the carried episodes' segments
         self._build(0)
 
     @property
@@ -110,6 +128,36 @@ class BatchedPool:
 
     def close(self) -> None:
         pass
+
+    def episodes_state(self) -> dict | None:
+        """The episodes in flight (``carry``) as plain data and tensors, for a checkpoint; None
+        before the first iteration or without ``carry``."""
+        if not self.carry or self._open is None:
+            return None
+
+        def row(key: tuple, seg: _Segment) -> list:
+            b, r = key
+            return [int(b), int(r), seg.scenario, dict(seg.terms), seg.prior_return,
+                    seg.prior_length]  # fmt: skip
+
+        cores = [{k: torch.from_numpy(v) for k, v in c.snapshot().items()} for c in self.cores]
+        return {
+            "scenes": [[sc.name for sc in c.model.scenarios] for c in self.cores],
+            "cores": cores,
+            "open": [[row(key, seg) for key, seg in segs.items()] for segs in self._open],
+        }
+
+    def load_episodes_state(self, data: dict) -> None:
+        """Continue the episodes of ``episodes_state()`` (a pool of the same scenes and batch;
+        ``ValueError`` otherwise)."""
+        mine = [[sc.name for sc in c.model.scenarios] for c in self.cores]
+        if data["scenes"] != mine:
+            raise ValueError("the saved episodes ran in other scenes")
+        for core, snap in zip(self.cores, data["cores"], strict=True):
+            core.restore({k: v.numpy() for k, v in snap.items()})
+        self._open = [{(b, r): _Segment(sc, [], dict(terms), float(ret), int(n))
+                       for b, r, sc, terms, ret, n in segs}
+                      for segs in data["open"]]  # fmt: skip
 
     def _build(self, turn_modes: int) -> None:
         self.model = make_network(self._method, **self._net, turn_modes=turn_modes)
@@ -200,13 +248,18 @@ class BatchedPool:
         self._gamma, self._lambda = task.gamma, task.gae_lambda
         seed = task_seed(task)
         gen, rng = torch.Generator().manual_seed(seed), np.random.default_rng(seed)
-        for core in self.cores:
-            self._start(core, np.arange(core.batch), rng)
+        segments = []
+        for k, core in enumerate(self.cores):
+            fresh = np.flatnonzero(core.slots_done) if self.carry else np.arange(core.batch)
+            self._start(core, fresh, rng)
+            carried = self._open[k] if self.carry and self._open is not None else {}
+            segments.append({
+                (b, r): carried[(b, r)] if (b, r) in carried and b not in fresh
+                else _Segment(core.model.scenarios[core.state.scene[b]].name)
+                for b in range(core.batch) for r in range(core.num_robots)
+            })  # fmt: skip
         rows = task.steps + sum(c.batch * c.num_robots for c in self.cores)
         buf = self._buffer(rows)
-        segments = [{(b, r): _Segment(core.model.scenarios[core.state.scene[b]].name)
-                     for b in range(core.batch) for r in range(core.num_robots)}
-                    for core in self.cores]  # fmt: skip
         closed: list[tuple[_Segment, bool, dict | None]] = []
         episodes: list[dict] = []
         sim_steps = 0
@@ -253,20 +306,24 @@ class BatchedPool:
                             segments[k][(b, r)] = _Segment(name)
                 if buf.used >= task.steps:
                     break
-        # The budget is spent: open segments are cut and bootstrapped from where they stand.
+        # The budget is spent: open segments are cut and bootstrapped from where they stand
+        # (with ``carry`` their episodes go on next iteration).
         for k, core in enumerate(self.cores):
             for (b, r), seg in segments[k].items():
                 if seg.samples and not core.done[b, r]:
                     closed.append((seg, False, self._boot(core, b, r)))
+        if self.carry:
+            self._open = [{key: seg.continued(buf.rewards) for key, seg in segs.items()}
+                          for segs in segments]  # fmt: skip
         return self._pack(buf, closed) | {"episodes": episodes, "sim_steps": sim_steps}
 
     @staticmethod
     def _episode(seg: _Segment, buf: _Buffer, outcome: int) -> dict:
-        ret = float(buf.rewards[seg.samples].sum())
+        ret = seg.prior_return + float(buf.rewards[seg.samples].sum())
         terms = {k: float(v) for k, v in seg.terms.items()}
         label = Outcome(int(outcome)).label
         return {"scenario": seg.scenario, "outcome": label, "return": ret,
-                "length": len(seg.samples), **terms}  # fmt: skip
+                "length": seg.prior_length + len(seg.samples), **terms}  # fmt: skip
 
     def _pack(self, buf: _Buffer, closed: list) -> dict:
         """The samples in the order they were collected (no copy of the observations), with

@@ -106,6 +106,8 @@ class Trainer:
         self.demos: tuple[dict, torch.Tensor] | None = None  # kept for ppo.bc_coef > 0
         self.demos_path = self.ckpt_dir / "demos.pt"
         self.labels_path = self.ckpt_dir / "labels.pt"
+        self.episodes_path = self.ckpt_dir / "episodes.pt"  # a carrying stage's episodes in flight
+        self._live_pool = None
         self.labels = LabelBuffer(cfg.ppo.label_buffer) if cfg.ppo.label_buffer else None
         self.validator = Validator(cfg.validation, self.out, cfg.workers, quiet)
         if resume:
@@ -189,6 +191,11 @@ class Trainer:
     def save(self, stage_end: str | None = None) -> None:
         if self.labels is not None:  # first, so that latest.pt never runs ahead of it
             save_checkpoint(self.labels_path, self.labels.state())
+        episodes = getattr(self._live_pool, "episodes_state", lambda: None)()
+        if episodes is not None:
+            c = self.counters
+            save_checkpoint(self.episodes_path, {"iteration": c.iteration, "stage": c.stage,
+                                                 **episodes})  # fmt: skip
         save_checkpoint(self.latest, self.payload())
         if stage_end is not None:
             copy_atomic(self.latest, self.ckpt_dir / f"{stage_end}.pt")
@@ -390,7 +397,29 @@ class Trainer:
         self._check_source("new workers")
         pool = self._pool(stage, env_cfgs, keys)
         self._restarts_before = self.state.worker_restarts
+        if getattr(pool, "carry", False):
+            self._resume_episodes(pool)
+        self._live_pool = pool
         return pool
+
+    def _resume_episodes(self, pool) -> None:
+        """A carrying pool continues the episodes saved with this iteration's checkpoint (a
+        resume in the middle of a block of scenes); otherwise its slots start fresh (a new
+        block, or a run folder without ``episodes.pt``, such as an unpacked run)."""
+        c = self.counters
+        if not self.episodes_path.is_file():
+            return
+        data = load_tensors(self.episodes_path)
+        if data.get("iteration") != c.iteration or data.get("stage") != c.stage:
+            return  # saved in another block: its scenes are gone
+        try:
+            pool.load_episodes_state(data)
+        except ValueError as e:  # the block's scenes were regenerated differently
+            if not self.quiet:
+                print(f"{self.episodes_path}: not continued ({e}); episodes start fresh")
+            return
+        if not self.quiet:
+            print(f"continuing the episodes in flight at iteration {c.iteration}")
 
     def _run_block(self, pool, k: int, writer, bar, budget: int | None) -> int:
         """Iterations of stage ``k`` on ``pool`` until the stage ends, its block of generated
@@ -426,6 +455,7 @@ class Trainer:
                 stage.batch,
                 device=self.device,
                 keys=keys,
+                carry=stage.carry_episodes,
             )
         return make_pool(self.cfg.backend, env_cfgs, self.cfg.method, self.cfg.workers)
 

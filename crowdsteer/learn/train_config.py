@@ -73,6 +73,12 @@ class StageConfig:
     # every evaluation stay in the Diagram either way.
     world: str = spec("batched", choices=("drake", "batched"))
     batch: int = spec(64, 1, 4096)
+    # Batched world: episodes still running at the end of an iteration go on in the next one
+    # (as a vectorized env's do) instead of every slot restarting, so that a slot's episodes
+    # are not cut at steps_per_iteration / batch control steps (256 = 25.6 s at 16384 / 64,
+    # shorter than most generated scenes' routes). Off by default: runs before 2026-12-21
+    # restarted every slot each iteration.
+    carry_episodes: bool = False
 
 
 @dataclass(frozen=True)
@@ -289,6 +295,11 @@ def _check_relations(
         raise ConfigError(src, "ppo.anchor_coef", "labels every sample with the reference "
                           "policy: not with ppo.label_every / label_buffer")  # fmt: skip
     batched = [i for i, s in enumerate(stages) if s.world == "batched"]
+    carried = [i for i, s in enumerate(stages) if s.carry_episodes and s.world != "batched"]
+    if carried:
+        raise ConfigError(src, f"stages[{carried[0]}].carry_episodes", "episodes are carried "
+                          "across iterations in world: batched only (Diagram workers restart "
+                          "them)")  # fmt: skip
     if ppo.label_every and batched:
         raise ConfigError(src, f"stages[{batched[0]}].world", "online teacher labels "
                           "(ppo.label_every) need world: drake, the teacher plans in a Diagram "
