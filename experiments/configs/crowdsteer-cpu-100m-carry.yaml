@@ -3,7 +3,11 @@
 # (the batched world's episodes still running at an iteration's end go on in the next one
 # instead of every slot restarting after 256 control steps, 25.6 s), resumed from a copy of that
 # line's state at its iteration 290. Validation in the Drake Diagram on val-* with 2 episodes per
-# scene (seed 7000) at 320, judged against the line's validation at 320.
+# scene (seed 7000) at 320, judged against the line's validation at 320: 0.500 against 0.375
+# (17 / 5 paired, p = 0.017). Adopted as the 100 M-step run's line at its iteration 320
+# (docs/experiments.md, 2026-12-21); validation every 80 iterations as before. Run from
+# scratch it is the line's recipe with carried episodes from the start (the line's own
+# iterations 0-289 restarted every slot each iteration).
 method: crowdsteer-cpu
 seed: 20261221
 workers: 2
