@@ -117,3 +117,26 @@ def test_a_carrying_run_resumed_mid_block_equals_the_uninterrupted_run(tmp_path)
 def test_carrying_episodes_needs_the_batched_world(tmp_path):
     with pytest.raises(ConfigError, match=r"stages\[0\]\.carry_episodes"):
         _config(tmp_path, world="drake")
+
+
+def test_a_carrying_run_stopped_at_a_block_boundary_resumes_with_fresh_episodes(tmp_path):
+    """Stopped at the end of a block of generated scenes, the saved episodes belong to the old
+    block: the resumed run starts the new block's episodes fresh, as the uninterrupted run does."""
+    f = tmp_path / "blocks.yaml"
+    f.write_text(
+        "method: lidar\nseed: 5\ncheckpoint_every: 1\n"
+        "ppo: {objective: clip, epochs: 1, minibatch: 64}\n"
+        "stages:\n  - {name: s, scenarios: [], iterations: 3, steps_per_iteration: 64,"
+        " world: batched, batch: 4, carry_episodes: true,"
+        " generated: {preset: tight, count: 2, seed: 1, refresh_every: 2}}\n"
+    )
+    cfg = load_train_config(f)
+    full = Trainer(cfg, tmp_path / "full", quiet=True)
+    full.run()
+    part = Trainer(cfg, tmp_path / "part", quiet=True)
+    part.run(stop_after=2)
+    resumed = Trainer(cfg, tmp_path / "part", resume=True, quiet=True)
+    resumed.run()
+    assert resumed.counters.iteration == 3
+    for k, v in full.model.state_dict().items():
+        assert np.array_equal(v.numpy(), resumed.model.state_dict()[k].numpy()), k

@@ -129,6 +129,10 @@ class BatchedPool:
     def close(self) -> None:
         pass
 
+    def scene_names(self) -> list[list[str]]:
+        """Each core's scenes, by name (what ``episodes_state`` must match to be continued)."""
+        return [[sc.name for sc in c.model.scenarios] for c in self.cores]
+
     def episodes_state(self) -> dict | None:
         """The episodes in flight (``carry``) as plain data and tensors, for a checkpoint; None
         before the first iteration or without ``carry``."""
@@ -142,7 +146,7 @@ class BatchedPool:
 
         cores = [{k: torch.from_numpy(v) for k, v in c.snapshot().items()} for c in self.cores]
         return {
-            "scenes": [[sc.name for sc in c.model.scenarios] for c in self.cores],
+            "scenes": self.scene_names(),
             "cores": cores,
             "open": [[row(key, seg) for key, seg in segs.items()] for segs in self._open],
         }
@@ -150,8 +154,7 @@ class BatchedPool:
     def load_episodes_state(self, data: dict) -> None:
         """Continue the episodes of ``episodes_state()`` (a pool of the same scenes and batch;
         ``ValueError`` otherwise)."""
-        mine = [[sc.name for sc in c.model.scenarios] for c in self.cores]
-        if data["scenes"] != mine:
+        if data["scenes"] != self.scene_names():
             raise ValueError("the saved episodes ran in other scenes")
         for core, snap in zip(self.cores, data["cores"], strict=True):
             core.restore({k: v.numpy() for k, v in snap.items()})

@@ -410,11 +410,12 @@ class Trainer:
         if not self.episodes_path.is_file():
             return
         data = load_tensors(self.episodes_path)
-        if data.get("iteration") != c.iteration or data.get("stage") != c.stage:
-            return  # saved in another block: its scenes are gone
+        now = (data.get("iteration"), data.get("stage")) == (c.iteration, c.stage)
+        if not now or data.get("scenes") != pool.scene_names():
+            return  # saved at another iteration, or by the block before (a stop at its end)
         try:
             pool.load_episodes_state(data)
-        except ValueError as e:  # the block's scenes were regenerated differently
+        except ValueError as e:  # the same scenes in another batch layout
             if not self.quiet:
                 print(f"{self.episodes_path}: not continued ({e}); episodes start fresh")
             return
