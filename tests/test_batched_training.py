@@ -69,6 +69,38 @@ def test_a_batched_stage_trains_and_resumes(tmp_path):
         assert np.array_equal(v.numpy(), resumed.model.state_dict()[k].numpy()), k
 
 
+def test_a_finished_run_goes_on_when_its_last_stage_gets_more_iterations(tmp_path):
+    """Raising the last stage's iterations in the config extends a finished run: the resumed
+    run trains the extra iterations from where it ended, as if it had been asked for them."""
+
+    def cfg_file(name: str, iterations: int):
+        f = tmp_path / name
+        f.write_text(
+            "method: lidar\nseed: 3\ncheckpoint_every: 1\n"
+            "ppo: {objective: clip, epochs: 1, minibatch: 128}\n"
+            f"stages:\n  - {{name: s, scenarios: [empty], iterations: {iterations},"
+            " steps_per_iteration: 256, world: batched, batch: 8}\n"
+        )
+        return load_train_config(f)
+
+    full = Trainer(cfg_file("three.yaml", 3), tmp_path / "full", quiet=True)
+    full.run()
+    Trainer(cfg_file("two.yaml", 2), tmp_path / "ext", quiet=True).run()
+    same = Trainer(cfg_file("two.yaml", 2), tmp_path / "ext", resume=True, quiet=True)
+    same.run()
+    assert (same.counters.stage, same.counters.iteration) == (1, 2)  # finished: nothing ran
+    longer = Trainer(cfg_file("three.yaml", 3), tmp_path / "ext", resume=True, quiet=True)
+    assert (longer.counters.stage, longer.counters.stage_iteration) == (0, 2)
+    (change,) = longer.config_changes  # recorded for the model card
+    before, after = change["changes"]["stages"]
+    assert change["iteration"] == 2 and (before[0]["iterations"], after[0]["iterations"]) == (2, 3)
+    longer.run()
+    assert longer.counters.iteration == full.counters.iteration == 3
+    assert longer.counters.stage == 1
+    for k, v in full.model.state_dict().items():
+        assert np.array_equal(v.numpy(), longer.model.state_dict()[k].numpy()), k
+
+
 def test_an_unknown_world_is_refused(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("method: lidar\nstages:\n  - {name: s, scenarios: [empty], iterations: 1,"

@@ -18,7 +18,7 @@ from crowdsteer.learn.checkpoint import CheckpointError, load_checkpoint, load_t
 from crowdsteer.learn.imitation import LabelBuffer
 from crowdsteer.learn.networks import load_weights, turn_modes_of
 from crowdsteer.learn.run_records import config_diff, plain
-from crowdsteer.learn.run_state import RunState
+from crowdsteer.learn.run_state import Counters, RunState
 from crowdsteer.learn.train_config import TrainConfig, config_from_dict
 
 
@@ -65,6 +65,9 @@ def resume_run(
     except ValueError as exc:
         raise CheckpointError(path, str(exc)) from exc
     c = state.counters
+    if reopen_last_stage(c, stored, cfg) and not quiet:
+        print(f"{path.name}: its last stage, finished at {c.stage_iteration} iterations, goes "
+              f"on to the config's {cfg.stages[-1].iterations}")  # fmt: skip
     if switch:  # like after cloning: critic-only iterations before the actor moves again
         c.critic_only_until = c.iteration + cfg.pretrain.value_iterations
         if not quiet:
@@ -85,6 +88,18 @@ def resume_run(
         state.config_changes.append({"iteration": c.iteration, "changes": changed})
     torch.set_rng_state(data["torch_rng"])
     return state
+
+
+def reopen_last_stage(c: Counters, stored: TrainConfig, cfg: TrainConfig) -> bool:
+    """Whether a finished run goes on because ``cfg`` gives its last stage more iterations
+    than the stored config did (a run extended between pieces); if so, ``c`` (the run's
+    counters) is set back into that stage at the iterations it finished with."""
+    last = len(cfg.stages) - 1
+    ran = stored.stages[last].iterations
+    if c.stage <= last or cfg.stages[last].iterations <= ran:
+        return False
+    c.stage, c.stage_iteration = last, ran
+    return True
 
 
 def load_label_buffer(path: Path, capacity: int, quiet: bool = False) -> LabelBuffer:

@@ -29,6 +29,6 @@ stages:
     world: batched
     batch: 64
     carry_episodes: true
-    iterations: 150
+    iterations: 300
     steps_per_iteration: 16384
     scenarios: [train-static, train-static-random, train-obstacles]
