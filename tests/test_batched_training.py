@@ -139,3 +139,25 @@ def test_the_shipped_recipes_name_the_world_they_were_trained_in():
         raw = yaml.safe_load(path.read_text())
         for i, stage in enumerate(raw["stages"]):
             assert stage.get("world") in ("drake", "batched"), f"{path.name} stages[{i}]"
+
+
+def test_a_run_resumed_with_a_log_std_floor_trains_above_it(tmp_path):
+    def cfg_file(name: str, ppo: str):
+        f = tmp_path / name
+        f.write_text(
+            f"method: lidar\nseed: 3\ncheckpoint_every: 1\nppo: {{{ppo}}}\n"
+            "stages:\n  - {name: s, scenarios: [empty], iterations: 2,"
+            " steps_per_iteration: 256, world: batched, batch: 8}\n"
+        )
+        return load_train_config(f)
+
+    base = "objective: clip, epochs: 1, minibatch: 128"
+    Trainer(cfg_file("a.yaml", base), tmp_path / "run", quiet=True).run(stop_after=1)
+    floored = cfg_file("b.yaml", base + ", log_std_min: -0.5")
+    resumed = Trainer(floored, tmp_path / "run", resume=True, quiet=True)
+    assert resumed.model.log_std.max().item() < -0.5  # the stored policy is narrower
+    assert resumed.config_changes[0]["changes"]["ppo.log_std_min"] == [None, -0.5]
+    row = resumed.run()
+    assert min(row["log_std_v"], row["log_std_w"]) >= -0.5
+    with pytest.raises(ConfigError, match="log_std_min"):
+        cfg_file("c.yaml", base + ", log_std_min: 3.0")

@@ -193,3 +193,27 @@ def test_a_new_objective_is_a_subclass_with_a_name_a_weight_and_a_loss():
     cfg = PPOConfig(objective="clip", epochs=10, minibatch=32, entropy_coef=0.0)
     stats, _ = ppo_update(model, opt, batch, cfg, 1.0, torch.Generator(), True, [LogStdPull()])
     assert stats["log_std_pull"] > 0 and float(model.log_std.mean()) < before - 0.2
+
+
+def test_a_log_std_floor_raises_a_narrower_policy_and_leaves_a_wider_one_to_learn():
+    from crowdsteer.learn.networks import make_network
+    from crowdsteer.learn.ppo import PPOConfig, ppo_update
+
+    torch.manual_seed(0)
+    model = make_network("lidar")
+    batch = _toy_batch(model)
+    with torch.no_grad():
+        model.log_std.copy_(torch.tensor([-2.5, -1.0]))
+    opt = torch.optim.Adam(model.parameters(), lr=1e-2)
+    cfg = PPOConfig(objective="clip", epochs=2, minibatch=32, entropy_coef=0.0, log_std_min=-1.6)
+    ppo_update(model, opt, batch, cfg, 1.0, torch.Generator())
+    v, w = model.log_std.tolist()
+    assert -1.6 <= v < -1.5  # raised to the floor (the update alone keeps it near -2.5, below)
+    assert w >= -1.6 and w != -1.0  # above the floor: moved by the update, not pinned
+    no_floor = make_network("lidar")
+    with torch.no_grad():
+        no_floor.log_std.copy_(torch.tensor([-2.5, -1.0]))
+    opt = torch.optim.Adam(no_floor.parameters(), lr=1e-2)
+    plain = PPOConfig(objective="clip", epochs=2, minibatch=32, entropy_coef=0.0)
+    ppo_update(no_floor, opt, batch, plain, 1.0, torch.Generator())
+    assert no_floor.log_std[0].item() < -2.0

@@ -85,6 +85,10 @@ class PPOConfig:
     # anchor_coef x the online-label term on them: PPO fine-tuning kept near a good start.
     anchor_coef: float = spec(0.0, 0.0, 100.0)
     anchor_checkpoint: str | None = None
+    # A floor under the policy's log-std (units of the action limits), held after every step
+    # and before every rollout: a cloned start's narrow noise (log-std ~-2.3) kept from
+    # collapsing further, or widened to the floor when it is resumed. None (default): no floor.
+    log_std_min: float | None = spec(None, -5.0, 1.0)
 
 
 def label_weight(cfg: PPOConfig, iteration: int) -> float:
@@ -187,6 +191,13 @@ class Batch:
         return int(self.actions.shape[0])
 
 
+def hold_log_std_floor(model, floor: float | None) -> None:
+    """Raise the policy's log-std parameters that are below ``floor`` to it (None: nothing)."""
+    if floor is not None:
+        with torch.no_grad():
+            model.log_std.clamp_(min=floor)
+
+
 def ppo_update(
     model,
     optimizer,
@@ -243,6 +254,7 @@ def ppo_update(
                 if params := term.parameters():
                     torch.nn.utils.clip_grad_norm_(params, cfg.max_grad_norm)
             optimizer.step()
+            hold_log_std_floor(model, cfg.log_std_min)
             for k, v in parts.items():
                 stats[k] += v
             count += 1

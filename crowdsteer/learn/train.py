@@ -39,8 +39,8 @@ from crowdsteer.learn.objectives import (
     WalkerTargets,
     objectives_for,
 )
+from crowdsteer.learn.ppo import hold_log_std_floor, ppo_update
 from crowdsteer.learn.ppo import label_weight as ppo_label_weight
-from crowdsteer.learn.ppo import ppo_update
 from crowdsteer.learn.privileged import PRIVILEGED_DIM
 from crowdsteer.learn.resume import load_actor, load_label_buffer, resume_run
 from crowdsteer.learn.rollout import WorkerTask
@@ -215,6 +215,7 @@ class Trainer:
                        label_near_m=cfg.ppo.label_near_walker_m)
             for w in range(nw)
         ]  # fmt: skip
+        hold_log_std_floor(self.model, cfg.ppo.log_std_min)  # a resumed run's first rollout too
         state = {k: v.detach().clone() for k, v in self.model.state_dict().items()}
         t0 = time.perf_counter()
         results = pool.run(state, tasks)
