@@ -3,11 +3,11 @@
 Names: ``goal`` (naive go-to-goal floor), ``dwa`` (global planner + Dynamic Window Approach),
 the learned methods ``crowdsteer``, ``crowdsteer-cpu``, ``lidar`` (Fan et al.), ``depth``
 (depth-only ablation of the paper network), ``depth-cpu`` (the same ablation of crowdsteer-cpu),
-``crowdsteer-no-osc`` (trained without r_osc) and ``crowdsteer-cpu-ppo`` (its Table 2 twin: the
-same warm start and PPO budget with r_osc; the default before the narrow-passage warm start),
-which load ``models/<name>.pt`` unless a checkpoint is given, and ``policy:PATH`` for any
-checkpoint. ``teacher`` is the privileged reference of crowdsteer/learn/teacher.py: it knows every
-walker's future, so tables report it as a reference, never as a competitor.
+``crowdsteer-no-osc`` (trained without r_osc) and ``crowdsteer-cpu-ppo`` (its Table 2 twin:
+the same random start, seed and PPO budget with r_osc), which load ``models/<name>.pt``
+unless a checkpoint is given, and ``policy:PATH`` for any checkpoint. ``teacher`` is the
+privileged reference of crowdsteer/learn/teacher.py: it knows every walker's future, so tables
+report it as a reference, never as a competitor.
 """
 
 from __future__ import annotations
