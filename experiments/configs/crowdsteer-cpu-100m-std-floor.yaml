@@ -3,7 +3,9 @@
 # -1.6, the log-std the campaign gave its policy after cloning. The line's cloned start explores
 # with log-std -2.28 / -2.17 (v / w; a tenth of each action range) and PPO with no entropy
 # bonus has not widened it in 565 iterations. Resumed from a copy of the line's state at its
-# iteration 565; judged against the line at 640 (validation in the Diagram, val-* x 2, seed 7000).
+# iteration 565; judged against the line at 640 (validation in the Diagram, val-* x 2, seed 7000):
+# 0.615 against 0.521 (15 / 6 paired, p = 0.078; walker categories 17 against 12 of 48).
+# Adopted as the 100 M-step run's line at its iteration 640 (docs/experiments.md, 2026-12-21).
 method: crowdsteer-cpu
 seed: 20261221
 workers: 2
