@@ -93,7 +93,8 @@ def resume_run(
 def reopen_last_stage(c: Counters, stored: TrainConfig, cfg: TrainConfig) -> bool:
     """Whether a finished run goes on because ``cfg`` gives its last stage more iterations
     than the stored config did (a run extended between pieces); if so, ``c`` (the run's
-    counters) is set back into that stage at the iterations it finished with."""
+    counters) is set back into that stage at the iterations it finished with. A carrying
+    stage's episodes start fresh there: ``episodes.pt`` was saved after the stage had ended."""
     last = len(cfg.stages) - 1
     ran = stored.stages[last].iterations
     if c.stage <= last or cfg.stages[last].iterations <= ran:
