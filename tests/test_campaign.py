@@ -88,7 +88,8 @@ def test_generated_blocks_refresh_and_stay_off_the_validation_seeds(tmp_path):
 def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path, monkeypatch, average):
     """Two blocks of generated scenes (a new pool at the block change), validation after
     iteration 2 keeping best.pt, and a resumed run that ends with the same weights (and the
-    same weight average); with ``validation.average`` best.pt holds the averaged weights."""
+    same weight average); with ``validation.average`` best.pt holds the averaged weights, and
+    without it the run keeps its validated snapshot (``validation.keep_snapshots``)."""
     from crowdsteer.learn.train import Trainer
 
     weights = []  # the straight run's weights after each iteration (it runs first)
@@ -111,7 +112,7 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path, monkey
                           bc_space="presquash", label_buffer=40),
             pretrain=PretrainConfig(expert="teacher"),
             validation=ValidationConfig(every=2, scenarios=("val-static-0",), episodes=1,
-                                        average=average),
+                                        average=average, keep_snapshots=not average),
         )  # fmt: skip
 
     straight = straight_and_resumed(cfg, tmp_path, stop_after=1)
@@ -122,6 +123,12 @@ def test_trainer_on_generated_blocks_with_validation_and_resume(tmp_path, monkey
         want = 0.5 * w1[n] + 0.5 * w2[n] if average and v.is_floating_point() else w2[n]
         assert torch.allclose(v, want, atol=1e-7), n
     assert ("model_current" in best) == bool(average)
+    snap = tmp_path / "a" / "checkpoints" / "val-000002.pt"
+    assert snap.is_file() == (not average)  # kept only where the config asks
+    if not average:
+        kept = load_checkpoint(snap)
+        assert "optimizer" not in kept and kept["counters"]["iteration"] == 2
+        assert all(torch.equal(kept["model"][n], v) for n, v in best["model"].items())
     assert (straight.state.average is not None) == bool(average)
     run = tmp_path / "a"
     assert sorted(p.name for p in (run / "scenes").iterdir()) == ["stage0-block0",

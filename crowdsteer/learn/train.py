@@ -55,7 +55,12 @@ from crowdsteer.learn.run_state import Counters, RunState
 from crowdsteer.learn.samples import merge_results
 from crowdsteer.learn.stage_scenes import block_of, first_scenario, generated_scenes
 from crowdsteer.learn.train_config import TrainConfig
-from crowdsteer.learn.validation import Validator, best_validation, validated_payload
+from crowdsteer.learn.validation import (
+    Validator,
+    best_validation,
+    policy_payload,
+    validated_payload,
+)
 from crowdsteer.learn.warmstart import WarmStart, teacher_config
 from crowdsteer.learn.workers import make_pool
 
@@ -378,7 +383,10 @@ class Trainer:
         if row["success"] > best_validation(self.validation[:-1], row):
             c.best_validation_iteration = c.iteration
             save_checkpoint(self.ckpt_dir / "best.pt", self._validated_payload())
-        snap.unlink(missing_ok=True)
+        if self.cfg.validation.keep_snapshots:
+            save_checkpoint(snap, policy_payload(self._validated_payload()))
+        else:
+            snap.unlink(missing_ok=True)
         self.save()
         self.validator.log(row, writer)
         return row

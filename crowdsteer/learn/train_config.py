@@ -88,13 +88,18 @@ class ValidationConfig:
     success so far is kept as ``checkpoints/best.pt``. ``average`` > 0: validation (and so
     ``best.pt``) evaluates an exponential moving average of the weights instead, updated after
     every iteration with this decay (0.97: the last ~33 iterations), which smooths the
-    policy-to-policy jumps of PPO; training itself always uses the current weights."""
+    policy-to-policy jumps of PPO; training itself always uses the current weights.
+    ``keep_snapshots``: every validated policy stays as ``checkpoints/val-NNNNNN.pt`` (weights,
+    network, config and counters, no optimizer: ~2.1 MB for crowdsteer-cpu) instead of being
+    deleted, so that a candidate other than ``best.pt`` (the best in the walker categories, a
+    later look) can still be evaluated; a pack does not carry them."""
 
     every: int = spec(0, 0)
     scenarios: tuple[str, ...] = ("val-*",)
     episodes: int = 2
     seed: int = spec(7000, 0)
     average: float = spec(0.0, 0.0, 1.0, hi_open=True)
+    keep_snapshots: bool = False
 
 
 @dataclass(frozen=True)

@@ -85,3 +85,12 @@ def validated_payload(payload: dict, average: dict | None, decay: float) -> dict
         return payload
     return {**payload, "model": average, "model_current": payload["model"],
             "weights": f"moving average, decay {decay} per iteration"}  # fmt: skip
+
+
+TRAINING_ONLY = ("optimizer", "history", "torch_rng", "model_average", "model_current")
+
+
+def policy_payload(payload: dict) -> dict:
+    """``payload`` without what only resuming training needs (optimizer state, per-iteration
+    history, RNG state, the other set of weights): a checkpoint to evaluate or ship."""
+    return {k: v for k, v in payload.items() if k not in TRAINING_ONLY}
