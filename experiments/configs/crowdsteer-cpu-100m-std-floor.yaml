@@ -24,7 +24,7 @@ ppo:
 reward:
   collision_dist_m: 0.24
   collision_dist_static_m: 0.2
-validation: {every: 80, scenarios: [val-*], episodes: 2, seed: 7000}
+validation: {every: 80, scenarios: [val-*], episodes: 2, seed: 7000, keep_snapshots: true}
 stages:
   - name: generated-worlds
     world: batched
