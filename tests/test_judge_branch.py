@@ -4,20 +4,10 @@ import csv
 import importlib.util
 from pathlib import Path
 
-import pytest
-
 _PATH = Path(__file__).resolve().parents[1] / "experiments" / "scripts" / "judge_branch.py"
 _spec = importlib.util.spec_from_file_location("judge_branch", _PATH)
 judge = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(judge)
-
-
-def test_sign_test_exact_values():
-    assert judge.sign_test(0, 0) == 1.0
-    assert judge.sign_test(5, 0) == pytest.approx(2 / 32)  # all five discordant pairs one way
-    assert judge.sign_test(1, 1) == 1.0
-    assert judge.sign_test(22, 4) == judge.sign_test(4, 22)
-    assert judge.sign_test(22, 4) == pytest.approx(0.000534, abs=1e-6)
 
 
 def test_verdict_adopts_runs_on_and_drops():

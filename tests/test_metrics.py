@@ -15,6 +15,7 @@ from crowdsteer.evaluation.metrics import (
     mean_jerk,
     oscillations,
     path_irregularity,
+    sign_test_p,
     spl,
     stuck_step,
     wilson_interval,
@@ -99,6 +100,14 @@ def test_wilson_and_aggregate():
     assert agg["time_s"]["mean"] == 3.0
     lo, hi = agg["time_s"]["ci95"]
     assert lo < 3.0 < hi
+
+
+def test_sign_test_exact_values():
+    assert sign_test_p(0, 0) == 1.0
+    assert sign_test_p(5, 0) == pytest.approx(2 / 32)  # all five discordant pairs one way
+    assert sign_test_p(1, 1) == 1.0
+    assert sign_test_p(22, 4) == sign_test_p(4, 22)
+    assert sign_test_p(22, 4) == pytest.approx(0.000534, abs=1e-6)
 
 
 def test_intervals_stay_inside_each_metrics_range():

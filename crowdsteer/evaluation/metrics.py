@@ -178,6 +178,16 @@ def wilson_interval(k: float, n: int, z: float = 1.959964) -> tuple[float, float
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
+def sign_test_p(a_only: int, b_only: int) -> float:
+    """Exact two-sided binomial (p = 1/2) test on the discordant pairs of a paired comparison:
+    ``a_only`` episodes only A succeeded in, ``b_only`` only B."""
+    n = a_only + b_only
+    if n == 0:
+        return 1.0
+    k = min(a_only, b_only)
+    return min(1.0, 2 * sum(math.comb(n, i) for i in range(k + 1)) / 2**n)
+
+
 def mean_interval(x: np.ndarray) -> tuple[float, float]:
     """Student-t 95% interval of the mean; a single value gives (x, x)."""
     from scipy import stats

@@ -380,11 +380,14 @@ class Trainer:
             save_checkpoint(snap, self._validated_payload())
         row = self.validator.evaluate(snap, c.iteration, c.env_steps)
         self.validation.append(row)
-        if row["success"] > best_validation(self.validation[:-1], row):
+        best = row["success"] > best_validation(self.validation[:-1], row)
+        if best or self.cfg.validation.keep_snapshots:
+            payload = self._validated_payload()
+        if best:
             c.best_validation_iteration = c.iteration
-            save_checkpoint(self.ckpt_dir / "best.pt", self._validated_payload())
+            save_checkpoint(self.ckpt_dir / "best.pt", payload)
         if self.cfg.validation.keep_snapshots:
-            save_checkpoint(snap, policy_payload(self._validated_payload()))
+            save_checkpoint(snap, policy_payload(payload))
         else:
             snap.unlink(missing_ok=True)
         self.save()

@@ -14,6 +14,10 @@ import numpy as np
 
 from crowdsteer.learn.train_config import ValidationConfig
 
+# The validation suite's categories with walkers in them (``val-narrow-*`` etc.): the ones a
+# crowd-crossing policy is judged on when a branch rule counts "walker" episodes.
+WALKER_CATEGORIES = ("narrow", "occluded", "dense")
+
 
 def best_validation(rows: list[dict], row: dict) -> float:
     """The best mean success among earlier validation ``rows`` over the same scene categories

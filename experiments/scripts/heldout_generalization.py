@@ -21,11 +21,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 
+from crowdsteer.evaluation.metrics import sign_test_p
 from crowdsteer.world.procgen import PRESETS, VALIDATION_SEED, generate
 
 
@@ -43,16 +43,6 @@ def heldout_scenes(folder: Path, tight: int, crowd: int, first_seed: int) -> lis
             path = generate(seed, PRESETS[preset], name=path.stem).write(folder)
         paths.append(str(path))
     return paths
-
-
-def sign_test_p(a_only: int, b_only: int) -> float:
-    """Exact two-sided binomial (p = 1/2) test on the discordant pairs."""
-    n = a_only + b_only
-    if n == 0:
-        return 1.0
-    k = min(a_only, b_only)
-    tail = sum(math.comb(n, i) for i in range(k + 1)) / 2**n
-    return min(1.0, 2 * tail)
 
 
 def drive_heldout(checkpoint: str, scenes: list[str], episodes: int, seed: int) -> list[dict]:

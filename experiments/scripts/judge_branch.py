@@ -4,7 +4,7 @@
         --branch runs/from-open 320 400 --line runs/floor 880 960 [--within 0.9] [--rise 5]
 
 Each side's validations are summed: successes over all episodes and over the walker categories
-(dense, narrow, occluded). The branch is **adopted** if both its sums are at least the line's;
+(narrow, occluded, dense). The branch is **adopted** if both its sums are at least the line's;
 it **runs on** if it is short of either but its overall sum is at least ``--within`` times the
 line's and its last validation is above its first by at least ``--rise`` episodes; otherwise it
 is **dropped**. Beside the verdict: a two-sided paired sign test over the episodes both sides ran
@@ -18,18 +18,10 @@ from __future__ import annotations
 
 import argparse
 import csv
-from math import comb
 from pathlib import Path
 
-WALKER = ("dense", "narrow", "occluded")
-
-
-def sign_test(a_only: int, b_only: int) -> float:
-    """Two-sided exact sign test p-value for ``a_only`` against ``b_only`` discordant pairs."""
-    n, m = a_only + b_only, min(a_only, b_only)
-    if n == 0:
-        return 1.0
-    return min(1.0, 2 * sum(comb(n, i) for i in range(m + 1)) / 2**n)
+from crowdsteer.evaluation.metrics import sign_test_p
+from crowdsteer.learn.validation import WALKER_CATEGORIES as WALKER
 
 
 def episodes(run: Path, it: int) -> dict[tuple[str, str, str], float] | None:
@@ -101,7 +93,7 @@ def main() -> None:
             a_only += eb[k] > el[k]
             b_only += el[k] > eb[k]
     if paired:
-        p = sign_test(a_only, b_only)
+        p = sign_test_p(a_only, b_only)
         print(f"paired over {paired} episodes: branch-only {a_only}, line-only {b_only}, p {p:.3f}")
     else:
         print("paired test: no results.csv kept on one side")

@@ -23,7 +23,9 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
-WALKER = ("narrow", "occluded", "dense")
+from crowdsteer.learn.validation import WALKER_CATEGORIES
+
+WALKER = WALKER_CATEGORIES
 
 
 def outcomes(run: Path, iteration: int) -> dict[str, str]:
