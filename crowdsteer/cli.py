@@ -110,6 +110,15 @@ def _cmd_train(args: argparse.Namespace) -> int:
     if args.seed is not None:
         overrides["seed"] = args.seed
     cfg = load_train_config(args.config, overrides)
+    if args.show_config:  # the config as training would run it: bases merged, defaults filled
+        import yaml
+
+        d = cfg.to_dict()
+        print(f"# {d.pop('source')}: its bases merged, every default filled in")
+        print(yaml.safe_dump(d, sort_keys=False, width=100), end="")
+        return 0
+    if args.out is None:
+        raise ScenarioError("train", "--out", "required (the run folder), unless --show-config")
     device = resolve_device(args.device)  # before anything is written: one line, exit 2
     check_device_recipe(device, cfg)
     out = Path(args.out)
@@ -446,8 +455,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("train", help="PPO training through a config's curriculum stages")
     s.add_argument("--config", required=True, help="config file or shipped config name")
-    s.add_argument("--out", required=True, help="run folder (checkpoints, tensorboard, curve)")
+    s.add_argument("--out", help="run folder (checkpoints, tensorboard, curve); required")
     s.add_argument("--resume", action="store_true", help="continue the run in --out")
+    s.add_argument("--show-config", action="store_true",
+                   help="print the config as it would train (its bases merged, every default "
+                        "filled in) and exit")  # fmt: skip
     s.add_argument("--workers", type=int_at_least(0),
                    help="rollout processes, 0: in this process (overrides config)")  # fmt: skip
     s.add_argument("--backend", choices=["local", "serial", "ray"], help="where workers run")

@@ -1,16 +1,19 @@
 """Training configuration files (YAML): method, PPO settings, reward, and the curriculum stages.
 
 Validated at load like scenario files: an error names the file, the field and the reason.
-Shipped configs live in ``crowdsteer/configs/`` and can be named without a path.
+Shipped configs live in ``crowdsteer/configs/`` and can be named without a path. A config may
+build on another with ``base:`` (``crowdsteer/learn/config_base.py``); ``crowdsteer train
+--config X --show-config`` prints what it resolves to.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import MISSING, asdict, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
-from crowdsteer.errors import read_yaml
+from crowdsteer.learn.config_base import origin_of, read_with_bases
 from crowdsteer.learn.networks import METHODS
 from crowdsteer.learn.ppo import PPOConfig
 from crowdsteer.world.config_fields import from_plain, load_section, spec
@@ -196,20 +199,20 @@ def resolve_config(name_or_path: str | Path) -> Path:
     raise ConfigError(str(name_or_path), "", f"no such config file or shipped config ({names})")
 
 
-def _scenario_names(ld: FieldLoader, src: str, names: Any, f: str) -> None:
+def _scenario_names(ld: FieldLoader, names: Any, f: str) -> None:
     """Every entry of ``names`` (a list) names a shipped scenario or a scenario file."""
     if not isinstance(names, list):
-        raise ConfigError(src, f, "expected a list of scenario names")
+        raise ld.err(f, "expected a list of scenario names")
     for j, name in enumerate(names):
         ld.string(name, f"{f}[{j}]")
         try:
             resolve_scenario(name)
         except ScenarioError as exc:
-            raise ConfigError(src, f"{f}[{j}]", exc.reason) from None
+            raise ld.err(f"{f}[{j}]", exc.reason) from None
 
 
 def _scenario_list(
-    ld: FieldLoader, src: str, v: Any, f: str, default: list, patterns: bool = False
+    ld: FieldLoader, v: Any, f: str, default: list, patterns: bool = False
 ) -> tuple[str, ...]:
     """A scenario name or a list of them, each resolved; with ``patterns``, names such as
     ``val-*`` stand for every shipped scenario they match."""
@@ -218,8 +221,8 @@ def _scenario_list(
         try:
             names = expand_scenarios(names)
         except ScenarioError as exc:
-            raise ConfigError(src, f, exc.reason) from None
-    _scenario_names(ld, src, names, f)
+            raise ld.err(f, exc.reason) from None
+    _scenario_names(ld, names, f)
     return tuple(names)
 
 
@@ -228,51 +231,51 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     declaration (``spec`` beside the field) and the relations between fields checked below."""
     path = resolve_config(name_or_path)
     src = str(path)
-    raw = read_yaml(path, ConfigError)
-    if not isinstance(raw, dict):
-        raise ConfigError(src, "", "the file must hold a mapping of fields")
+    raw, origins = read_with_bases(path, CONFIG_DIR, ConfigError)
     raw.update(overrides or {})
     ld = FieldLoader(src, path.parent)
-    ld.err = lambda f, reason: ConfigError(src, f, reason)  # type: ignore[method-assign]
+    origin = origin_of(origins, src)  # an inherited field's error names its base's file
+    ld.err = lambda f, reason: ConfigError(origin(f), f, reason)  # type: ignore[method-assign]
     sections = {"stages", "network", "ppo", "reward", "pretrain", "validation", "source"}
     top = load_section(ld, TrainConfig, raw, "", skip=frozenset(sections),
                        required=frozenset({"method", "stages"}),
                        extra={"stages": ()})  # fmt: skip
     if "source" in raw:
-        raise ConfigError(src, "source", "set by the loader (the file's path), not by a config")
+        raise ld.err("source", "set by the loader (the file's path), not by a config")
     if not isinstance(raw["stages"], list) or not raw["stages"]:
-        raise ConfigError(src, "stages", "expected a non-empty list of stages")
-    stages = tuple(_stage(ld, src, s, f"stages[{i}]") for i, s in enumerate(raw["stages"]))
+        raise ld.err("stages", "expected a non-empty list of stages")
+    stages = tuple(_stage(ld, s, f"stages[{i}]") for i, s in enumerate(raw["stages"]))
     net = load_section(ld, NetworkConfig, raw.get("network", {}), "network")
     ppo = load_section(ld, PPOConfig, raw.get("ppo", {}), "ppo")
     pre_raw = raw.get("pretrain", {})
     pre = load_section(ld, PretrainConfig, pre_raw, "pretrain", skip=frozenset({"scenarios"}),
-                       extra={"scenarios": _scenario_list(ld, src, pre_raw.get("scenarios"),
+                       extra={"scenarios": _scenario_list(ld, pre_raw.get("scenarios"),
                                                           "pretrain.scenarios", [])})  # fmt: skip
     reward = load_section(ld, RewardConfig, raw.get("reward", {}), "reward")
     val_raw = raw.get("validation", {})
     val = load_section(ld, ValidationConfig, val_raw, "validation", skip=frozenset({"scenarios"}),
-                       extra={"scenarios": _scenario_list(ld, src, val_raw.get("scenarios"),
+                       extra={"scenarios": _scenario_list(ld, val_raw.get("scenarios"),
                                                           "validation.scenarios", ["val-*"],
                                                           patterns=True)})  # fmt: skip
-    _check_relations(src, net, ppo, pre, stages, top.init_checkpoint)
+    _check_relations(ld.err, net, ppo, pre, stages, top.init_checkpoint)
     return replace(top, stages=stages, network=net, ppo=ppo, reward=reward, pretrain=pre,
                    validation=val, source=src)  # fmt: skip
 
 
-def _stage(ld: FieldLoader, src: str, s: Any, f: str) -> StageConfig:
+def _stage(ld: FieldLoader, s: Any, f: str) -> StageConfig:
     s = ld.mapping(s, f, {x.name for x in fields(StageConfig)}, {"name", "iterations"})
-    gen = _generated(ld, src, s["generated"], f"{f}.generated") if "generated" in s else None
+    raw_gen = s.get("generated")  # null: no block, as the checkpoint's plain data writes it
+    gen = None if raw_gen is None else _generated(ld, raw_gen, f"{f}.generated")
     if not s.get("scenarios") and gen is None:
-        raise ConfigError(src, f"{f}.scenarios", "expected a scenario name or a list of them "
-                          "(or a 'generated' block)")  # fmt: skip
-    scen = _scenario_list(ld, src, s.get("scenarios"), f"{f}.scenarios", [])
+        raise ld.err(f"{f}.scenarios", "expected a scenario name or a list of them "
+                     "(or a 'generated' block)")  # fmt: skip
+    scen = _scenario_list(ld, s.get("scenarios"), f"{f}.scenarios", [])
     return load_section(ld, StageConfig, s, f, skip=frozenset({"scenarios", "generated"}),
                         extra={"scenarios": scen, "generated": gen})  # fmt: skip
 
 
 def _check_relations(
-    src: str,
+    err: Callable[[str, str], ConfigError],
     net: NetworkConfig,
     ppo: PPOConfig,
     pre: PretrainConfig,
@@ -281,51 +284,51 @@ def _check_relations(
 ) -> None:
     """What one field needs of another (each field's own range is its ``spec``'s)."""
     if ppo.label_near_walker_m and not ppo.label_every:
-        raise ConfigError(src, "ppo.label_near_walker_m", "adds labels to the online ones: set "
-                          "ppo.label_every too")  # fmt: skip
+        raise err("ppo.label_near_walker_m", "adds labels to the online ones: set "
+                  "ppo.label_every too")  # fmt: skip
     if ppo.aux_walker_coef and (net.critic != "privileged" or not ppo.label_buffer):
-        raise ConfigError(src, "ppo.aux_walker_coef", "its targets are the privileged vectors "
-                          "a label buffer keeps: set network.critic: privileged and "
-                          "ppo.label_buffer")  # fmt: skip
+        raise err("ppo.aux_walker_coef", "its targets are the privileged vectors "
+                  "a label buffer keeps: set network.critic: privileged and "
+                  "ppo.label_buffer")  # fmt: skip
     if ppo.label_every and pre.expert != "teacher":
-        raise ConfigError(src, "ppo.label_every", "online labels come from the teacher: set "
-                          "pretrain.expert: teacher")  # fmt: skip
+        raise err("ppo.label_every", "online labels come from the teacher: set "
+                  "pretrain.expert: teacher")  # fmt: skip
     if pre.dagger_rounds and not pre.steps:
-        raise ConfigError(src, "pretrain.dagger_rounds", "needs pretrain.steps > 0 (DAgger "
-                          "starts from a cloned policy)")  # fmt: skip
+        raise err("pretrain.dagger_rounds", "needs pretrain.steps > 0 (DAgger "
+                  "starts from a cloned policy)")  # fmt: skip
     if ppo.anchor_coef and not (ppo.anchor_checkpoint or init_checkpoint):
-        raise ConfigError(src, "ppo.anchor_coef", "needs a reference policy: set "
-                          "ppo.anchor_checkpoint or init_checkpoint")  # fmt: skip
+        raise err("ppo.anchor_coef", "needs a reference policy: set "
+                  "ppo.anchor_checkpoint or init_checkpoint")  # fmt: skip
     if ppo.anchor_coef and (ppo.label_every or ppo.label_buffer):
-        raise ConfigError(src, "ppo.anchor_coef", "labels every sample with the reference "
-                          "policy: not with ppo.label_every / label_buffer")  # fmt: skip
+        raise err("ppo.anchor_coef", "labels every sample with the reference "
+                  "policy: not with ppo.label_every / label_buffer")  # fmt: skip
     batched = [i for i, s in enumerate(stages) if s.world == "batched"]
     carried = [i for i, s in enumerate(stages) if s.carry_episodes and s.world != "batched"]
     if carried:
-        raise ConfigError(src, f"stages[{carried[0]}].carry_episodes", "episodes are carried "
-                          "across iterations in world: batched only (Diagram workers restart "
-                          "them)")  # fmt: skip
+        raise err(f"stages[{carried[0]}].carry_episodes", "episodes are carried "
+                  "across iterations in world: batched only (Diagram workers restart "
+                  "them)")  # fmt: skip
     if ppo.label_every and batched:
-        raise ConfigError(src, f"stages[{batched[0]}].world", "online teacher labels "
-                          "(ppo.label_every) need world: drake, the teacher plans in a Diagram "
-                          "(batched is the default)")  # fmt: skip
+        raise err(f"stages[{batched[0]}].world", "online teacher labels "
+                  "(ppo.label_every) need world: drake, the teacher plans in a Diagram "
+                  "(batched is the default)")  # fmt: skip
 
 
-def _generated(ld: FieldLoader, src: str, v: Any, f: str) -> GeneratedScenes:
+def _generated(ld: FieldLoader, v: Any, f: str) -> GeneratedScenes:
     names = v.get("mix_presets") if isinstance(v, dict) else None
     if names is not None and (not isinstance(names, list) or not names):
-        raise ConfigError(src, f"{f}.mix_presets", "expected a non-empty list of presets")
+        raise ld.err(f"{f}.mix_presets", "expected a non-empty list of presets")
     mixed = tuple(ld.string(n, f"{f}.mix_presets[{i}]", tuple(sorted(PRESETS)))
                   for i, n in enumerate(names or []))  # fmt: skip
     g = load_section(ld, GeneratedScenes, v, f, skip=frozenset({"mix_presets"}),
                      extra={"mix_presets": mixed})  # fmt: skip
     if g.mix_preset and g.mix_presets:
-        raise ConfigError(src, f"{f}.mix_presets", "set mix_preset or mix_presets, not both")
+        raise ld.err(f"{f}.mix_presets", "set mix_preset or mix_presets, not both")
     if g.mix_share > 0.0 and not (g.mix_preset or g.mix_presets):
-        raise ConfigError(src, f"{f}.mix_share", "must be in [0, 1], with a mix_preset when > 0")
+        raise ld.err(f"{f}.mix_share", "must be in [0, 1], with a mix_preset when > 0")
     if g.seed + g.count > VALIDATION_SEED:
-        raise ConfigError(src, f"{f}.seed", f"training seeds must stay below {VALIDATION_SEED} "
-                          "(the validation suite's)")  # fmt: skip
+        raise ld.err(f"{f}.seed", f"training seeds must stay below {VALIDATION_SEED} "
+                     "(the validation suite's)")  # fmt: skip
     return g
 
 
