@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from crowdsteer.learn.run_records import compute_hours
+from crowdsteer.learn.validation import WALKER_CATEGORIES
 
 RUN = Path("experiments/campaign/crowdsteer-cpu-campaign")
 
@@ -62,7 +63,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--run", type=Path, default=RUN)
     ap.add_argument("--since", type=int, nargs="+", default=[650, 1100, 1450])
-    ap.add_argument("--categories", nargs="+", default=["narrow", "occluded", "dense"])
+    ap.add_argument("--categories", nargs="+", default=list(WALKER_CATEGORIES))
     ap.add_argument("--warm-start-h", type=float, default=0.23)
     args = ap.parse_args()
     its, hrs, succ = points(args.run, args.categories, args.warm_start_h)
