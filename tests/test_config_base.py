@@ -77,7 +77,8 @@ def test_a_cycle_of_bases_is_refused(tmp_path):
 
 @pytest.mark.parametrize(
     "base, reason",
-    [("missing.yaml", "config file not found"), ("no-such-shipped", "no shipped config"),
+    [("missing.yaml", "config file not found"),
+     ("no-such-shipped", "no such config file or shipped config"),
      ("[1, 2]", "expected a config file name")],
 )  # fmt: skip
 def test_a_base_that_cannot_be_found_names_the_field(tmp_path, base, reason):

@@ -25,21 +25,21 @@ from crowdsteer.errors import InputError, read_yaml
 _INDEX = re.compile(r"\[\d+\]")
 
 
-def resolve_base(name: Any, owner: Path, shipped_dir: Path, error: type[InputError]) -> Path:
-    """The file that ``base: name`` in the config ``owner`` refers to (see the module doc)."""
+def resolve_base(
+    name: Any, owner: Path, resolve: Callable[[str], Path], error: type[InputError]
+) -> Path:
+    """The file that ``base: name`` in the config ``owner`` refers to (see the module doc):
+    a ``.yaml`` path is taken from ``owner``'s folder, then ``resolve`` (the loader's own lookup
+    of a file or shipped config name) finds it; its refusal is reported as ``owner``'s ``base``."""
     if not isinstance(name, str) or not name:
         raise error(str(owner), "base", "expected a config file name or a shipped config name")
     p = Path(name)
-    if p.suffix in (".yaml", ".yml"):
-        p = p if p.is_absolute() else owner.parent / p
-        if not p.is_file():
-            raise error(str(owner), "base", f"config file not found: {p}")
-        return p
-    shipped = shipped_dir / f"{name}.yaml"
-    if not shipped.is_file():
-        names = ", ".join(sorted(x.stem for x in shipped_dir.glob("*.yaml")))
-        raise error(str(owner), "base", f"no shipped config {name!r} ({names}; or a .yaml path)")
-    return shipped
+    if p.suffix in (".yaml", ".yml") and not p.is_absolute():
+        p = owner.parent / p
+    try:
+        return resolve(str(p))
+    except InputError as exc:
+        raise error(str(owner), "base", f"{name}: {getattr(exc, 'reason', exc)}") from None
 
 
 def merge_over(
@@ -63,7 +63,10 @@ def merge_over(
 
 
 def read_with_bases(
-    path: Path, shipped_dir: Path, error: type[InputError], chain: tuple[Path, ...] = ()
+    path: Path,
+    resolve: Callable[[str], Path],
+    error: type[InputError],
+    chain: tuple[Path, ...] = (),
 ) -> tuple[dict, dict[str, str]]:
     """(the mapping of the config ``path`` over its chain of bases, the file of every key)."""
     src = str(path)
@@ -77,8 +80,8 @@ def read_with_bases(
     raw = dict(raw)
     if "base" not in raw:
         return raw, dict.fromkeys(_paths(raw), src)
-    base_path = resolve_base(raw.pop("base"), path, shipped_dir, error)
-    merged, origins = read_with_bases(base_path, shipped_dir, error, (*chain, key))
+    base_path = resolve_base(raw.pop("base"), path, resolve, error)
+    merged, origins = read_with_bases(base_path, resolve, error, (*chain, key))
     return merge_over(merged, raw, src, origins), origins
 
 

@@ -231,7 +231,7 @@ def load_train_config(name_or_path: str | Path, overrides: dict | None = None) -
     declaration (``spec`` beside the field) and the relations between fields checked below."""
     path = resolve_config(name_or_path)
     src = str(path)
-    raw, origins = read_with_bases(path, CONFIG_DIR, ConfigError)
+    raw, origins = read_with_bases(path, resolve_config, ConfigError)
     raw.update(overrides or {})
     ld = FieldLoader(src, path.parent)
     origin = origin_of(origins, src)  # an inherited field's error names its base's file

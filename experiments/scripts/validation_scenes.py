@@ -23,9 +23,7 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
-from crowdsteer.learn.validation import WALKER_CATEGORIES
-
-WALKER = WALKER_CATEGORIES
+from crowdsteer.learn.validation import WALKER_CATEGORIES as WALKER
 
 
 def outcomes(run: Path, iteration: int) -> dict[str, str]:
