@@ -35,7 +35,15 @@ def test_walls_enclose_a_rectangle_with_a_0_2_m_band():
 @pytest.mark.parametrize(
     ("preset", "seed"),
     [("train", s) for s in SEEDS]
-    + [("crowd", 3000), ("crowd", 3001), ("tight-near", 5000), ("tight-near", 5001), ("pinch", 7)],
+    + [
+        ("crowd", 3000),
+        ("crowd", 3001),
+        ("tight-near", 5000),
+        ("tight-near", 5001),
+        ("pinch", 7),
+        ("ranks", 11),
+        ("ranks", 12),
+    ],
 )
 def test_generated_scene_is_valid_placeable_and_passable(tmp_path, preset, seed):
     scene = generate(seed, PRESETS[preset])
@@ -69,6 +77,8 @@ def test_config_is_checked():
         GenConfig(min_passage_m=0.75)  # above the narrowest gap drawn (0.7 m by default)
     with pytest.raises(ValueError, match="min_passage_m"):
         GenConfig(min_passage_m=0.5)
+    with pytest.raises(ValueError, match="rank_gap_m"):
+        GenConfig(rank_gap_m=-1.0)
 
 
 @pytest.mark.parametrize("preset", ["pinch", "tight-near"])
@@ -137,6 +147,26 @@ def test_robot_aware_share_and_pattern_choice_are_honoured():
     assert all(g.get("layout") == "row" for g in groups(ranks))
 
 
+def test_ranks_preset_keeps_its_ranks_apart_and_draws_several():
+    cfg = PRESETS["ranks"]
+    per_scene = []
+    for s in range(20):
+        rows = [g for g in generate(s, cfg).scenario["pedestrians"] if g.get("layout") == "row"]
+        xs = sorted(g["spawn"]["x"][0] for g in rows)
+        assert all(b - a >= cfg.rank_gap_m - 1e-3 for a, b in zip(xs, xs[1:], strict=False)), s
+        per_scene.append(len(rows))
+    # Three patterns in six are ranks, 4-6 groups a scene: ~2.5 ranks where the gap allows.
+    assert 1.5 <= np.mean(per_scene) <= 3.5 and max(per_scene) >= 3
+    # Unchecked ranks (rank_gap_m 0, every other preset) may walk inside each other.
+    loose = GenConfig(**{**cfg.__dict__, "rank_gap_m": 0.0})
+    close = 0
+    for s in range(20):
+        rows = [g for g in generate(s, loose).scenario["pedestrians"] if g.get("layout") == "row"]
+        xs = sorted(g["spawn"]["x"][0] for g in rows)
+        close += any(b - a < cfg.rank_gap_m for a, b in zip(xs, xs[1:], strict=False))
+    assert close > 0
+
+
 def test_the_shipped_validation_suite_is_what_the_generator_writes(tmp_path):
     from crowdsteer.paths import scenarios_dir, sdf_dir
     from crowdsteer.world.procgen import PRESETS, VALIDATION_SEED
@@ -146,6 +176,9 @@ def test_the_shipped_validation_suite_is_what_the_generator_writes(tmp_path):
     assert len(names) == 48 and {n.rsplit("-", 1)[0] for n in names} == {
         "val-narrow", "val-occluded", "val-dense", "val-static", "val-chicane",
         "val-pinch"}  # fmt: skip
+    second = expand_scenarios(["val2-*"])  # a held-out family outside the val-* suite
+    assert len(second) == 8 and {n.rsplit("-", 1)[0] for n in second} == {"val2-ranks"}
+    names += second
     for name in names:
         preset, k = name.split("-")[1], int(name.rsplit("-", 1)[1])
         path = generate(VALIDATION_SEED + k, PRESETS[preset], name=name).write(tmp_path)

@@ -22,6 +22,9 @@ The validation suite (crowdsteer/scenarios/val-*.yaml, worlds in sdf/worlds/) wa
 --worlds sdf/worlds`` for each preset but the training ones (``train``, ``tight``, ``tight-near``,
 ``crowd``); val-chicane since 2026-12-16, val-pinch since 2026-12-17, scenes 3-7 of every
 category (``--count 8``; the first three are the earlier ones, unchanged) since 2026-12-18.
+A held-out family outside ``val-*``, val2-ranks-0..7 (preset ``ranks``, same seeds, ``--prefix
+val2-ranks``), since 2026-12-25: it is evaluated beside validation, never in it, so that the
+``val-*`` curve stays comparable across the run.
 """
 
 from __future__ import annotations
@@ -64,6 +67,9 @@ class GenConfig:
     groups: tuple[int, int] = (1, 4)
     speed_m_s: tuple[float, float] = (0.5, 1.5)
     robot_aware_share: float = 0.0  # probability that a group yields to the robot
+    # Least distance (m, along the corridor) between the spawn rows of two oncoming ranks; 0
+    # leaves them unchecked (every preset before "ranks", whose scenes stay as they were).
+    rank_gap_m: float = 0.0
     patterns: tuple[str, ...] = PATTERNS
 
     def __post_init__(self) -> None:
@@ -82,6 +88,8 @@ class GenConfig:
         if not 0.6 <= self.min_passage_m <= self.pinch_gap_m[0]:
             msg = f"{self.min_passage_m} not in [0.6 m, the narrowest pinch gap]"
             raise ValueError(f"GenConfig.min_passage_m: {msg}")
+        if self.rank_gap_m < 0.0:
+            raise ValueError(f"GenConfig.rank_gap_m: {self.rank_gap_m} < 0")
         for name in ("robot_aware_share", "chicane_prob", "pinch_prob", "room_prob",
                      "branch_prob"):  # fmt: skip
             if not 0.0 <= getattr(self, name) <= 1.0:
@@ -127,6 +135,14 @@ PRESETS: dict[str, GenConfig] = {
     # pattern; a median of 7.7 people per 10 m of route, against 3.9 for "tight" and 7-12 in the
     # dense validation scenes (the campaign mixes it into its blocks from iteration 510).
     "crowd": GenConfig(width_m=(3.0, 5.0), turns=(0, 2), pinch_prob=0.2, groups=(3, 6)),
+    # Oncoming ranks: a straight 4-6 m corridor, 4-6 groups drawn three times in six from
+    # ``rank`` (a robot-blind row across the corridor, up to six people ~0.9-1.0 m apart) and
+    # the rest pairs, overtaking and scattered walkers (added 2026-12-25: "dense" draws ~1 rank a
+    # scene, and a robot that crosses val-dense at speed fails crowds of several ranks).
+    "ranks": GenConfig(width_m=(4.0, 6.0), leg_length_m=(14.0, 18.0), turns=(0, 0),
+                       room_prob=0.0, branch_prob=0.0, pinch_prob=0.0, boxes=(0, 0),
+                       standing=(0, 0), groups=(4, 6), speed_m_s=(0.8, 1.4), rank_gap_m=2.5,
+                       patterns=("rank", "rank", "rank", "pairs", "overtake", "scatter")),
 }  # fmt: skip
 
 

@@ -84,6 +84,16 @@ class CrowdPatterns:
             return self._file(path)
         count = int(np.clip(round(leg.width / 0.9), 2, 6))
         x = self.u(4.0, leg.length)
+        gap = self.cfg.rank_gap_m
+        if gap > 0.0:  # redraw (a few times) a rank that would walk inside another
+            taken = self.__dict__.setdefault("_rank_x", [])
+            for _ in range(8):
+                if all(abs(x - t) >= gap for t in taken):
+                    break
+                x = self.u(4.0, leg.length)
+            else:
+                return self._pairs(path)
+            taken.append(x)
         half = leg.width / 2 - 0.45
         self._group(count, {"x": r3([x, x + 1.0]), "y": r3([-half, half])}, [[-1.5, 0.0]],
                     self._speed(), layout="row", pairs=int(self.rng.integers(0, count // 2 + 1)),
