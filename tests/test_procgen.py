@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -147,23 +149,24 @@ def test_robot_aware_share_and_pattern_choice_are_honoured():
     assert all(g.get("layout") == "row" for g in groups(ranks))
 
 
+def _rank_gaps(seed: int, cfg: GenConfig) -> tuple[int, list[float]]:
+    """(number of ranks, gaps in m between neighbouring spawn rows) of a generated scene."""
+    rows = [g for g in generate(seed, cfg).scenario["pedestrians"] if g.get("layout") == "row"]
+    xs = sorted(g["spawn"]["x"][0] for g in rows)
+    return len(rows), [b - a for a, b in zip(xs, xs[1:], strict=False)]
+
+
 def test_ranks_preset_keeps_its_ranks_apart_and_draws_several():
     cfg = PRESETS["ranks"]
-    per_scene = []
-    for s in range(20):
-        rows = [g for g in generate(s, cfg).scenario["pedestrians"] if g.get("layout") == "row"]
-        xs = sorted(g["spawn"]["x"][0] for g in rows)
-        assert all(b - a >= cfg.rank_gap_m - 1e-3 for a, b in zip(xs, xs[1:], strict=False)), s
-        per_scene.append(len(rows))
+    drawn = [_rank_gaps(s, cfg) for s in range(20)]
+    for s, (_, gaps) in enumerate(drawn):
+        assert all(gap >= cfg.rank_gap_m - 1e-3 for gap in gaps), s
+    per_scene = [n for n, _ in drawn]
     # Three patterns in six are ranks, 4-6 groups a scene: ~2.5 ranks where the gap allows.
     assert 1.5 <= np.mean(per_scene) <= 3.5 and max(per_scene) >= 3
     # Unchecked ranks (rank_gap_m 0, every other preset) may walk inside each other.
-    loose = GenConfig(**{**cfg.__dict__, "rank_gap_m": 0.0})
-    close = 0
-    for s in range(20):
-        rows = [g for g in generate(s, loose).scenario["pedestrians"] if g.get("layout") == "row"]
-        xs = sorted(g["spawn"]["x"][0] for g in rows)
-        close += any(b - a < cfg.rank_gap_m for a, b in zip(xs, xs[1:], strict=False))
+    loose = dataclasses.replace(cfg, rank_gap_m=0.0)
+    close = sum(any(gap < cfg.rank_gap_m for gap in _rank_gaps(s, loose)[1]) for s in range(20))
     assert close > 0
 
 

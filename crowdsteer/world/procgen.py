@@ -136,7 +136,7 @@ PRESETS: dict[str, GenConfig] = {
     # dense validation scenes (the campaign mixes it into its blocks from iteration 510).
     "crowd": GenConfig(width_m=(3.0, 5.0), turns=(0, 2), pinch_prob=0.2, groups=(3, 6)),
     # Oncoming ranks: a straight 4-6 m corridor, 4-6 groups drawn three times in six from
-    # ``rank`` (a robot-blind row across the corridor, up to six people ~0.9-1.0 m apart) and
+    # ``rank`` (a robot-blind row across the corridor, up to six people 0.8-1.0 m apart) and
     # the rest pairs, overtaking and scattered walkers (added 2026-12-25: "dense" draws ~1 rank a
     # scene, and a robot that crosses val-dense at speed fails crowds of several ranks).
     "ranks": GenConfig(width_m=(4.0, 6.0), leg_length_m=(14.0, 18.0), turns=(0, 0),
@@ -242,6 +242,7 @@ class _Builder(CrowdPatterns):
         self.free += [leg.rect(leg.width / 2, leg.width / 2) for leg in legs[1:]]
         self.obstacles: list[tuple] = []
         self.groups: list[dict] = []
+        self.rank_x: list[float] = []  # spawn rows of the ranks drawn so far (GenConfig.rank_gap_m)
         self.branches: list[tuple[int, float, float]] = []  # leg index, along, side
 
     def u(self, lo, hi) -> float:

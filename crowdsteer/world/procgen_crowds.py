@@ -3,8 +3,9 @@ single files keeping to one side, pairs, cross flows out of the branches, overta
 scattered walkers) and its standing people, in the scene's world frame W (metres).
 
 ``CrowdPatterns`` is a part of ``procgen._Builder``: it reads the builder's ``rng``, ``cfg``
-(a ``GenConfig``), ``legs`` and ``branches`` and appends scenario ``pedestrians`` entries to
-``groups``; the route's geometry is drawn in procgen.py first.
+(a ``GenConfig``), ``legs`` and ``branches``, appends scenario ``pedestrians`` entries to
+``groups`` and the spawn rows of its ranks (m along the first leg) to ``rank_x``; the route's
+geometry is drawn in procgen.py first.
 """
 
 from __future__ import annotations
@@ -86,14 +87,13 @@ class CrowdPatterns:
         x = self.u(4.0, leg.length)
         gap = self.cfg.rank_gap_m
         if gap > 0.0:  # redraw (a few times) a rank that would walk inside another
-            taken = self.__dict__.setdefault("_rank_x", [])
             for _ in range(8):
-                if all(abs(x - t) >= gap for t in taken):
+                if all(abs(x - t) >= gap for t in self.rank_x):
                     break
                 x = self.u(4.0, leg.length)
             else:
                 return self._pairs(path)
-            taken.append(x)
+            self.rank_x.append(x)
         half = leg.width / 2 - 0.45
         self._group(count, {"x": r3([x, x + 1.0]), "y": r3([-half, half])}, [[-1.5, 0.0]],
                     self._speed(), layout="row", pairs=int(self.rng.integers(0, count // 2 + 1)),
