@@ -367,7 +367,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
 
         if args.onnx is not None and not args.onnx.is_file():
             raise ScenarioError(str(args.onnx), "--onnx", "no such ONNX file")
-        _print(bench_policy(args.method, args.calls, args.threads, args.onnx), args.json)
+        result = bench_policy(args.method, args.calls, args.threads, args.onnx, args.frames)
+        _print(result, args.json)
         return 0
     if args.what == "parity":
         return _cmd_bench_parity(args)
@@ -540,6 +541,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--calls", type=COUNT, default=300, help="inference calls (policy)")
     s.add_argument("--threads", type=COUNT, default=2, help="torch/onnx threads (policy)")
     s.add_argument("--onnx", type=Path, help="time this ONNX file with onnxruntime (policy)")
+    s.add_argument("--frames", type=int_at_least(1), default=3, help="frames per stack (policy)")
     s.add_argument("--scenario", default="dense-ped")
     s.add_argument(
         "--steps", type=COUNT, default=None, help="sim: steps (300); train: per iteration (2048)"

@@ -8,7 +8,8 @@ Drop a CrowdSteer policy into any diagram::
     # inputs: state (x, y, yaw, v, w; W), target (x, y; W), ranges (m), depth (rows x cols, m)
     # output: command (v m/s, w rad/s)
 
-The frame stacks (the last three lidar scans and depth images, normalized) live in the Context
+The frame stacks (the last ``model.frames`` lidar scans and depth images, normalized; the paper's
+three) live in the Context
 as discrete state, updated once per control period; the command at time t uses the stack whose
 newest frame is the reading at t, exactly like the training environment's observations.
 """
@@ -71,7 +72,8 @@ class PolicyController(LeafSystem):
             if spec.depth
             else None
         )
-        size = 1 + FRAMES * (beams + rows * cols)  # [filled flag, lidar stack, depth stack]
+        self._n = n = getattr(model, "frames", FRAMES)
+        size = 1 + n * (beams + rows * cols)  # [filled flag, lidar stack, depth stack]
         self._stack = self.DeclareDiscreteState(size)
         # The command and the periodic stack update both need this step's normalized frames:
         # one evaluation per context (the depth image alone is 18,000 pixels).
@@ -97,20 +99,18 @@ class PolicyController(LeafSystem):
     def _compute_frames(self, context: Context) -> tuple[np.ndarray | None, np.ndarray | None]:
         x = context.get_discrete_state(self._stack).value()
         filled = x[0] > 0.5
-        b, px = self._beams, self._rows * self._cols
+        b, px, n = self._beams, self._rows * self._cols, self._n
         lid = dep = None
         if self._ranges is not None:
             cur = normalize_lidar(self._ranges.Eval(context), self._max_range)
-            old = x[1 : 1 + FRAMES * b].reshape(FRAMES, b)
-            lid = np.vstack([old[1:], cur[None]]) if filled else np.repeat(cur[None], FRAMES, 0)
+            old = x[1 : 1 + n * b].reshape(n, b)
+            lid = np.vstack([old[1:], cur[None]]) if filled else np.repeat(cur[None], n, 0)
         if self._depth is not None:
             img = np.asarray(self._depth.Eval(context)).reshape(self._rows, self._cols)
             cur = normalize_depth(img, self._near, self._far)
-            off = 1 + FRAMES * b
-            old = x[off : off + FRAMES * px].reshape(FRAMES, self._rows, self._cols)
-            dep = (
-                np.concatenate([old[1:], cur[None]]) if filled else np.repeat(cur[None], FRAMES, 0)
-            )
+            off = 1 + n * b
+            old = x[off : off + n * px].reshape(n, self._rows, self._cols)
+            dep = np.concatenate([old[1:], cur[None]]) if filled else np.repeat(cur[None], n, 0)
         return lid, dep
 
     def _update(self, context: Context, discrete_state: DiscreteValues) -> None:

@@ -48,6 +48,7 @@ class BatchedEnvConfig:
     reward: RewardConfig = field(default_factory=RewardConfig)
     terminate_on_r_c: bool = True
     noise: bool = True  # the scenarios' sensor noise
+    frames: int = FRAMES  # frames per sensor stack (the policy network's ``frames``)
 
 
 class BatchedCore:
@@ -64,8 +65,8 @@ class BatchedCore:
         self.limits = RobotLimits(float(m.v_min[0]), float(m.v_max[0]), float(m.w_max[0]))
         s = m.sensors
         shape = (self.batch, self.num_robots)
-        self.lidar_stack = np.ones((*shape, FRAMES, s.num_beams), np.float32)
-        self.depth_stack = np.full((*shape, FRAMES, s.height, s.width), 255, np.uint8)
+        self.lidar_stack = np.ones((*shape, cfg.frames, s.num_beams), np.float32)
+        self.depth_stack = np.full((*shape, cfg.frames, s.height, s.width), 255, np.uint8)
         self.done = np.ones(shape, bool)
         self.ranges = np.full((*shape, s.num_beams), s.lidar_max_m)
 
@@ -209,14 +210,14 @@ def spaces(core: BatchedCore, depth: bool = True):
     """The single-robot Dict observation and Box action spaces of ``CrowdSteer-v0``."""
     from gymnasium import spaces as sp
 
-    s, lim = core.model.sensors, core.limits
+    s, lim, n = core.model.sensors, core.limits, core.cfg.frames
     obs = {
-        "lidar": sp.Box(0.0, 1.0, (FRAMES, s.num_beams), np.float32),
+        "lidar": sp.Box(0.0, 1.0, (n, s.num_beams), np.float32),
         "goal": sp.Box(-GOAL_CLIP, GOAL_CLIP, (2,), np.float32),
         "velocity": sp.Box(-1.5, 1.5, (2,), np.float32),
     }
     if depth:
-        obs["depth"] = sp.Box(0.0, 1.0, (FRAMES, s.height, s.width), np.float32)
+        obs["depth"] = sp.Box(0.0, 1.0, (n, s.height, s.width), np.float32)
     act = sp.Box(np.array([lim.v_min, -lim.w_max], np.float32),
                  np.array([lim.v_max, lim.w_max], np.float32), dtype=np.float32)  # fmt: skip
     return sp.Dict(obs), act
@@ -247,11 +248,12 @@ class CrowdSteerVecEnv(_VectorBase):
 
     def __init__(
         self, scenario: str = "empty", num_envs: int = 8, reward: RewardConfig | None = None,
-        noise: bool = True, depth: bool = True,
+        noise: bool = True, depth: bool = True, frames: int = FRAMES,
     ):  # fmt: skip
         if _gym is None:
             raise ImportError("CrowdSteerVecEnv needs gymnasium: pip install '.[learn]'")
-        cfg = BatchedEnvConfig((scenario,), num_envs, depth, reward or RewardConfig(), True, noise)
+        cfg = BatchedEnvConfig((scenario,), num_envs, depth, reward or RewardConfig(), True, noise,
+                               frames)  # fmt: skip
         self.core = BatchedCore(cfg)
         self.num_envs = num_envs
         self.single_observation_space, self.single_action_space = spaces(self.core, depth)

@@ -182,19 +182,28 @@ def sgemm_gflops(threads: int, n: int = 2048, repeats: int = 5) -> float:
 
 
 def bench_policy(
-    method: str, calls: int = 300, threads: int = 2, onnx: str | Path | None = None
+    method: str,
+    calls: int = 300,
+    threads: int = 2,
+    onnx: str | Path | None = None,
+    frames: int = 3,
 ) -> dict:
-    """Single-observation mean-action latency (ms) in PyTorch, or onnxruntime with ``onnx``.
+    """Single-observation mean-action latency (ms) in PyTorch, or onnxruntime with ``onnx``, of
+    ``method``'s network reading ``frames`` frames per sensor stack.
 
     Also reports ``compute_bound_ms``: the forward pass's float32 arithmetic (2 x MACs) at the
     machine's measured best matrix-multiply rate, a lower bound no float32 runtime beats on it.
     """
     peak = sgemm_gflops(threads)
     torch.set_num_threads(threads)
-    model = make_network(method).eval()
+    try:
+        model = make_network(method, frames=frames).eval()
+    except ValueError as exc:
+        raise InputError(f"--frames: {exc}") from None
     obs = example_observation(model, 1)
     result = {
         "method": method,
+        "frames": frames,
         "parameters": count_parameters(model),
         "policy_parameters": sum(p.numel() for p in model.actor_parameters()),
         "macs": count_macs(model),

@@ -167,7 +167,7 @@ class PolicyStepper:
         self.builder = ObservationBuilder(
             ObservationSpec(num_beams=model.num_beams, lidar_max_range_m=lidar_max_m,
                             depth_shape=tuple(model.depth_shape), limits=self.limits),
-            lidar=model.spec.lidar, depth=model.spec.depth,
+            lidar=model.spec.lidar, depth=model.spec.depth, frames=model.frames,
         )  # fmt: skip
 
     def command(self, state, goal, ranges, depth, reset: bool) -> np.ndarray:

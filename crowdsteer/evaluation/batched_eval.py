@@ -23,6 +23,7 @@ from crowdsteer.evaluation.metrics import episode_metrics
 from crowdsteer.learn.obs_tensors import obs_to_float
 from crowdsteer.world.events import Outcome
 from crowdsteer.world.kinematics import go_to_goal
+from crowdsteer.world.observation import FRAMES
 
 
 def merge_jobs(jobs: list[Job]) -> list[Job]:
@@ -77,12 +78,25 @@ def method_driver(method: str, checkpoint: str | None, core: BatchedCore, scenar
     return policy
 
 
+def driver_frames(method: str, checkpoint: str | None) -> int:
+    """How many frames per sensor stack ``method``'s network reads (the paper's 3 for methods
+    without one)."""
+    choice = parse_method(method, checkpoint)
+    if choice.kind != "policy":
+        return FRAMES
+    from crowdsteer.learn.checkpoint import load_checkpoint, net_kwargs
+
+    return net_kwargs(load_checkpoint(choice.checkpoint))["frames"]
+
+
 def run_job_batched(job: Job) -> list[dict]:
     """Episodes of one (method, scenario) pair in the batched world; rows as ``run_job``'s."""
     scenario = load_job_scenario(job.scenario, job.trajectories)
     model = put_model(scenario)
     # No r_c stop: an evaluation episode ends on the monitor's outcomes only, as in the Diagram.
-    core = BatchedCore(BatchedEnvConfig(batch=len(job.seeds), terminate_on_r_c=False), model)
+    frames = driver_frames(job.method, job.checkpoint)
+    ecfg = BatchedEnvConfig(batch=len(job.seeds), terminate_on_r_c=False, frames=frames)
+    core = BatchedCore(ecfg, model)
     obs = core.reset(np.arange(len(job.seeds)), np.array(job.seeds))
     drive = method_driver(job.method, job.checkpoint, core, scenario)
     st = core.state

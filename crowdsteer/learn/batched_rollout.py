@@ -35,7 +35,6 @@ from crowdsteer.learn.ppo import gae, gaussian_log_prob
 from crowdsteer.learn.privileged import PRIVILEGED_DIM, privileged_batch
 from crowdsteer.learn.samples import WorkerTask, task_seed
 from crowdsteer.world.events import Outcome
-from crowdsteer.world.observation import FRAMES
 from crowdsteer.world.scenario import load_scenario
 
 DEFAULT_BATCH = 64  # episodes stepped together (split over the groups of scenes)
@@ -105,7 +104,8 @@ class BatchedPool:
         for g in groups:
             b = max(1, round(batch * len(g) / total))
             ecfg = BatchedEnvConfig(batch=b, depth=cfg0.depth, reward=cfg0.reward,
-                                    terminate_on_r_c=cfg0.terminate_on_r_c)  # fmt: skip
+                                    terminate_on_r_c=cfg0.terminate_on_r_c,
+                                    frames=cfg0.frames)  # fmt: skip
             self.cores.append(BatchedCore(ecfg, put_model(g)))
         self.privileged = cfg0.privileged
         core = self.cores[0]
@@ -113,7 +113,7 @@ class BatchedPool:
         self._net = {
             "num_beams": s.num_beams, "depth_shape": (s.height, s.width),
             "v_max": lim.v_max, "w_max": lim.w_max,
-            "privileged_dim": PRIVILEGED_DIM if self.privileged else 0,
+            "privileged_dim": PRIVILEGED_DIM if self.privileged else 0, "frames": cfg0.frames,
         }  # fmt: skip
         self._method = method
         self._device = device or torch.device("cpu")  # the networks' (the world's is the CPU)
@@ -220,7 +220,8 @@ class BatchedPool:
     def _buffer(self, rows: int) -> _Buffer:
         core, keys = self.cores[0], self.keys
         s = core.model.sensors
-        shapes = {"lidar": (FRAMES, s.num_beams), "depth": (s.height, s.width, FRAMES),
+        n = core.cfg.frames
+        shapes = {"lidar": (n, s.num_beams), "depth": (s.height, s.width, n),
                   "goal": (2,), "velocity": (2,), "privileged": (PRIVILEGED_DIM,)}  # fmt: skip
         obs = {k: np.empty((rows, *shapes[k]), np.uint8 if k == "depth" else np.float32)
                for k in keys}  # fmt: skip

@@ -18,7 +18,7 @@ from typing import Any
 import torch
 
 from crowdsteer.errors import InputError
-from crowdsteer.learn.networks import ActorCritic, make_network, turn_modes_of
+from crowdsteer.learn.networks import ActorCritic, frames_of, make_network, turn_modes_of
 
 FORMAT = 1
 
@@ -131,6 +131,7 @@ def net_kwargs(data: dict) -> dict:
         "w_max": float(net.get("w_max", 0.4)),
         "privileged_dim": int(net.get("privileged_dim", 0)),
         "turn_modes": int(net.get("turn_modes", turn_modes_of(data.get("model", {})))),
+        "frames": int(net.get("frames", frames_of(data.get("model", {})))),
     }
 
 

@@ -53,6 +53,7 @@ class EnvConfig:
     terminate_on_r_c: bool = True
     overrides: dict | None = None
     privileged: bool = False  # also an asymmetric critic's "privileged" key (privileged.py)
+    frames: int = FRAMES  # frames per sensor stack (the policy network's ``frames``)
 
 
 def observation_spec(scenario: Scenario) -> ObservationSpec:
@@ -157,7 +158,9 @@ class CrowdCore:
             cmd.FixValue(self.ctx, np.zeros(2))
         self.goals = episode.goals.copy()
         self._builders = [
-            ObservationBuilder(self.spec, lidar=self.cfg.lidar, depth=self.cfg.depth)
+            ObservationBuilder(
+                self.spec, lidar=self.cfg.lidar, depth=self.cfg.depth, frames=self.cfg.frames
+            )
             for _ in range(self.num_robots)
         ]
         obs = self._observe(reset=True)
@@ -240,15 +243,15 @@ class CrowdCore:
         return self._last
 
 
-def _spaces(spec: ObservationSpec):
+def _spaces(spec: ObservationSpec, frames: int = FRAMES):
     from gymnasium import spaces
 
     rows, cols = spec.depth_shape
     lim = spec.limits
     obs = spaces.Dict(
         {
-            "lidar": spaces.Box(0.0, 1.0, (FRAMES, spec.num_beams), np.float32),
-            "depth": spaces.Box(0.0, 1.0, (FRAMES, rows, cols), np.float32),
+            "lidar": spaces.Box(0.0, 1.0, (frames, spec.num_beams), np.float32),
+            "depth": spaces.Box(0.0, 1.0, (frames, rows, cols), np.float32),
             "goal": spaces.Box(-GOAL_CLIP, GOAL_CLIP, (2,), np.float32),
             "velocity": spaces.Box(-1.5, 1.5, (2,), np.float32),
         }
@@ -278,12 +281,19 @@ class CrowdSteerEnv(_EnvBase):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, scenario: str = "empty", reward: RewardConfig | None = None, **overrides):
+    def __init__(
+        self,
+        scenario: str = "empty",
+        reward: RewardConfig | None = None,
+        frames: int = FRAMES,
+        **overrides,
+    ):
         if _EnvBase is object:
             raise ImportError("CrowdSteerEnv needs gymnasium: pip install '.[learn]'")
-        cfg = EnvConfig(scenario, True, True, reward or RewardConfig(), True, overrides or None)
+        cfg = EnvConfig(scenario, True, True, reward or RewardConfig(), True, overrides or None,
+                        frames=frames)  # fmt: skip
         self.core = CrowdCore(cfg)
-        self.observation_space, self.action_space = _spaces(self.core.spec)
+        self.observation_space, self.action_space = _spaces(self.core.spec, frames)
         self._next_seed = 0
 
     def _others(self) -> np.ndarray:

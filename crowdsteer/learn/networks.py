@@ -4,7 +4,8 @@ the depth-only ablation. Each is an actor-critic: a Gaussian policy over (v, w) 
 state-independent log-std, and a value head on the fused features.
 
 Inputs are the normalized observations of ``crowdsteer.world.observation`` with a batch dimension:
-``lidar`` (B, 3, 512), ``depth`` (B, 3, 120, 150), ``goal`` (B, 2), ``velocity`` (B, 2).
+``lidar`` (B, F, 512), ``depth`` (B, F, 120, 150), ``goal`` (B, 2), ``velocity`` (B, 2), with F
+the network's ``frames`` (3, the paper's, unless a config's ``network.frames`` says more).
 """
 
 from __future__ import annotations
@@ -18,6 +19,9 @@ from torch import nn
 from crowdsteer.errors import InputError
 
 METHODS = ("crowdsteer", "crowdsteer-cpu", "lidar", "depth", "depth-cpu")
+MAX_FRAMES = 12
+# The first layer of each sensor branch: the layers whose input channels are the frames.
+FRAME_LAYERS = ("lidar_branch.0.weight", "depth_branch.0.weight")
 
 
 @dataclass(frozen=True)
@@ -133,7 +137,10 @@ class ActorCritic(nn.Module):
         if turn_modes == 1 or turn_modes < 0:
             raise ValueError(f"turn_modes must be 0 (off) or >= 2, got {turn_modes}")
         self.spec = spec
+        if not 1 <= int(frames) <= MAX_FRAMES:
+            raise ValueError(f"frames must be in [1, {MAX_FRAMES}], got {frames}")
         self.num_beams, self.depth_shape = num_beams, tuple(depth_shape)
+        self.frames = int(frames)
         self.privileged_dim = int(privileged_dim)
         self.turn_modes = int(turn_modes)
         self.register_buffer("action_scale", torch.tensor([v_max, w_max], dtype=torch.float32))
@@ -261,8 +268,11 @@ def load_weights(
 ) -> bool:
     """``model.load_state_dict(state)``, where weights without a turn head may start a model with
     one (its candidates then start from the loaded mean head: ``init_turn_modes``), and the
-    modules named by the key prefixes ``fresh`` keep their own weights. Returns True when the
-    turn head was started so; any other mismatch raises ``RuntimeError``."""
+    modules named by the key prefixes ``fresh`` keep their own weights, and weights that read
+    fewer frames than ``model`` are expanded to its frames (``expand_frames``). Returns True
+    when the turn head was started so; any other mismatch raises ``RuntimeError``."""
+    if state and frames_of(state) < model.frames:
+        state = expand_frames(state, model.frames)
     stored = turn_modes_of(state)
     if stored and stored != model.turn_modes:
         raise RuntimeError(f"weights hold {stored} turn modes, the network {model.turn_modes}")
@@ -275,6 +285,35 @@ def load_weights(
     if added:
         model.init_turn_modes()
     return added
+
+
+def frames_of(state: dict[str, torch.Tensor]) -> int:
+    """The number of frames a state dict's sensor branches read (3 where it has none)."""
+    for name in FRAME_LAYERS:
+        for body in ("actor.", "critic."):
+            w = state.get(body + name)
+            if w is not None:
+                return int(w.shape[1])
+    return 3
+
+
+def expand_frames(state: dict[str, torch.Tensor], frames: int) -> dict[str, torch.Tensor]:
+    """Weights read ``frames_of(state)`` frames -> the same network reading ``frames``: the
+    first layer of each sensor branch gets zero weights for the older frames, placed first (the
+    stacks are oldest first), so the expanded network computes exactly what the stored one did
+    from the newest frames, and training decides what the older ones are worth. A state that
+    already reads ``frames`` is returned unchanged; fewer frames than stored raise ValueError."""
+    have = frames_of(state)
+    if frames == have:
+        return state
+    if frames < have:
+        raise ValueError(f"weights read {have} frames; cannot cut them to {frames}")
+    out = dict(state)
+    for key, w in state.items():
+        if key.split(".", 1)[-1] in FRAME_LAYERS:
+            pad = w.new_zeros((w.shape[0], frames - have, *w.shape[2:]))
+            out[key] = torch.cat([pad, w], dim=1)
+    return out
 
 
 def make_network(method: str, **kwargs) -> ActorCritic:
@@ -352,7 +391,7 @@ def example_observation(
     """A batch of plausible observations (mid-range readings) for shapes, FLOPs and export."""
     obs = {"goal": torch.full((batch, 2), 0.5), "velocity": torch.zeros(batch, 2)}
     if model.spec.lidar:
-        obs["lidar"] = torch.full((batch, 3, num_beams), 0.5)
+        obs["lidar"] = torch.full((batch, model.frames, num_beams), 0.5)
     if model.spec.depth:
-        obs["depth"] = torch.full((batch, 3, *depth_shape), 0.5)
+        obs["depth"] = torch.full((batch, model.frames, *depth_shape), 0.5)
     return obs

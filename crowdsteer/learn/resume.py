@@ -16,7 +16,7 @@ import torch
 
 from crowdsteer.learn.checkpoint import CheckpointError, load_checkpoint, load_tensors
 from crowdsteer.learn.imitation import LabelBuffer
-from crowdsteer.learn.networks import load_weights, turn_modes_of
+from crowdsteer.learn.networks import frames_of, load_weights, turn_modes_of
 from crowdsteer.learn.run_records import config_diff, plain
 from crowdsteer.learn.run_state import Counters, RunState
 from crowdsteer.learn.train_config import TrainConfig, config_from_dict
@@ -76,8 +76,11 @@ def resume_run(
     # A new critic changes the weights' keys: the average starts again from the next update.
     if not cfg.validation.average or switch:
         state.average = None
-    if state.average is not None and turn_modes_of(state.average) != model.turn_modes:
-        # a turn head new to the run: the average's starts from the average's own mean head
+    if state.average is not None and (
+        turn_modes_of(state.average) != model.turn_modes or frames_of(state.average) != model.frames
+    ):
+        # a turn head new to the run: the average's starts from the average's own mean head;
+        # frames new to it: the average's first layers read them with zero weights
         twin = copy.deepcopy(model)
         load_weights(twin, state.average)
         state.average = {k: v.detach().clone() for k, v in twin.state_dict().items()}
@@ -136,7 +139,27 @@ def _load_optimizer(
         optimizer.add_param_group({"params": list(aux_head.parameters())})
         if data.get("aux_head") is not None:
             aux_head.load_state_dict(data["aux_head"])
-    optimizer.load_state_dict(state)
+    optimizer.load_state_dict(fit_moments(state, [p for g in optimizer.param_groups
+                                                  for p in g["params"]]))  # fmt: skip
+
+
+def fit_moments(state: dict, params: list[torch.Tensor]) -> dict:
+    """An optimizer ``state_dict`` whose per-parameter tensors (Adam's moments) fit ``params``
+    (the optimizer's parameters in order): a moment with fewer input channels (dim 1) than its
+    parameter, as after ``expand_frames``, gets zeros for the new channels, placed first as the
+    weights' are. Other shapes are left for ``load_state_dict`` to refuse."""
+
+    def fit(v, p: torch.Tensor | None):
+        if p is None or not torch.is_tensor(v) or v.dim() != p.dim() or v.dim() < 3:
+            return v
+        short = p.shape[1] - v.shape[1]
+        if short <= 0 or v.shape[:1] + v.shape[2:] != p.shape[:1] + p.shape[2:]:
+            return v
+        return torch.cat([v.new_zeros((v.shape[0], short, *v.shape[2:])), v], dim=1)
+
+    out = {i: {k: fit(v, params[i] if i < len(params) else None) for k, v in st.items()}
+           for i, st in state["state"].items()}  # fmt: skip
+    return {"state": out, "param_groups": state["param_groups"]}
 
 
 def grow_first_group(state: dict, extra: int) -> dict:

@@ -88,6 +88,7 @@ class Trainer:
             "w_max": lim.w_max,
             "privileged_dim": PRIVILEGED_DIM if self.privileged else 0,
             "turn_modes": cfg.network.turn_modes,
+            "frames": cfg.network.frames,
         }
         self.model = make_network(
             cfg.method,
@@ -97,6 +98,7 @@ class Trainer:
             w_max=lim.w_max,
             privileged_dim=self.net_info["privileged_dim"],
             turn_modes=cfg.network.turn_modes,
+            frames=cfg.network.frames,
         )
         self.optimizer = torch.optim.Adam(self.model.parameters(), lr=cfg.ppo.lr)
         reference = cfg.ppo.anchor_checkpoint or cfg.init_checkpoint
@@ -137,6 +139,11 @@ class Trainer:
         """A reference of another architecture (distillation) needs the batched world, which
         records its inputs beside the student's; its sensors must be this run's."""
         a = self.anchor
+        if a is not None and a.model.frames != self.model.frames:
+            raise InputError(
+                f"{a.path}: the reference reads {a.model.frames} frames per sensor stack, "
+                f"this run's network (network.frames) {self.model.frames}"
+            )
         if a is None or a.method == self.cfg.method:
             return
         drake = [s.name for s in self.cfg.stages if s.world != "batched"]
@@ -403,7 +410,7 @@ class Trainer:
         keys = self._rollout_keys()
         env_cfgs = [
             EnvConfig(s, lidar="lidar" in keys, depth="depth" in keys, reward=self.cfg.reward,
-                      privileged=self.privileged)
+                      privileged=self.privileged, frames=self.model.frames)
             for s in [*stage.scenarios, *self._generated_scenes(k, stage)]
         ]  # fmt: skip
         self._check_source("new workers")

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from crowdsteer.learn.config_base import origin_of, read_with_bases
-from crowdsteer.learn.networks import METHODS
+from crowdsteer.learn.networks import MAX_FRAMES, METHODS
 from crowdsteer.learn.ppo import PPOConfig
 from crowdsteer.world.config_fields import from_plain, load_section, spec
 from crowdsteer.world.procgen import PRESETS, VALIDATION_SEED
@@ -156,6 +156,11 @@ class NetworkConfig:
     turn_modes: int = spec(
         0, 0, 8, check=lambda n: "must be 0 (off) or 2-8, got 1" if n == 1 else None
     )
+    # How many of the latest lidar scans and depth images (one per control step, 0.1 s apart)
+    # the actor reads: 3 is the paper's. Weights that read fewer (an init_checkpoint, or a run
+    # resumed with a larger value) start the older frames with zero weights, so the network
+    # first drives as before (networks.expand_frames).
+    frames: int = spec(3, 1, MAX_FRAMES)
 
 
 @dataclass(frozen=True)

@@ -53,7 +53,8 @@ class WarmStart:
         # its episodes run on to the monitor's outcome so its samples cover the whole pass.
         env_cfgs = [
             EnvConfig(s, lidar=spec.lidar, depth=spec.depth, reward=cfg.reward,
-                      terminate_on_r_c=pre.expert == "dwa", privileged=self.privileged)
+                      terminate_on_r_c=pre.expert == "dwa", privileged=self.privileged,
+                      frames=model.frames)
             for s in scenarios
         ]  # fmt: skip
         teacher = teacher_config(cfg)

@@ -3,9 +3,10 @@ what a policy sees.
 
 A policy observation is a dict:
 
-- ``lidar`` (3, 512) float32 in [0, 1]: ranges / max range, oldest frame first. NaN, inf and
+- ``lidar`` (F, 512) float32 in [0, 1]: ranges / max range, oldest frame first (F = ``FRAMES``,
+  the paper's three, unless a network reads more; ``frames`` below). NaN, inf and
   negative readings (a faulty beam) read as "nothing within range" (1.0).
-- ``depth`` (3, 120, 150) float32 in [0, 1]: (clip(d, near, far) - near) / (far - near), NaN/inf ->
+- ``depth`` (F, 120, 150) float32 in [0, 1]: (clip(d, near, far) - near) / (far - near), NaN/inf ->
   1.0 (far). Quantized to 1/255 steps (1.4 cm for 1.4-5 m, well below the paper's N(0, 0.2 m)
   noise) so that rollout buffers store depth as uint8 without changing what the policy saw.
 - ``goal`` (2,) float32: the current target (waypoint or goal) in the robot frame B (x forward,
@@ -77,7 +78,7 @@ def normalize_velocity(state: np.ndarray, limits: RobotLimits) -> np.ndarray:
 
 
 class FrameStack:
-    """The last ``FRAMES`` normalized frames of a sensor; a reset fills every slot with one."""
+    """The last ``frames`` normalized frames of a sensor; a reset fills every slot with one."""
 
     def __init__(self, frame_shape: tuple[int, ...], frames: int = FRAMES):
         self._buf = np.zeros((frames, *frame_shape), np.float32)
@@ -103,10 +104,12 @@ class FrameStack:
 class ObservationBuilder:
     """Turns one robot's raw readings into policy observations, keeping the frame stacks."""
 
-    def __init__(self, spec: ObservationSpec, lidar: bool = True, depth: bool = True):
+    def __init__(
+        self, spec: ObservationSpec, lidar: bool = True, depth: bool = True, frames: int = FRAMES
+    ):
         self.spec = spec
-        self._lidar = FrameStack((spec.num_beams,)) if lidar else None
-        self._depth = FrameStack(spec.depth_shape) if depth else None
+        self._lidar = FrameStack((spec.num_beams,), frames) if lidar else None
+        self._depth = FrameStack(spec.depth_shape, frames) if depth else None
 
     def _frames(self, ranges, depth, reset: bool) -> dict[str, np.ndarray]:
         s = self.spec
