@@ -1,6 +1,7 @@
 """Longer frame stacks (``network.frames``): weights that read three frames read more without
-changing what they compute, every world stacks the network's frames, and a run resumes with more
-frames than it was trained with."""
+changing what they compute, every world stacks the network's frames (the Diagram controller's
+six-frame stack: tests/test_policy_system.py), and a run resumes with more frames than it was
+trained with."""
 
 from __future__ import annotations
 
@@ -102,45 +103,6 @@ def test_the_batched_world_stacks_the_networks_frames():
     assert env.single_observation_space["lidar"].shape == (5, 512)
     first, _ = env.reset(seed=0)
     assert first["depth"].shape == (2, 5, 120, 150)
-
-
-def test_the_diagram_controller_stacks_the_networks_frames(frames: int = 6):
-    """As tests/test_policy_system.py checks the paper's three frames: the Diagram's policy
-    observation equals the training environment's, here for a six-frame network."""
-    from crowdsteer.systems.policy import PolicyController
-
-    from crowdsteer.evaluation.methods import sensors_for
-    from crowdsteer.learn.env import observation_spec
-    from crowdsteer.world.builder import advance_one_step, build_world
-    from crowdsteer.world.observation import ObservationBuilder
-    from crowdsteer.world.robots import RobotLimits
-    from crowdsteer.world.scenario import load_scenario
-
-    torch.manual_seed(0)
-    sc = load_scenario("narrow-ped")
-    ctrl = PolicyController(make_network("crowdsteer-cpu", frames=frames),
-                            RobotLimits(0.0, 1.0, 0.4), sc.dt_s)  # fmt: skip
-    lidar, depth = sensors_for([ctrl])
-    world = build_world(sc, lidar=lidar, depth=depth, controllers=[ctrl])
-    sim = world.make_simulator()
-    ctx = sim.get_mutable_context()
-    world.reset(ctx, world.sample(3))
-    sim.Initialize()
-    d, cctx = world.diagram, ctrl.GetMyContextFromRoot(ctx)
-    builder = ObservationBuilder(observation_spec(sc), frames=frames)
-    for k in range(frames + 2):
-        ref = builder.observe(
-            d.GetOutputPort("robot0_state").Eval(ctx),
-            d.GetOutputPort("target").Eval(ctx),
-            d.GetOutputPort("robot0_ranges").Eval(ctx),
-            d.GetOutputPort("robot0_depth").Eval(ctx),
-            reset=(k == 0),
-        )
-        got = ctrl.observation(cctx)
-        assert got["lidar"].shape == (frames, 512) and got["depth"].shape[0] == frames
-        for key in ("lidar", "depth"):
-            np.testing.assert_allclose(got[key], ref[key], atol=1e-6, err_msg=f"{key} {k}")
-        advance_one_step(sim, sc.dt_s)
 
 
 def _cfg(tmp_path, frames: int):

@@ -18,10 +18,11 @@ from crowdsteer.world.scenario import load_scenario
 LIMITS = RobotLimits(0.0, 1.0, 0.4)
 
 
-def test_observation_in_diagram_matches_environment_builder():
+@pytest.mark.parametrize("frames", [3, 6])  # the paper's stack, and a longer network.frames
+def test_observation_in_diagram_matches_environment_builder(frames):
     torch.manual_seed(0)
     sc = load_scenario("narrow-ped")
-    ctrl = PolicyController(make_network("crowdsteer-cpu"), LIMITS, sc.dt_s)
+    ctrl = PolicyController(make_network("crowdsteer-cpu", frames=frames), LIMITS, sc.dt_s)
     lidar, depth = sensors_for([ctrl])
     world = build_world(sc, lidar=lidar, depth=depth, controllers=[ctrl])
     sim = world.make_simulator()
@@ -29,7 +30,7 @@ def test_observation_in_diagram_matches_environment_builder():
     world.reset(ctx, world.sample(3))
     sim.Initialize()
     d = world.diagram
-    builder = ObservationBuilder(observation_spec(sc))
+    builder = ObservationBuilder(observation_spec(sc), frames=frames)
     cctx = ctrl.GetMyContextFromRoot(ctx)
     for k in range(12):
         state = d.GetOutputPort("robot0_state").Eval(ctx)
@@ -41,6 +42,7 @@ def test_observation_in_diagram_matches_environment_builder():
             reset=(k == 0),
         )
         got = ctrl.observation(cctx)
+        assert got["lidar"].shape[0] == got["depth"].shape[0] == frames
         for key in ("lidar", "depth", "goal", "velocity"):
             np.testing.assert_allclose(got[key], ref[key], atol=1e-6, err_msg=f"{key} step {k}")
         advance_one_step(sim, sc.dt_s)
