@@ -19,6 +19,7 @@ from pathlib import Path
 import torch
 
 from crowdsteer.errors import InputError
+from crowdsteer.heap import keep_freed_memory
 from crowdsteer.learn.anchor import PolicyAnchor
 from crowdsteer.learn.auxiliary import WalkerStateHead, walker_state_targets
 from crowdsteer.learn.averaging import update_average
@@ -72,6 +73,7 @@ class Trainer:
     def __init__(self, cfg: TrainConfig, out: Path, resume: bool = False, quiet: bool = False,
                  device: str | torch.device = "cpu"):  # fmt: skip
         self.cfg, self.out, self.quiet = cfg, Path(out), quiet
+        keep_freed_memory()  # each iteration's sample buffers reuse the last one's pages
         self.device = resolve_device(device)  # the networks' (learn/device.py)
         check_device_recipe(self.device, cfg)
         self._source = source_digest()  # the code this process and its workers run
