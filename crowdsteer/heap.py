@@ -5,8 +5,8 @@ lidar for 16,384 steps) and, in its update, ~55 MB of float images per 256-sampl
 glibc serves blocks over its mmap threshold (128 kB, adapting up to 32 MB) from new mappings
 and unmaps them when they are freed, so every iteration page-faults much of that memory again:
 0.3-0.45 M minor faults and ~4-5 s of kernel time per iteration of 16,384 steps on the 2-core
-machine (``crowdsteer bench train``, docs/speed.md, 2026-12-25). Raising the thresholds lets freed blocks
-be reused; the computed numbers do not change.
+machine (``crowdsteer bench train``, docs/speed.md, 2026-12-25). Raising the thresholds lets
+freed blocks be reused; the computed numbers do not change.
 """
 
 from __future__ import annotations
