@@ -72,7 +72,7 @@ def test_every_module_imports(name):
 # evaluation are one layer (validation evaluates, evaluation loads checkpoints); deploy and
 # bench sit on top, the CLI above all.
 LAYERS = {
-    "errors": 0, "paths": 0, "procs": 0, "cli_args": 0,
+    "errors": 0, "paths": 0, "procs": 0, "heap": 0, "cli_args": 0,
     "world": 1,
     "systems": 2,
     "world.builder": 3, "world.diagram_plot": 3, "batched": 3,
