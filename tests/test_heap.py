@@ -20,8 +20,10 @@ def _resident_bytes() -> int:
 @pytest.mark.skipif(not glibc, reason="mallopt thresholds are glibc's")
 def test_a_freed_large_block_stays_in_the_process():
     assert keep_freed_memory() is True
-    size = 64 * 2**20  # over glibc's largest adaptive mmap threshold (32 MB): unmapped on free
-    a = np.ones(size, np.uint8)  # by default, so the next iteration's buffer faults it in again
+    # Over glibc's largest adaptive mmap threshold (32 MB): by default unmapped on free, so the
+    # next iteration's buffer would fault it in again.
+    size = 64 * 2**20
+    a = np.ones(size, np.uint8)
     held = _resident_bytes()
     del a
     assert held - _resident_bytes() < size // 8  # without keep_freed_memory: all 64 MB returned
