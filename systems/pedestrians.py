@@ -25,6 +25,7 @@ from crowdsteer.world.crowd import (  # noqa: F401 (re-exported: the crowd's nam
     parked_plan,
     pedestrian_step,
 )
+from crowdsteer.world.crowd_kernel import pedestrian_step_compiled
 from crowdsteer.world.social_force import SocialForceParams
 
 
@@ -101,7 +102,7 @@ class Pedestrians(LeafSystem):
         t0 = time.perf_counter()
         plan = context.get_abstract_parameter(self._plan_index).get_value()
         robots = self._robot_port.Eval(context).reshape(-1, 5)[:, :2]
-        new = pedestrian_step(
+        new = pedestrian_step_compiled(
             self.states(context),
             plan,
             context.get_time(),

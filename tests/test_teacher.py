@@ -265,11 +265,13 @@ def test_teacher_memory_keeps_walkers_seen_within_its_window_and_forgets_a_new_e
 
 
 def test_reused_forecast_equals_a_fresh_one(monkeypatch):
-    import crowdsteer.world.crowd as peds
+    import crowdsteer.world.crowd_kernel as peds
 
     calls = []
-    real = peds.pedestrian_step
-    monkeypatch.setattr(peds, "pedestrian_step", lambda *a, **k: calls.append(1) or real(*a, **k))
+    real = peds.pedestrian_step_compiled
+    monkeypatch.setattr(
+        peds, "pedestrian_step_compiled", lambda *a, **k: calls.append(1) or real(*a, **k)
+    )
     core = CrowdCore(EnvConfig(scenario="dense-ped", depth=False, terminate_on_r_c=False))
     teacher = Teacher(core)
     core.reset(1001)

@@ -4,7 +4,7 @@ The MJX shape: ``put_model`` (model.py) once; ``reset`` fills slots of a ``State
 B: one episode per slot, R robots each) from episode seeds, drawn exactly as the Diagram draws
 them (``sample_placed``); ``step(model, state, actions)`` advances every slot by one control
 tick; ``sense(model, state)`` gives each robot's lidar ranges and depth image. The maths is the
-Diagram's own: ``unicycle_step`` (DiffDriveBase), ``pedestrian_step`` (Pedestrians),
+Diagram's own: ``unicycle_step`` (DiffDriveBase), ``pedestrian_step_compiled`` (Pedestrians),
 ``clearance_parts`` / ``advance_waypoints`` / ``classify`` (EpisodeMonitor); the sensors are
 compiled kernels (kernels.py) tested against ``Lidar2D`` and the VTK camera.
 
@@ -26,8 +26,8 @@ from crowdsteer.world.crowd import (
     PedestrianPlan,
     initial_state,
     parked_positions,
-    pedestrian_step,
 )
+from crowdsteer.world.crowd_kernel import pedestrian_step_compiled
 from crowdsteer.world.events import (
     Outcome,
     advance_waypoints_padded,
@@ -238,7 +238,7 @@ def step(model: Model, state: State, actions: np.ndarray, timer: PartTimer | Non
     if timer:
         timer.mark("kinematics")
     if state.walkers.shape[1]:
-        state.walkers = pedestrian_step(
+        state.walkers = pedestrian_step_compiled(
             state.walkers, state.plan, state.t, scene_walls(model, state.scene), old_xy, model.dt,
             model.crowd,
         )  # fmt: skip

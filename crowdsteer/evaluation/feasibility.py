@@ -59,7 +59,8 @@ def reach_time(free_masks, start: tuple[int, int], goal: np.ndarray, offsets, dt
 def clairvoyant_reach_time(name: str, seed: int, res: float = 0.05) -> float | None:
     """The bound for episode ``seed`` of scenario ``name`` (robot 0; time in s or None)."""
     from crowdsteer.world.builder import build_world
-    from crowdsteer.world.crowd import CONTACT_RADIUS_M, initial_state, pedestrian_step
+    from crowdsteer.world.crowd import CONTACT_RADIUS_M, initial_state
+    from crowdsteer.world.crowd_kernel import pedestrian_step_compiled
     from crowdsteer.world.dwa import planning_bounds
     from crowdsteer.world.lps import clearance_grid
     from crowdsteer.world.robots import get_profile
@@ -85,7 +86,7 @@ def clairvoyant_reach_time(name: str, seed: int, res: float = 0.05) -> float | N
         nobody = np.array([[1e4, 1e4]])  # robot-blind: the crowd never sees the robot
         for k in range(int(round(sc.time_limit_s / sc.dt_s))):
             if len(state):
-                state = pedestrian_step(
+                state = pedestrian_step_compiled(
                     state, plan, k * sc.dt_s, crowd.walls, nobody, sc.dt_s, crowd.params
                 )
                 d = np.linalg.norm(cells[:, None, :] - state[None, :, :2], axis=-1).min(axis=1)

@@ -92,7 +92,9 @@ class Teacher:
 
     def predict_crowd(self) -> np.ndarray:
         """Walker centres (H, N, 2) at steps 1..H, robots held where they are now."""
-        from crowdsteer.world.crowd import pedestrian_step
+        # Looked up at call time (a test counts the calls); the Diagram's own crowd step, so a
+        # forecast of robot-blind walkers is exact.
+        from crowdsteer.world import crowd_kernel
 
         if self.crowd is None or self.crowd.count == 0:
             return np.zeros((self.horizon, 0, 2))
@@ -104,7 +106,7 @@ class Teacher:
         robots = core.robot_states[:, :2]
 
         def step(st: np.ndarray, k: int) -> np.ndarray:
-            return pedestrian_step(
+            return crowd_kernel.pedestrian_step_compiled(
                 st, plan, t + k * core.dt, self.crowd.walls, robots, core.dt, self.crowd.params
             )
 

@@ -1,8 +1,10 @@
 """The simulated crowd's motion as pure numpy: episode plans and the social-force step.
 
-No pydrake here: the ``Pedestrians`` LeafSystem (systems/pedestrians.py), the teacher, the
-feasibility bound and the batched training world (crowdsteer/batched/) all advance walkers with
-``pedestrian_step``; the Diagram passes one world, the batched world a leading batch axis.
+No pydrake here. ``pedestrian_step`` is the reference statement of the crowd's motion, one world
+or a leading batch axis; crowd_kernel.py compiles it, equal to rounding (tested against it), and
+everything that moves walkers steps with the compiled copy: the ``Pedestrians`` LeafSystem
+(systems/pedestrians.py), the batched training world, the teacher's forecasts and the
+feasibility bound.
 """
 
 from __future__ import annotations
