@@ -25,7 +25,7 @@ from crowdsteer.world.crowd import (  # noqa: F401 (re-exported: the crowd's nam
     parked_plan,
     pedestrian_step,
 )
-from crowdsteer.world.crowd_kernel import pedestrian_step_compiled
+from crowdsteer.world.crowd_kernel import load_kernel, pedestrian_step_compiled
 from crowdsteer.world.social_force import SocialForceParams
 
 
@@ -51,6 +51,8 @@ class Pedestrians(LeafSystem):
         self._walls = walls
         self.params = params  # the social-force parameters (calibration sets them)
         self._dt = dt
+        if count:
+            load_kernel()
         self.update_seconds = 0.0  # diagnostics for benchmarks only; never read by the model
         self._source_id = scene_graph.RegisterSource("pedestrians")
         self._frames = register_pedestrian_bodies(scene_graph, self._source_id, count, "ped")

@@ -270,3 +270,20 @@ def pedestrian_step_compiled(
         int(substeps), float(reach_m), force_constants(params), float(params.max_speed_factor),
     )  # fmt: skip
     return out.reshape(state.shape)
+
+
+def load_kernel() -> None:
+    """Load the compiled step now (~1 s the first time in a process, from numba's cache or
+    compiling) rather than inside the first tick a caller times; once per process."""
+    global _loaded
+    if _loaded:
+        return
+    plan = PedestrianPlan(np.zeros((1, 2)), np.ones((1, 1, 2)), np.ones(1, int), np.ones(1),
+                          np.zeros(1, bool))  # fmt: skip
+    walls = (np.zeros((1, 5)), np.zeros((1, 3)))
+    pedestrian_step_compiled(np.zeros((1, 6)), plan, 0.0, walls, np.zeros((1, 2)), 0.1,
+                             SocialForceParams())  # fmt: skip
+    _loaded = True
+
+
+_loaded = False
