@@ -38,6 +38,9 @@ def _random_world(rng: np.random.Generator, b: int = 6, n: int = 9, k: int = 4):
     )  # fmt: skip
     circles = np.concatenate([rng.uniform(-2, 2, (b, 2, 2)), rng.uniform(0.05, 0.4, (b, 2, 1))], -1)
     robots = rng.uniform(-2, 2, (b, 2, 2))
+    # The batched world's padding: a parked walker and a zero-size wall 10 km away.
+    state[:, -1, :2] = plan.start[:, -1] = 1.0e4
+    rects[:, -1] = [1.0e4, 1.0e4, 0.0, 0.0, 0.0]
     return state, plan, rng.uniform(0, 3, b), (rects, circles), robots
 
 

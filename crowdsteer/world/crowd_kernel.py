@@ -25,6 +25,10 @@ from numba import njit
 from crowdsteer.world.crowd import END_LOOP, PedestrianPlan
 from crowdsteer.world.social_force import SocialForceParams
 
+# exp(x) is exactly 0.0 in float64 below x = -745.2: a term whose exponent is surely below this
+# adds exactly nothing, so it is skipped (parked walkers, padding walls, far-away walls).
+_UNDERFLOW = -750.0
+
 
 @njit(cache=True, inline="always")
 def _repulsion(overlap: float, strength: float, rng: float) -> float:
@@ -51,9 +55,10 @@ def _side(ex: float, ey: float, nx: float, ny: float) -> tuple[float, float, flo
 
 
 @njit(cache=True)
-def _acceleration(i, pos, vel, des, group, aware, rects, circles, robots, p, out) -> None:
+def _acceleration(i, pos, vel, des, group, aware, rects, rect_cs, circles, robots, p, out) -> None:
     """Social-force acceleration of walker ``i`` of one world into ``out`` (2,): ``pos``, ``vel``,
-    ``des`` (N, 2), ``group`` and ``aware`` (N,), walls (W, 5) and (C, 3), robots (M, 2)."""
+    ``des`` (N, 2), ``group`` and ``aware`` (N,), walls (W, 5) with ``rect_cs`` (W, 3) = their
+    cos, sin and half-diagonal, circles (C, 3), robots (M, 2)."""
     (tau, radius, a_ped, b_ped, lam, a_wall, b_wall, a_rob, b_rob, r_rob, g_rob, g_ev,
      spacing, a_group) = p  # fmt: skip
     n = pos.shape[0]
@@ -70,12 +75,13 @@ def _acceleration(i, pos, vel, des, group, aware, rects, circles, robots, p, out
         dist = math.sqrt(dx * dx + dy * dy)
         m = max(dist, 1e-6)
         nx, ny = dx / m, dy / m
-        mag = _repulsion(2 * radius - dist, a_ped, b_ped) * _aniso(ex, ey, nx, ny, lam)
-        rx += mag * nx
-        ry += mag * ny
-        front, sx, sy = _side(ex, ey, nx, ny)
-        evx += mag * front * sx
-        evy += mag * front * sy
+        if (2 * radius - dist) / b_ped > _UNDERFLOW:
+            mag = _repulsion(2 * radius - dist, a_ped, b_ped) * _aniso(ex, ey, nx, ny, lam)
+            rx += mag * nx
+            ry += mag * ny
+            front, sx, sy = _side(ex, ey, nx, ny)
+            evx += mag * front * sx
+            evy += mag * front * sy
         if group[i] >= 0 and group[j] == group[i]:
             stretch = max(dist - spacing, 0.0)
             gx += stretch * nx
@@ -86,7 +92,12 @@ def _acceleration(i, pos, vel, des, group, aware, rects, circles, robots, p, out
     # Walls: rectangles from their nearest point (0 inside, where the push-out takes over).
     wx = wy = 0.0
     for j in range(rects.shape[0]):
-        c, s = math.cos(rects[j, 2]), math.sin(rects[j, 2])
+        # The centre's distance less the half-diagonal bounds the distance from below.
+        if (
+            radius - math.hypot(px - rects[j, 0], py - rects[j, 1]) + rect_cs[j, 2]
+        ) / b_wall < _UNDERFLOW:
+            continue
+        c, s = rect_cs[j, 0], rect_cs[j, 1]
         qx, qy = _nearest_on_rect(px, py, rects[j, 0], rects[j, 1], c, s, rects[j, 3], rects[j, 4])
         awx, awy = px - qx, py - qy
         d = math.sqrt(awx * awx + awy * awy)
@@ -112,6 +123,8 @@ def _acceleration(i, pos, vel, des, group, aware, rects, circles, robots, p, out
             dist = math.sqrt(dx * dx + dy * dy)
             m = max(dist, 1e-6)
             nx, ny = dx / m, dy / m
+            if (radius + r_rob - dist) / b_rob < _UNDERFLOW:
+                continue
             mag = _repulsion(radius + r_rob - dist, a_rob, b_rob) * _aniso(ex, ey, nx, ny, lam)
             rx += mag * nx
             ry += mag * ny
@@ -141,13 +154,15 @@ def _rect_distance(px, py, cx, cy, c, s, hx, hy) -> float:
 
 
 @njit(cache=True)
-def _push_out(x, y, rects, circles, radius) -> tuple[float, float]:
+def _push_out(x, y, rects, rect_cs, circles, radius) -> tuple[float, float]:
     """``push_out_of_walls`` for one disc: rectangles tested at the incoming position, each fix
     applied to the position the previous one left; then circles likewise."""
     ox, oy = x, y
     for j in range(rects.shape[0]):
         cx, cy, hx, hy = rects[j, 0], rects[j, 1], rects[j, 3], rects[j, 4]
-        c, s = math.cos(rects[j, 2]), math.sin(rects[j, 2])
+        if math.hypot(ox - cx, oy - cy) - rect_cs[j, 2] > radius + 1e-6:
+            continue  # surely farther than ``radius``
+        c, s = rect_cs[j, 0], rect_cs[j, 1]
         if _rect_distance(ox, oy, cx, cy, c, s, hx, hy) < radius:
             qx, qy = _nearest_on_rect(ox, oy, cx, cy, c, s, hx, hy)
             awx, awy = x - qx, y - qy
@@ -181,6 +196,10 @@ def crowd_step(state, routes, route_len, speed, aware, group, end_mode, start_ti
         des = np.empty((n, 2))
         walking = np.empty(n, np.bool_)
         acc = np.empty(2)
+        rect_cs = np.empty((rects.shape[1], 3))
+        for j in range(rects.shape[1]):
+            rect_cs[j, 0], rect_cs[j, 1] = math.cos(rects[b, j, 2]), math.sin(rects[b, j, 2])
+            rect_cs[j, 2] = math.hypot(rects[b, j, 3], rects[b, j, 4])
         for k in range(substeps):
             for i in range(n):
                 pos[i, 0], pos[i, 1] = s[b, i, 0], s[b, i, 1]
@@ -203,7 +222,7 @@ def crowd_step(state, routes, route_len, speed, aware, group, end_mode, start_ti
                     des[i, 0], des[i, 1] = 0.0, 0.0
                 s[b, i, 5] = wp
             for i in range(n):
-                _acceleration(i, pos, vel, des, group[b], aware[b], rects[b], circles[b],
+                _acceleration(i, pos, vel, des, group[b], aware[b], rects[b], rect_cs, circles[b],
                               robots[b], p, acc)  # fmt: skip
                 vx, vy = vel[i, 0], vel[i, 1]
                 if walking[i] or math.sqrt(vx * vx + vy * vy) > 0.05:
@@ -215,8 +234,8 @@ def crowd_step(state, routes, route_len, speed, aware, group, end_mode, start_ti
                 if sp > cap:
                     scale = cap / max(sp, 1e-9)
                     vx, vy = vx * scale, vy * scale
-                x, y = _push_out(pos[i, 0] + vx * h, pos[i, 1] + vy * h, rects[b], circles[b],
-                                 radius)  # fmt: skip
+                x, y = _push_out(pos[i, 0] + vx * h, pos[i, 1] + vy * h, rects[b], rect_cs,
+                                 circles[b], radius)  # fmt: skip
                 sp = math.sqrt(vx * vx + vy * vy)
                 s[b, i, 0], s[b, i, 1], s[b, i, 2], s[b, i, 3] = x, y, vx, vy
                 if sp > 0.05:
