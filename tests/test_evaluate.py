@@ -145,14 +145,14 @@ def test_dwa_crosses_empty_every_time_through_two_workers(tmp_path):
 
 def test_a_shipped_checkpoint_reproduces_its_committed_table1_row(tmp_path):
     """models/crowdsteer-cpu.pt on Narrow-Static episode 0 (seed 1000) gives the row committed in
-    the Table 1 run it shipped on (results/table1-100m-it60/, 2026-12-21; README): same outcome
+    the Table 1 run it shipped on (results/table1-100m-it2480/, 2026-12-25; README): same outcome
     and time, path length within 1% (closed-loop episodes repeat exactly on one machine; the
     tolerance absorbs floating-point differences between CPUs, not a changed policy, sensor or
     world)."""
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
-    committed = root / "results" / "table1-100m-it60" / "results.csv"
+    committed = root / "results" / "table1-100m-it2480" / "results.csv"
     ref = next(r for r in csv.DictReader(open(committed))
                if r["method"] == "crowdsteer-cpu" and r["scenario"] == "narrow-static"
                and r["episode"] == "0")  # fmt: skip

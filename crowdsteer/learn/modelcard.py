@@ -109,6 +109,28 @@ def _column_sum(path: Path, keys: tuple[str, ...]) -> float:
         return sum(float(r[k]) for r in csv.DictReader(f) for k in keys)
 
 
+def _metrics_rows(run: Path, iterations: int) -> list[dict]:
+    """The first ``iterations`` rows of the run's ``metrics.csv`` as a history (numbers as
+    floats): what a validation snapshot, which carries no history, was trained through."""
+    import csv
+
+    path = run / "metrics.csv"
+    if not path.is_file():
+        return []
+    with path.open() as f:
+        rows = [r for r in csv.DictReader(f) if int(r["iteration"]) < iterations]
+    out = []
+    for r in rows:
+        row = {}
+        for k, v in r.items():
+            try:
+                row[k] = float(v)
+            except ValueError:
+                row[k] = v
+        out.append(row)
+    return out
+
+
 def branch_compute(run: Path) -> list[tuple[str, float, float]]:
     """(name, PPO seconds, validation seconds) of each dropped branch of a run: the records of a
     line the run went back from, kept under ``RUN/branches/NAME/`` as the run's own
@@ -137,13 +159,14 @@ def package(
     the float32 network), so that evaluations must be of the stored file.
     Long because it is the card itself: its lines in reading order."""
     data = load_checkpoint(run / "checkpoints" / checkpoint)
-    history = data.get("history", [])
+    history = data.get("history", []) or _metrics_rows(run, data["counters"]["iteration"])
     slim = {
         k: data[k]
         for k in ("method", "net", "model", "config", "counters", "pretrain_info", "weights")
         if k in data
     }
-    slim["history"] = history
+    # A snapshot's history read from metrics.csv goes into the card, not the file (~1 MB).
+    slim["history"] = data.get("history", [])
     if float16:
         slim["model"] = {k: v.half() if v.is_floating_point() else v
                          for k, v in slim["model"].items()}  # fmt: skip
