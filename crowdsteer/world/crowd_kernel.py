@@ -17,6 +17,7 @@ No pydrake, no torch.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -291,18 +292,12 @@ def pedestrian_step_compiled(
     return out.reshape(state.shape)
 
 
+@functools.cache
 def load_kernel() -> None:
     """Load the compiled step now (~1 s the first time in a process, from numba's cache or
     compiling) rather than inside the first tick a caller times; once per process."""
-    global _loaded
-    if _loaded:
-        return
     plan = PedestrianPlan(np.zeros((1, 2)), np.ones((1, 1, 2)), np.ones(1, int), np.ones(1),
                           np.zeros(1, bool))  # fmt: skip
     walls = (np.zeros((1, 5)), np.zeros((1, 3)))
     pedestrian_step_compiled(np.zeros((1, 6)), plan, 0.0, walls, np.zeros((1, 2)), 0.1,
                              SocialForceParams())  # fmt: skip
-    _loaded = True
-
-
-_loaded = False
